@@ -1,0 +1,343 @@
+"""SkateWorld: the skater on a flat floor, in a pybullet client of its own.
+
+The torso is a free-floating base: nothing holds it, and no code pushes it except the
+explicit disturbance API (:meth:`SkateWorld.push_torso`), used by tests and benchmarks.
+The robot moves only by its leg servos and its passive wheels' contact with the floor.
+
+Wheel contact model (chosen by the free-roll test, ``test/test_world.py``): each wheel
+collides as a sphere of the wheel's radius with ``rollingFriction = C_rr · r``. A sphere
+gives Bullet one clean contact per wheel where a cylinder chatters, and Bullet's rolling
+friction is a torque bounded by that coefficient times the normal force, so a freely
+rolling skater decelerates at C_rr · g whatever its load (joint damping would instead
+brake in proportion to speed). Wheel joints have no motor and no damping.
+"""
+
+import math
+from typing import Dict, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import pybullet as pb
+
+from skate_ros.odometry import OdometryIntegrator
+from skate_ros.readouts import (FootState, ImuSample, JointReadout, quat_to_matrix,
+                                TorsoState, WheelOdometry)
+from skate_ros.robot import load_robot, Robot, SIDES, WHEELS
+
+Targets = Union[Mapping[str, float], Sequence[float], np.ndarray]
+
+
+class SkateWorld:
+    """The skater and the floor, stepped at a fixed rate in a pybullet client of its own."""
+
+    def __init__(self, robot: Optional[Robot] = None, gui: bool = False) -> None:
+        """Connect a pybullet client (DIRECT, or GUI on request) and load the skater.
+
+        :param robot: the robot description; default: ``load_robot()``.
+        """
+        self.robot = robot or load_robot()
+        wc = self.robot.config.world
+        self.dt = 1.0 / wc.physics_rate_hz
+        self._cid = pb.connect(pb.GUI if gui else pb.DIRECT)
+        if self._cid < 0:
+            raise RuntimeError('pybullet could not connect ' + ('a GUI' if gui else 'DIRECT'))
+        c = self._cid
+        pb.setRealTimeSimulation(0, physicsClientId=c)
+        pb.setGravity(0, 0, -wc.gravity_mps2, physicsClientId=c)
+        pb.setPhysicsEngineParameter(fixedTimeStep=self.dt, numSolverIterations=wc.solver_iterations,
+                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+        self.floor = pb.createMultiBody(0, plane, physicsClientId=c)
+        pb.changeDynamics(self.floor, -1, lateralFriction=1.0, rollingFriction=0.0,
+                          spinningFriction=0.0, restitution=0.0, physicsClientId=c)
+        self.body = pb.loadURDF(str(self.robot.urdf_path), [0, 0, 1],
+                                flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
+        self._index = {pb.getJointInfo(self.body, j, physicsClientId=c)[1].decode(): j
+                       for j in range(pb.getNumJoints(self.body, physicsClientId=c))}
+        self._leg = [self._index[n] for n in self.robot.leg_joint_names]
+        self._wheels = [self._index[n] for n in self.robot.wheel_joint_names]
+        self._all = self._leg + self._wheels
+        self.joint_names = tuple(self.robot.leg_joint_names + self.robot.wheel_joint_names)
+        self._foot_links = {s: {self._index[f'{s}_ankle_roll']}
+                            | {self._index[f'{s}_{w}'] for w in WHEELS} for s in SIDES}
+        self._link_side = {lk: s for s, links in self._foot_links.items() for lk in links}
+        self._configure_dynamics()
+        self._lower = np.array([self.robot.joints[n].lower for n in self.robot.leg_joint_names])
+        self._upper = np.array([self.robot.joints[n].upper for n in self.robot.leg_joint_names])
+        self._effort = [self.robot.joints[n].effort for n in self.robot.leg_joint_names]
+        self._vmax = [self.robot.joints[n].velocity for n in self.robot.leg_joint_names]
+        self._pose = np.array([self.robot.config.initial_pose.get(n, 0.0)
+                               for n in self.robot.leg_joint_names])
+        self._place_on_floor()
+        self._saved = pb.saveState(physicsClientId=c)
+        self.reset()
+
+    # -- set-up -------------------------------------------------------------------------
+    def _configure_dynamics(self) -> None:
+        c, r = self._cid, self.robot
+        pb.changeDynamics(self.body, -1, linearDamping=0.0, angularDamping=0.0,
+                          physicsClientId=c)
+        for j in range(pb.getNumJoints(self.body, physicsClientId=c)):
+            pb.changeDynamics(self.body, j, lateralFriction=r.mu_f, restitution=0.0,
+                              jointDamping=0.0, physicsClientId=c)
+        for j in self._wheels:
+            pb.changeDynamics(self.body, j, rollingFriction=r.c_rr * r.wheel_radius_m,
+                              spinningFriction=0.0, physicsClientId=c)
+        pb.setJointMotorControlArray(self.body, self._wheels, pb.VELOCITY_CONTROL,
+                                     forces=[0.0] * len(self._wheels), physicsClientId=c)
+
+    def _place_on_floor(self) -> None:
+        c = self._cid
+        pb.resetBasePositionAndOrientation(self.body, [0, 0, 1], [0, 0, 0, 1],
+                                           physicsClientId=c)
+        for j, q in zip(self._leg, self._pose):
+            pb.resetJointState(self.body, j, float(q), 0.0, physicsClientId=c)
+        states = pb.getLinkStates(self.body, self._wheels, physicsClientId=c)
+        lowest = min(s[0][2] for s in states) - self.robot.wheel_radius_m
+        pb.resetBasePositionAndOrientation(self.body, [0, 0, 1 - lowest], [0, 0, 0, 1],
+                                           physicsClientId=c)
+
+    # -- state --------------------------------------------------------------------------
+    def reset(self, forward_speed: float = 0.0) -> None:
+        """Return to the initial standing pose at the origin, wheels on the floor, at rest.
+
+        :param forward_speed: initial speed along +x [m/s] given to the whole robot (its
+            wheels spun to match); an initial condition for free-roll tests, not a force.
+        """
+        if not math.isfinite(forward_speed):
+            raise ValueError(f'forward_speed must be finite, got {forward_speed!r}')
+        c = self._cid
+        pb.restoreState(self._saved, physicsClientId=c)
+        if forward_speed:
+            # Initial condition only (the state at t = 0), not a force during the run.
+            pb.resetBaseVelocity(self.body, [forward_speed, 0, 0], [0, 0, 0],
+                                 physicsClientId=c)
+            for j in self._wheels:
+                pb.resetJointState(self.body, j, 0.0, forward_speed / self.robot.wheel_radius_m,
+                                   physicsClientId=c)
+        self.time_s = 0.0
+        self.steps = 0
+        self._push_steps = 0
+        self._push_force = np.zeros(3)
+        self._targets = self._pose.copy()
+        self._target_vel = np.zeros(len(self._leg))
+        self._apply_targets()
+        self._v_prev = np.array([forward_speed, 0.0, 0.0])
+        self._accel = np.zeros(3)
+        self._accel_window = 0.0
+        self._odom = OdometryIntegrator(self.robot.wheel_radius_m)
+
+    def set_joint_targets(self, positions: Targets,
+                          velocities: Optional[Targets] = None) -> None:
+        """Command the 12 leg servos.
+
+        :param positions: joint angles [rad], either a mapping from leg joint names
+            (a subset is fine: the rest keep their targets) or a sequence of 12 in
+            ``robot.leg_joint_names`` order. Angles are clipped to the URDF limits.
+        :param velocities: optional feed-forward joint velocities [rad/s], same form.
+        :raises ValueError: naming the problem (unknown joint, wrong length, NaN or
+            infinite value); the previous targets are kept.
+        """
+        pos = self._vector(positions, self._targets, 'positions')
+        vel = self._vector(velocities, np.zeros(len(self._leg)), 'velocities') \
+            if velocities is not None else np.zeros(len(self._leg))
+        self._targets = np.clip(pos, self._lower, self._upper)
+        self._target_vel = np.clip(vel, -np.array(self._vmax), np.array(self._vmax))
+        self._apply_targets()
+
+    def _vector(self, values: Targets, base: np.ndarray, what: str) -> np.ndarray:
+        names = self.robot.leg_joint_names
+        if isinstance(values, Mapping):
+            unknown = [k for k in values if k not in names]
+            if unknown:
+                raise ValueError(f'{what}: unknown joint(s) {unknown}; leg joints are '
+                                 f'{list(names)}')
+            out = base.copy()
+            for k, v in values.items():
+                out[names.index(k)] = self._finite(v, f'{what}[{k!r}]')
+            return out
+        try:
+            arr = np.asarray(values, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f'{what}: expected 12 numbers, got {values!r}') from None
+        if arr.shape != (len(names),):
+            raise ValueError(f'{what}: expected {len(names)} values in leg joint order, '
+                             f'got shape {arr.shape}')
+        bad = [names[i] for i in np.flatnonzero(~np.isfinite(arr))]
+        if bad:
+            raise ValueError(f'{what}: non-finite value for {bad}')
+        return arr
+
+    @staticmethod
+    def _finite(value: float, what: str) -> float:
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f'{what} must be a number, got {value!r}') from None
+        if not math.isfinite(v):
+            raise ValueError(f'{what} must be finite, got {value!r}')
+        return v
+
+    def _apply_targets(self) -> None:
+        sc = self.robot.config.servo
+        for k, j in enumerate(self._leg):
+            pb.setJointMotorControl2(
+                self.body, j, pb.POSITION_CONTROL, targetPosition=float(self._targets[k]),
+                targetVelocity=float(self._target_vel[k]), positionGain=sc.position_gain,
+                velocityGain=sc.velocity_gain, force=self._effort[k],
+                maxVelocity=self._vmax[k], physicsClientId=self._cid)
+
+    @property
+    def joint_targets(self) -> np.ndarray:
+        """Return the leg servos' current position targets [rad], leg joint order."""
+        return self._targets.copy()
+
+    def push_torso(self, force_world: Sequence[float], duration_s: float) -> None:
+        """Apply an external force [N] (odom frame) to the torso's centre for ``duration_s``.
+
+        This is the deliberate disturbance API (push-recovery tests and benchmarks); the
+        world applies no other force to the torso.
+        """
+        f = np.asarray(force_world, dtype=float)
+        if f.shape != (3,) or not np.all(np.isfinite(f)):
+            raise ValueError(f'force_world must be 3 finite numbers, got {force_world!r}')
+        if not (math.isfinite(duration_s) and duration_s > 0):
+            raise ValueError(f'duration_s must be > 0, got {duration_s!r}')
+        self._push_force = f
+        self._push_steps = max(1, int(round(duration_s / self.dt)))
+
+    def step(self, n: int = 1) -> None:
+        """Advance the physics by ``n`` fixed steps of ``dt`` seconds."""
+        c = self._cid
+        for _ in range(int(n)):
+            if self._push_steps > 0:
+                # Deliberate disturbance (push_torso), not control.
+                pos = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)[0]
+                pb.applyExternalForce(self.body, -1, self._push_force.tolist(), pos,
+                                      pb.WORLD_FRAME, physicsClientId=c)
+                self._push_steps -= 1
+            pb.stepSimulation(physicsClientId=c)
+            self.steps += 1
+            self.time_s = self.steps * self.dt
+            lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)
+            v = np.array(lin)
+            self._accel += v - self._v_prev
+            self._accel_window += self.dt
+            self._v_prev = v
+            wheels = pb.getJointStates(self.body, self._wheels, physicsClientId=c)
+            loads = self._normal_loads()
+            self._odom.update(self.dt, [w[1] for w in wheels], loads, ang[2])
+
+    def _normal_loads(self) -> Tuple[float, float]:
+        left = right = 0.0
+        for pt in pb.getContactPoints(self.body, self.floor, physicsClientId=self._cid):
+            side = self._link_side.get(pt[3])
+            if side == 'left':
+                left += pt[9]
+            elif side == 'right':
+                right += pt[9]
+        return left, right
+
+    # -- readouts -----------------------------------------------------------------------
+    def joint_state(self) -> JointReadout:
+        """Return the 16 joints' encoders (12 leg joints, then 4 wheels)."""
+        states = pb.getJointStates(self.body, self._all, physicsClientId=self._cid)
+        return JointReadout(names=self.joint_names,
+                            positions=np.array([s[0] for s in states]),
+                            velocities=np.array([s[1] for s in states]),
+                            efforts=np.array([s[3] for s in states]))
+
+    def torso_state(self) -> TorsoState:
+        """Return the torso's true pose and twist (odom frame and base_link)."""
+        c = self._cid
+        pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+        lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)
+        q = np.array(orn)
+        rot = quat_to_matrix(q)
+        return TorsoState(position=np.array(pos), orientation=q, linear_velocity=np.array(lin),
+                          angular_velocity=np.array(ang),
+                          linear_velocity_body=rot.T @ np.array(lin),
+                          angular_velocity_body=rot.T @ np.array(ang))
+
+    def imu(self) -> ImuSample:
+        """Return an IMU sample at imu_link (the torso origin), as a real IMU reports it.
+
+        The specific force is the torso's mean acceleration since the previous call
+        (an IMU's anti-alias averaging) minus gravity, in imu_link; at rest it reads
+        +g along the torso's z axis.
+        """
+        t = self.torso_state()
+        g = np.array([0.0, 0.0, -self.robot.gravity_mps2])
+        accel = self._accel / self._accel_window if self._accel_window > 0 else np.zeros(3)
+        window = self._accel_window
+        self._accel = np.zeros(3)
+        self._accel_window = 0.0
+        return ImuSample(stamp_s=self.time_s, orientation=t.orientation,
+                         angular_velocity=t.angular_velocity_body,
+                         linear_acceleration=t.rotation.T @ (accel - g),
+                         accel_window_s=window)
+
+    def foot_states(self) -> Dict[str, FootState]:
+        """Return both skates' contact wrenches, poses, clearances and wheel rates."""
+        c = self._cid
+        force = {s: np.zeros(3) for s in SIDES}
+        moment_pts = {s: [] for s in SIDES}
+        count = {s: 0 for s in SIDES}
+        for pt in pb.getContactPoints(self.body, self.floor, physicsClientId=c):
+            side = self._link_side.get(pt[3])
+            if side is None:
+                continue
+            f = (pt[9] * np.array(pt[7]) + pt[10] * np.array(pt[11])
+                 + pt[12] * np.array(pt[13]))
+            force[side] += f
+            moment_pts[side].append((np.array(pt[6]), f))
+            count[side] += 1
+        out = {}
+        wheel_rates = pb.getJointStates(self.body, self._wheels, physicsClientId=c)
+        for k, s in enumerate(SIDES):
+            foot = pb.getLinkState(self.body, self._index[f'{s}_ankle_roll'],
+                                   physicsClientId=c)
+            ankle = np.array(foot[4])
+            rot = quat_to_matrix(np.array(foot[5]))
+            axis = rot[:, 0]
+            wheels = pb.getLinkStates(self.body, [self._index[f'{s}_{w}'] for w in WHEELS],
+                                      physicsClientId=c)
+            clearance = min(w[0][2] for w in wheels) - self.robot.wheel_radius_m
+            torque = np.zeros(3)
+            for p, f in moment_pts[s]:
+                torque += np.cross(p - ankle, f)
+            fz = force[s][2]
+            if count[s] and fz > 1e-6:
+                cop = np.array([sum(p[0] * f[2] for p, f in moment_pts[s]) / fz,
+                                sum(p[1] * f[2] for p, f in moment_pts[s]) / fz, 0.0])
+            else:
+                cop = np.full(3, np.nan)
+            out[s] = FootState(side=s, force=force[s], torque=torque, cop=cop,
+                               contacts=count[s], ankle_position=ankle,
+                               yaw_rad=float(math.atan2(axis[1], axis[0])), axis=axis,
+                               clearance_m=float(clearance),
+                               wheel_rates=(wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
+        return out
+
+    def odometry(self) -> WheelOdometry:
+        """Return the wheel odometry (see :class:`skate_ros.odometry.OdometryIntegrator`)."""
+        return self._odom.state()
+
+    def other_contacts(self) -> int:
+        """Return how many contact points the floor has with links other than the skates."""
+        return sum(1 for pt in pb.getContactPoints(self.body, self.floor,
+                                                   physicsClientId=self._cid)
+                   if pt[3] not in self._link_side)
+
+    def close(self) -> None:
+        """Disconnect the pybullet client; the world cannot be used afterwards."""
+        if self._cid is not None and self._cid >= 0:
+            pb.disconnect(physicsClientId=self._cid)
+            self._cid = -1
+
+    def __enter__(self) -> 'SkateWorld':
+        """Return the world (context manager)."""
+        return self
+
+    def __exit__(self, *exc) -> None:
+        """Close the world (context manager)."""
+        self.close()
