@@ -11,6 +11,11 @@ world:
   mu_f: 0.5                    # wheel-floor friction coefficient (Coulomb, lateral) [-]
   c_rr: 0.01                   # wheels' rolling-resistance coefficient [-]
   solver_iterations: 50        # Bullet constraint-solver iterations per step [-]
+  # Urethane wheels are compliant: each wheel's contact is a spring-damper (Bullet's
+  # contactStiffness / contactDamping). Without it, two stiff legs on a rigid floor put the
+  # whole weight on one skate and flip it to the other every few tens of ms.
+  wheel_stiffness_npm: 30000.0 # contact stiffness per wheel [N/m]
+  wheel_damping_nspm: 300.0    # contact damping per wheel [N s/m]
 
 servo:
   # Leg joints are position servos (pybullet POSITION_CONTROL) limited to the URDF's
@@ -28,3 +33,33 @@ initial_pose:
   right_hip_pitch: -0.45
   right_knee_pitch: 0.9
   right_ankle_pitch: -0.45
+
+gait:
+  # The six-step D-shape skating gait (skate_ros/gait). Lengths [m], times [s], angles [rad].
+  control_rate_hz: 200.0       # gait and balance loop rate; physics_rate_hz / this is whole
+  stroke_period_s: 0.7         # one stroke = three steps of one leg; a cycle is two strokes
+  ground_fraction: 0.8         # share of a stroke the pushing skate is on the floor, (0, 1)
+  push_width_m: 0.05           # how far the pushing skate is pushed out sideways
+  push_length_m: 0.02          # how far back (relative to the hip) it travels in the push
+  lift_height_m: 0.02          # wheel clearance at the top of the air return
+  hip_height_m: 0.22           # hip joints above the floor (leg length 0.25 m)
+  stance_width_m: 0.085        # distance between the two skates' lines when together
+  splay_max_rad: 0.7           # toe-out of the pushing skate from rest
+  splay_min_rad: 0.15          # toe-out at speed
+  speed_margin_mps: 0.3        # splay is set so the push can reach measured speed + this
+  com_inside_m: 0.035          # CoM inside the stance skate's line when the other lifts
+  start_ramp_s: 1.0            # the gait grows from standing to full strokes over this
+
+balance:
+  # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).
+  tilt_gain: 0.5               # see balance.py
+  tilt_filter_hz: 20.0         # low-pass on the measured tilt [Hz]
+  load_share_gain: 0.0
+  load_share_limit_m: 0.008    # largest leg-length difference the loop may use
+  capture_gain: 1.0            # landing offset per capture-point offset [-]
+  heading_gain: 0.3            # rate the torso is turned back over its skate [1/s]; a
+                               # returning skate lands along the start heading
+  steer_limit_rad: 0.3         # largest steering angle of the stationary skate
+  lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
+  fallen_tilt_rad: 0.6         # a run counts as fallen beyond this torso tilt
+  fallen_height_m: 0.25        # ... or with the torso origin below this height

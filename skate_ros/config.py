@@ -82,6 +82,8 @@ class WorldConfig:
     mu_f: float
     c_rr: float
     solver_iterations: int
+    wheel_stiffness_npm: float
+    wheel_damping_nspm: float
 
 
 @dataclass(frozen=True)
@@ -124,6 +126,8 @@ def load_config(path: PathLike) -> SkateConfig:
         mu_f=number(w, 'mu_f', where, 0.0, 5.0, low_open=True),
         c_rr=number(w, 'c_rr', where, 0.0, 1.0),
         solver_iterations=int(number(w, 'solver_iterations', where, 1, 1000, default=50)),
+        wheel_stiffness_npm=number(w, 'wheel_stiffness_npm', where, 0.0, 1e8, low_open=True),
+        wheel_damping_nspm=number(w, 'wheel_damping_nspm', where, 0.0, 1e6),
     )
     s = section(data, 'servo', src)
     where = f'{src}: servo'

@@ -81,7 +81,10 @@ class SkateWorld:
                               jointDamping=0.0, physicsClientId=c)
         for j in self._wheels:
             pb.changeDynamics(self.body, j, rollingFriction=r.c_rr * r.wheel_radius_m,
-                              spinningFriction=0.0, physicsClientId=c)
+                              spinningFriction=0.0,
+                              contactStiffness=r.config.world.wheel_stiffness_npm,
+                              contactDamping=r.config.world.wheel_damping_nspm,
+                              physicsClientId=c)
         pb.setJointMotorControlArray(self.body, self._wheels, pb.VELOCITY_CONTROL,
                                      forces=[0.0] * len(self._wheels), physicsClientId=c)
 
@@ -97,20 +100,27 @@ class SkateWorld:
                                            physicsClientId=c)
 
     # -- state --------------------------------------------------------------------------
-    def reset(self, forward_speed: float = 0.0) -> None:
+    def reset(self, forward_speed: float = 0.0,
+              perturbation: Optional[Sequence[float]] = None) -> None:
         """Return to the initial standing pose at the origin, wheels on the floor, at rest.
 
         :param forward_speed: initial speed along +x [m/s] given to the whole robot (its
             wheels spun to match); an initial condition for free-roll tests, not a force.
+        :param perturbation: optional initial twist of the torso added to that,
+            (vx, vy, wz) in m/s and rad/s: the "small random initial perturbation" of
+            seeded runs. Also an initial condition only.
         """
-        if not math.isfinite(forward_speed):
-            raise ValueError(f'forward_speed must be finite, got {forward_speed!r}')
+        extra = np.zeros(3) if perturbation is None else np.asarray(perturbation, float)
+        if not math.isfinite(forward_speed) or extra.shape != (3,) or \
+                not np.all(np.isfinite(extra)):
+            raise ValueError(f'forward_speed and perturbation must be finite, got '
+                             f'{forward_speed!r}, {perturbation!r}')
         c = self._cid
         pb.restoreState(self._saved, physicsClientId=c)
-        if forward_speed:
+        if forward_speed or extra.any():
             # Initial condition only (the state at t = 0), not a force during the run.
-            pb.resetBaseVelocity(self.body, [forward_speed, 0, 0], [0, 0, 0],
-                                 physicsClientId=c)
+            pb.resetBaseVelocity(self.body, [forward_speed + extra[0], extra[1], 0],
+                                 [0, 0, extra[2]], physicsClientId=c)
             for j in self._wheels:
                 pb.resetJointState(self.body, j, 0.0, forward_speed / self.robot.wheel_radius_m,
                                    physicsClientId=c)
@@ -121,7 +131,7 @@ class SkateWorld:
         self._targets = self._pose.copy()
         self._target_vel = np.zeros(len(self._leg))
         self._apply_targets()
-        self._v_prev = np.array([forward_speed, 0.0, 0.0])
+        self._v_prev = np.array([forward_speed + extra[0], extra[1], 0.0])
         self._accel = np.zeros(3)
         self._accel_window = 0.0
         self._odom = OdometryIntegrator(self.robot.wheel_radius_m)

@@ -1,0 +1,114 @@
+"""Balance from what a real robot senses: IMU attitude, joint encoders, foot contact forces.
+
+Four loops, each small (see the README's "How the skater keeps its balance"):
+
+* **Tilt** (IMU): the feet's targets are planned in a level frame (z up, x along the
+  torso's heading) and mapped into the torso frame through a share ``tilt_gain`` of the
+  measured, low-passed roll and pitch; with the skates on the floor, the stiff legs then
+  turn the torso back upright. Feedback is on the tilt angle, not its rate (rate feedback
+  through Bullet's stiff position servos oscillates).
+* **Load sharing** (foot forces): with both skates down and stiff legs, Bullet puts the
+  whole weight on one skate and flips it to the other; a slow integrator changes the
+  difference of the two leg lengths (a few mm) until the measured split matches what the
+  centre of mass's place between the skates calls for (the lever rule).
+* **Landing** (encoders + IMU): the returning skate lands where the centre of mass's
+  lateral motion is heading, offset by ``capture_gain`` times its capture-point offset.
+* **Steering** (IMU): the stationary skate is turned into a lateral fall (like a bicycle),
+  by ``lean_steer_gain`` times the lateral speed of the centre of mass over it, and back
+  toward the start heading by ``heading_gain`` times the heading error.
+"""
+
+import math
+from typing import Tuple
+
+import numpy as np
+
+from skate_ros.gait.kinematics import rot_x, rot_y
+from skate_ros.gait.params import BalanceParams
+
+
+def roll_pitch_yaw(q: np.ndarray) -> Tuple[float, float, float]:
+    """Return (roll, pitch, yaw) [rad] of the quaternion ``q`` = (x, y, z, w), ZYX order."""
+    x, y, z, w = q
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return roll, pitch, yaw
+
+
+class LowPass:
+    """First-order low-pass filter of a scalar or array, cut-off ``cutoff_hz``."""
+
+    def __init__(self, cutoff_hz: float, dt: float) -> None:
+        """Filter samples ``dt`` seconds apart with the cut-off ``cutoff_hz`` [Hz]."""
+        self.alpha = 1.0 - math.exp(-2.0 * math.pi * cutoff_hz * dt)
+        self.value = None
+
+    def __call__(self, x):
+        """Feed ``x`` and return the filtered value."""
+        x = np.asarray(x, dtype=float)
+        self.value = x.copy() if self.value is None else self.value + self.alpha * (
+            x - self.value)
+        return self.value
+
+
+class TiltCompensation:
+    """The tilt loop: the rotation that maps level-frame targets into the torso frame."""
+
+    def __init__(self, params: BalanceParams, dt: float) -> None:
+        """Filter roll and pitch at ``params.tilt_filter_hz`` for a loop of period ``dt``."""
+        self.gain = params.tilt_gain
+        self.filter = LowPass(params.tilt_filter_hz, dt)
+        self.roll = self.pitch = 0.0
+
+    def update(self, roll: float, pitch: float) -> np.ndarray:
+        """Feed the measured roll and pitch [rad]; return R (level → torso is R.T).
+
+        Mapping the plan through the measured tilt itself (R = R_tilt) would keep any tilt;
+        through none (R = I) the stiff legs bring the torso back at the servos' stiffness;
+        through the opposite tilt scaled by ``tilt_gain`` they aim past upright, which adds
+        restoring stiffness in double support and moves the stance foot under a lean in
+        single support.
+        """
+        self.roll, self.pitch = (float(v) for v in self.filter([roll, pitch]))
+        return rot_y(-self.gain * self.pitch) @ rot_x(-self.gain * self.roll)
+
+
+class LoadSharing:
+    """The load-sharing loop: a leg-length difference [m] that integrates the split error."""
+
+    def __init__(self, params: BalanceParams, dt: float) -> None:
+        """Integrate at ``params.load_share_gain`` [m/s per unit error], within the limit."""
+        self.gain = params.load_share_gain
+        self.limit = params.load_share_limit_m
+        self.dt = dt
+        self.delta = 0.0
+
+    def update(self, share_wanted: float, share_measured: float, active: bool) -> float:
+        """Return how much longer [m] the stationary leg should be than the pushing leg.
+
+        :param share_wanted: the stationary skate's wanted share of the load, 0..1.
+        :param share_measured: its measured share, 0..1.
+        :param active: integrate only when both skates are down (double support).
+        """
+        if active:
+            self.delta += self.gain * (share_wanted - share_measured) * self.dt
+            self.delta = min(max(self.delta, -self.limit), self.limit)
+        return self.delta
+
+    def hand_over(self) -> None:
+        """Swap roles when the stationary and pushing skates swap at a stroke's end."""
+        self.delta = -self.delta
+
+
+def lever_share(com_y: float, stationary_y: float, pushing_y: float) -> float:
+    """Return the stationary skate's share of the load for a CoM at ``com_y`` (lever rule)."""
+    span = stationary_y - pushing_y
+    if abs(span) < 1e-6:
+        return 0.5
+    return min(max((com_y - pushing_y) / span, 0.0), 1.0)
+
+
+def capture_offset(com_lat_speed: float, com_height: float, gravity: float) -> float:
+    """Return the capture-point offset [m]: lateral CoM speed times sqrt(h / g)."""
+    return com_lat_speed * math.sqrt(max(com_height, 1e-3) / gravity)

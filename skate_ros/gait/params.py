@@ -1,0 +1,123 @@
+"""The gait's and the balance loop's parameters, read from ``config/skater.yaml``.
+
+Lengths in m, times in s, angles in rad, rates in Hz. Each field is checked against its
+range when read; a bad value is refused with a :class:`~skate_ros.config.ConfigError`
+naming ``gait.<field>`` or ``balance.<field>``.
+"""
+
+from dataclasses import dataclass, fields, replace
+import math
+from typing import Any, Dict, Mapping, Tuple
+
+from skate_ros.config import ConfigError, number
+
+# field: (low, high, low_open, high_open, description)
+GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
+    'control_rate_hz': (10.0, 2000.0, False, False, 'gait and balance loop rate [Hz]'),
+    'stroke_period_s': (0.0, 10.0, True, False, 'one stroke (three steps of one leg) [s]'),
+    'ground_fraction': (0.0, 1.0, True, True, 'share of a stroke on the floor (0, 1)'),
+    'push_width_m': (0.0, 0.15, False, False, 'sideways reach of the push [m]'),
+    'push_length_m': (0.0, 0.1, False, False, 'backward travel in the push [m]'),
+    'lift_height_m': (0.0, 0.08, False, False, 'wheel clearance in the air return [m]'),
+    'hip_height_m': (0.05, 0.3, False, False, 'hip joints above the floor [m]'),
+    'stance_width_m': (0.05, 0.3, False, False, "distance between the skates' lines [m]"),
+    'splay_max_rad': (0.0, 1.2, False, False, 'toe-out of the pushing skate from rest'),
+    'splay_min_rad': (0.0, 1.2, False, False, 'toe-out of the pushing skate at speed'),
+    'speed_margin_mps': (0.0, 5.0, False, False, 'speed the push aims above the measured'),
+    'com_inside_m': (-0.1, 0.1, False, False, 'CoM inside the stance line at lift-off'),
+    'start_ramp_s': (0.0, 30.0, False, False, 'time to grow from standing to full strokes'),
+}
+BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
+    'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
+    'tilt_filter_hz': (0.0, 500.0, True, False, 'low-pass on the measured tilt [Hz]'),
+    'load_share_gain': (0.0, 1.0, False, False, 'leg-length rate per load-share error'),
+    'load_share_limit_m': (0.0, 0.03, False, False, 'largest leg-length difference [m]'),
+    'capture_gain': (0.0, 3.0, False, False, 'landing offset per capture-point offset'),
+    'heading_gain': (0.0, 20.0, False, False, 'rate the torso turns back over a skate'),
+    'steer_limit_rad': (0.0, 0.8, False, False, 'largest steering of the stance skate'),
+    'lean_steer_gain': (0.0, 5.0, False, False, 'stance steering per lateral CoM speed'),
+    'fallen_tilt_rad': (0.0, math.pi, True, False, 'tilt beyond which a run has fallen'),
+    'fallen_height_m': (0.0, 1.0, False, False, 'torso height below which it has fallen'),
+}
+
+
+@dataclass(frozen=True)
+class GaitParams:
+    """The six-step D-shape gait's parameters (see ``config/skater.yaml`` for each)."""
+
+    control_rate_hz: float
+    stroke_period_s: float
+    ground_fraction: float
+    push_width_m: float
+    push_length_m: float
+    lift_height_m: float
+    hip_height_m: float
+    stance_width_m: float
+    splay_max_rad: float
+    splay_min_rad: float
+    speed_margin_mps: float
+    com_inside_m: float
+    start_ramp_s: float
+
+    @property
+    def cycle_period_s(self) -> float:
+        """Return the period of the full six-step cycle (two strokes) [s]."""
+        return 2.0 * self.stroke_period_s
+
+
+@dataclass(frozen=True)
+class BalanceParams:
+    """The balance loop's gains and the fall criteria (see ``config/skater.yaml``)."""
+
+    tilt_gain: float
+    tilt_filter_hz: float
+    load_share_gain: float
+    load_share_limit_m: float
+    capture_gain: float
+    heading_gain: float
+    steer_limit_rad: float
+    lean_steer_gain: float
+    fallen_tilt_rad: float
+    fallen_height_m: float
+
+
+def _read(cls: type, ranges: Mapping[str, tuple], values: Mapping[str, Any], where: str):
+    known = {f.name for f in fields(cls)}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ConfigError(f'{where}: unknown parameter(s) {unknown}')
+    kwargs = {}
+    for name in known:
+        low, high, lo_open, hi_open, _ = ranges[name]
+        kwargs[name] = number(values, name, where, low, high, lo_open, hi_open)
+    return cls(**kwargs)
+
+
+def gait_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> GaitParams:
+    """Return the validated ``gait`` section of a configuration mapping."""
+    section = raw.get('gait')
+    if not isinstance(section, dict):
+        raise ConfigError(f'{source}: section "gait" is missing or not a mapping')
+    params = _read(GaitParams, GAIT_RANGES, section, f'{source}: gait')
+    if params.splay_min_rad > params.splay_max_rad:
+        raise ConfigError(f'{source}: gait.splay_min_rad ({params.splay_min_rad:g}) must not '
+                          f'exceed gait.splay_max_rad ({params.splay_max_rad:g})')
+    return params
+
+
+def balance_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> BalanceParams:
+    """Return the validated ``balance`` section of a configuration mapping."""
+    section = raw.get('balance')
+    if not isinstance(section, dict):
+        raise ConfigError(f'{source}: section "balance" is missing or not a mapping')
+    return _read(BalanceParams, BALANCE_RANGES, section, f'{source}: balance')
+
+
+def with_changes(params: Any, source: str = 'override', **changes: float) -> Any:
+    """Return a copy of ``params`` with ``changes``, each checked against its range."""
+    ranges = GAIT_RANGES if isinstance(params, GaitParams) else BALANCE_RANGES
+    section = 'gait' if isinstance(params, GaitParams) else 'balance'
+    merged = {f.name: getattr(params, f.name) for f in fields(params)}
+    merged.update(changes)
+    checked = _read(type(params), ranges, merged, f'{source}: {section}')
+    return replace(params, **{f.name: getattr(checked, f.name) for f in fields(params)})
