@@ -57,7 +57,7 @@ balance:
   load_share_gain: 0.0
   load_share_limit_m: 0.008    # largest leg-length difference the loop may use
   capture_gain: 1.0            # landing offset per capture-point offset [-]
-  heading_gain: 0.3            # rate the torso is turned back over its skate [1/s]; a
+  heading_gain: 0.0            # rate the torso is turned back over its skate [1/s]; a
                                # returning skate lands along the start heading
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
