@@ -72,10 +72,14 @@ class SkateRun:
         self.robot = robot or load_robot()
         self.gait = DShapeGait(self.robot)
         if options.scenario == 'paper':
-            # The paper: 5 s in which the six steps run twice, sampled at 100 frames.
+            # The paper: 5 s in which the six steps run twice, sampled at 100 frames. The
+            # strokes get longer; the air return keeps its configured duration.
+            p = self.gait.params
+            stroke = options.duration_s / 4.0
+            air = (1.0 - p.ground_fraction) * p.stroke_period_s
             self.gait = DShapeGait(self.robot, with_changes(
-                self.gait.params, 'scenario paper',
-                stroke_period_s=options.duration_s / 4.0))
+                p, 'scenario paper', stroke_period_s=stroke,
+                ground_fraction=max(0.05, 1.0 - air / stroke)))
             options.frames = options.frames or 100
         self.world = SkateWorld(self.robot, gui=options.gui)
         ratio = self.robot.config.world.physics_rate_hz / self.gait.params.control_rate_hz
