@@ -12,7 +12,7 @@ from skate_ros.gait.paths import d_offset
 from skate_ros.gait.phase import phase_at
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot import load_robot
-from skate_ros.runner import RunOptions, run_skating
+from skate_ros.runner import run_skating, RunOptions
 from skate_ros.world import SkateWorld
 
 # A run has fallen when the torso tilts beyond balance.fallen_tilt_rad (0.6 rad = 34°) or
