@@ -16,6 +16,8 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from skate_ros.csvio import as_arrays, Columns  # noqa: E402
+from skate_ros.model import agreement  # noqa: E402
 from skate_ros.model import ModelConstants, paper_terms  # noqa: E402
 
 _CONVENTIONS = 'SI units, angles in rad; paper Y (travel) = ROS x'
@@ -131,5 +133,134 @@ def fig5_y_ddot_over_theta_ddot(
         f'The wheel term alone (eq. 19)\nB = n·I/(M_t·r), I = {consts.wheel_inertia_kgm2:g} '
         f'kg·m², r = {consts.wheel_radius_m:g} m', fontsize=10)
     ax_b.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+# Figures of a run (a RunRecord, or columns such as skate_ros.csvio.read_run_csv's).
+
+def _run_columns(record: Columns, *names: str) -> dict:
+    """
+    Return a run's columns as float arrays, checking that ``names`` are among them.
+
+    Raises ValueError naming the missing columns, or when the run has no samples.
+    """
+    cols = as_arrays(record)
+    missing = [n for n in names if n not in cols]
+    if missing:
+        raise ValueError(f'the run record lacks the column(s) {", ".join(missing)}')
+    if names and cols[names[0]].size == 0:
+        raise ValueError('the run record has no samples')
+    return cols
+
+
+def _shade_air(ax: plt.Axes, time_s: np.ndarray, in_air: np.ndarray,
+               label: str = 'a foot in the air') -> None:
+    """Shade the spans of ``time_s`` [s] in which ``in_air`` is set (one legend entry)."""
+    air = np.asarray(in_air, dtype=float) > 0.5
+    if not air.any() or time_s.size < 2:
+        return
+    edges = np.flatnonzero(np.diff(np.r_[0, air.astype(int), 0]))
+    dt = float(np.median(np.diff(time_s))) if time_s.size > 1 else 0.0
+    for k, (i, j) in enumerate(zip(edges[::2], edges[1::2])):
+        end = time_s[j] if j < time_s.size else time_s[-1] + dt
+        ax.axvspan(time_s[i], end, color='tab:orange', alpha=0.15, linewidth=0,
+                   label=label if k == 0 else None)
+
+
+def _agreement_text(model: np.ndarray, measured: np.ndarray) -> str:
+    """Return 'RMSE … m/s², r = …' of a model's ÿ against the measured ÿ."""
+    a = agreement(model, measured)
+    rmse = 'n/a' if a['rmse_mps2'] is None else f'{a["rmse_mps2"]:.2f} m/s²'
+    corr = 'n/a' if a['correlation'] is None else f'{a["correlation"]:+.2f}'
+    return f'RMSE {rmse}, r = {corr}'
+
+
+def fig7_fig8_run(record: Columns, path: Union[str, Path]) -> Path:
+    """
+    Plot the paper's Fig. 7 and Fig. 8 from a run: torso and wheel accelerations over time.
+
+    Fig. 7: the torso's acceleration along the travel direction (odom x, the paper's
+    Y), ``eq17_y_ddot_measured`` [m/s²], as the monitor measures it (low-passed
+    difference of the torso velocity). Fig. 8: a wheel's angular acceleration
+    [rad/s²]: the monitor's θ̈ of the stationary skate (``eq17_theta_ddot``,
+    low-passed) and the left front wheel's, the raw time derivative of
+    ``left_front_wheel_vel``. The raw derivative's y-range is clipped to the 1st-99th
+    percentile (its contact spikes are noted in the legend). ``record`` is a RunRecord
+    or a mapping of columns. Writes a PNG to ``path`` and returns it as a Path.
+    """
+    cols = _run_columns(record, 'time_s', 'eq17_y_ddot_measured', 'eq17_theta_ddot',
+                        'left_front_wheel_vel')
+    t = cols['time_s']
+    fig, (ax7, ax8) = plt.subplots(2, 1, figsize=(10.0, 6.0), sharex=True)
+    if 'foot_in_air' in cols:
+        _shade_air(ax7, t, cols['foot_in_air'])
+        _shade_air(ax8, t, cols['foot_in_air'])
+    acc = cols['eq17_y_ddot_measured']
+    ax7.plot(t, acc, color='k', linewidth=1.0, label='torso ÿ along travel (measured)')
+    ax7.axhline(0.0, color='0.5', linewidth=0.8)
+    ax7.set_ylabel('ÿ [m/s²]')
+    ax7.set_title('Fig. 7: torso acceleration along travel (odom x = paper Y)', fontsize=10)
+    ax7.legend(fontsize=8, loc='upper right')
+    ax7.grid(True, alpha=0.3)
+
+    if t.size > 1 and np.all(np.diff(t) > 0):
+        raw = np.gradient(cols['left_front_wheel_vel'], t)
+    else:
+        raw = np.full_like(t, np.nan)
+    theta = cols['eq17_theta_ddot']
+    finite = raw[np.isfinite(raw)]
+    outside = 0
+    if finite.size:
+        lo, hi = np.percentile(finite, [1, 99])
+        lo, hi = min(lo, np.nanmin(theta)), max(hi, np.nanmax(theta))
+        pad = 0.05 * (hi - lo) if hi > lo else 1.0
+        ax8.set_ylim(lo - pad, hi + pad)
+        outside = int(np.sum((finite < lo - pad) | (finite > hi + pad)))
+    note = f', {outside} spikes off scale' if outside else ''
+    ax8.plot(t, raw, color='tab:blue', linewidth=0.6, alpha=0.6,
+             label=f'left front wheel, d/dt of its rate (raw{note})')
+    ax8.plot(t, theta, color='tab:red', linewidth=1.2,
+             label='θ̈ of the stationary skate (monitor, low-passed)')
+    ax8.axhline(0.0, color='0.5', linewidth=0.8)
+    ax8.set_xlabel('time [s]')
+    ax8.set_ylabel('θ̈ [rad/s²]')
+    ax8.set_title('Fig. 8: wheel angular acceleration (forward roll positive)', fontsize=10)
+    ax8.legend(fontsize=8, loc='upper right')
+    ax8.grid(True, alpha=0.3)
+    ax8.set_xlim(t[0], t[-1])
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def overlay_model_vs_sim(record: Columns, path: Union[str, Path]) -> Path:
+    """
+    Overlay the models' ÿ on the simulation's measured ÿ over a run.
+
+    Left: the paper's ÿ = A + B·θ̈ − C (``eq17_y_ddot_model``) and the measured
+    torso acceleration along travel (``eq17_y_ddot_measured``); right: the physically
+    consistent model's ÿ (``eq17_y_ddot_consistent``) against the same. All in m/s²
+    along odom x (the paper's Y); RMSE and correlation in each title. ``record`` is a
+    RunRecord or a mapping of columns. Writes a PNG to ``path`` and returns it as a Path.
+    """
+    cols = _run_columns(record, 'time_s', 'eq17_y_ddot_model', 'eq17_y_ddot_consistent',
+                        'eq17_y_ddot_measured')
+    t = cols['time_s']
+    measured = cols['eq17_y_ddot_measured']
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 5.0), sharex=True)
+    for ax, key, name, colour in (
+            (axes[0], 'eq17_y_ddot_model', 'paper, eq. (17)', 'tab:red'),
+            (axes[1], 'eq17_y_ddot_consistent', 'consistent model', 'tab:green')):
+        model = cols[key]
+        ax.plot(t, measured, color='k', linewidth=0.9, label='simulation (measured)')
+        ax.plot(t, model, color=colour, linewidth=1.3, label=name)
+        ax.axhline(0.0, color='0.5', linewidth=0.8)
+        ax.set_title(f'{name} vs simulation\n{_agreement_text(model, measured)}',
+                     fontsize=10)
+        ax.set_xlabel('time [s]')
+        ax.set_ylabel('ÿ along travel (odom x) [m/s²]')
+        ax.legend(fontsize=8, loc='best')
+        ax.grid(True, alpha=0.3)
+        ax.set_xlim(t[0], t[-1])
     fig.tight_layout()
     return _save(fig, path)

@@ -79,7 +79,8 @@ class FootState:
 
     ``force`` [N] is the sum of the floor's forces on the skate's links; ``torque`` [N·m]
     is their moment about the ankle point ``ankle_position``; ``cop`` is the centre of
-    pressure on the floor (NaN without contact); ``clearance_m`` is the lowest wheel's
+    pressure on the floor (NaN without contact); ``orientation`` the foot frame's
+    quaternion (x, y, z, w) in odom; ``clearance_m`` is the lowest wheel's
     height above the floor; ``yaw_rad`` the skate's heading; ``wheel_rates`` the wheels'
     angular velocities [rad/s], positive rolling forward.
     """
@@ -90,6 +91,7 @@ class FootState:
     cop: np.ndarray
     contacts: int
     ankle_position: np.ndarray
+    orientation: np.ndarray
     yaw_rad: float
     axis: np.ndarray
     clearance_m: float

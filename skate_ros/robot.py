@@ -28,7 +28,7 @@ class Joint:
     """One URDF joint: kinematics (in the parent link frame) and limits."""
 
     name: str
-    type: str
+    type: str  # noqa: A003
     parent: str
     child: str
     origin_xyz: Vec3
@@ -94,7 +94,14 @@ class Robot:
         return [f'{side}_{j}' for j in LEG_JOINTS]
 
     def summary(self) -> dict:
-        """Return the robot's summary as a JSON-ready dict (see ``skate info --json``)."""
+        """Return the robot's summary as a JSON-ready dict (see ``skate info --json``).
+
+        Unbounded joint limits (a continuous wheel's ``lower``/``upper``) are ``None``
+        (JSON ``null``): strict JSON has no Infinity.
+        """
+        def bound(value: float) -> Optional[float]:
+            return value if math.isfinite(value) else None
+
         return {
             'name': 'skater',
             'urdf': str(self.urdf_path),
@@ -109,7 +116,8 @@ class Robot:
             'c_rr': self.c_rr,
             'physics_rate_hz': self.config.world.physics_rate_hz,
             'joints': [
-                {'name': j.name, 'type': j.type, 'lower': j.lower, 'upper': j.upper,
+                {'name': j.name, 'type': j.type, 'lower': bound(j.lower),
+                 'upper': bound(j.upper),
                  'effort': j.effort, 'velocity': j.velocity}
                 for j in self.joints.values() if j.type != 'fixed'],
         }

@@ -43,7 +43,8 @@ class SkateWorld:
         c = self._cid
         pb.setRealTimeSimulation(0, physicsClientId=c)
         pb.setGravity(0, 0, -wc.gravity_mps2, physicsClientId=c)
-        pb.setPhysicsEngineParameter(fixedTimeStep=self.dt, numSolverIterations=wc.solver_iterations,
+        pb.setPhysicsEngineParameter(fixedTimeStep=self.dt,
+                                     numSolverIterations=wc.solver_iterations,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self.floor = pb.createMultiBody(0, plane, physicsClientId=c)
@@ -74,8 +75,11 @@ class SkateWorld:
     # -- set-up -------------------------------------------------------------------------
     def _configure_dynamics(self) -> None:
         c, r = self._cid, self.robot
+        # Bullet clamps every joint rate of a multibody at 100 rad/s unless told otherwise
+        # (2 m/s on these wheels): allow the URDF's fastest joint instead.
+        max_rate = max([100.0] + [j.velocity for j in r.joints.values()])
         pb.changeDynamics(self.body, -1, linearDamping=0.0, angularDamping=0.0,
-                          physicsClientId=c)
+                          maxJointVelocity=max_rate, physicsClientId=c)
         for j in range(pb.getNumJoints(self.body, physicsClientId=c)):
             pb.changeDynamics(self.body, j, lateralFriction=r.mu_f, restitution=0.0,
                               jointDamping=0.0, physicsClientId=c)
@@ -116,6 +120,12 @@ class SkateWorld:
             raise ValueError(f'forward_speed and perturbation must be finite, got '
                              f'{forward_speed!r}, {perturbation!r}')
         c = self._cid
+        # restoreState restores the bodies but not Bullet's contact caches, whose old
+        # points (and warm-start impulses) would steer the next steps. Lift the robot clear
+        # so collision detection drops them: a reset world then steps like a fresh one.
+        pb.resetBasePositionAndOrientation(self.body, [0, 0, 10], [0, 0, 0, 1],
+                                           physicsClientId=c)
+        pb.performCollisionDetection(physicsClientId=c)
         pb.restoreState(self._saved, physicsClientId=c)
         if forward_speed or extra.any():
             # Initial condition only (the state at t = 0), not a force during the run.
@@ -291,7 +301,7 @@ class SkateWorld:
         c = self._cid
         force = {s: np.zeros(3) for s in SIDES}
         moment_pts = {s: [] for s in SIDES}
-        count = {s: 0 for s in SIDES}
+        count = dict.fromkeys(SIDES, 0)
         for pt in pb.getContactPoints(self.body, self.floor, physicsClientId=c):
             side = self._link_side.get(pt[3])
             if side is None:
@@ -323,13 +333,14 @@ class SkateWorld:
                 cop = np.full(3, np.nan)
             out[s] = FootState(side=s, force=force[s], torque=torque, cop=cop,
                                contacts=count[s], ankle_position=ankle,
+                               orientation=np.array(foot[5]),
                                yaw_rad=float(math.atan2(axis[1], axis[0])), axis=axis,
                                clearance_m=float(clearance),
                                wheel_rates=(wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
         return out
 
     def odometry(self) -> WheelOdometry:
-        """Return the wheel odometry (see :class:`skate_ros.odometry.OdometryIntegrator`)."""
+        """Return the wheel odometry, as :class:`skate_ros.odometry.OdometryIntegrator` has it."""
         return self._odom.state()
 
     def other_contacts(self) -> int:

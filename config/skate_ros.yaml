@@ -1,0 +1,23 @@
+# Parameters of the three skate_ros nodes (ros2 launch skate_ros skate.launch.py).
+# Doubles are written with a decimal point: ROS 2 refuses 5 for a double parameter.
+# The robot itself (geometry, friction, gait and balance defaults) is config/skater.yaml;
+# config_file "" means that file. gait_node also takes gait.* and balance.* overrides.
+sim_node:
+  ros__parameters:
+    config_file: ''
+    physics_rate_hz: 1000.0
+    publish_rate_hz: 200.0
+    real_time_factor: 1.0
+    gui: false
+    publish_clock: true
+    step_count: 10
+
+gait_node:
+  ros__parameters:
+    config_file: ''
+    enabled: true
+
+monitor_node:
+  ros__parameters:
+    config_file: ''
+    rate_hz: 200.0

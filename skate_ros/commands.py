@@ -1,0 +1,185 @@
+"""The ``skate run``, ``skate model`` and ``skate figures`` subcommands (see skate_ros.cli)."""
+
+import argparse
+import json
+import math
+from pathlib import Path
+import sys
+
+from skate_ros.config import ConfigError
+from skate_ros.robot import load_robot
+
+
+# -- skate run ------------------------------------------------------------------------------
+def add_run_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``skate run``."""
+    p = sub.add_parser('run', help='skate: world + gait + monitor in one process, headless',
+                       description='Run the six-step D-shape gait from rest on the '
+                                   'free-floating skater and print a summary.')
+    p.add_argument('--config', metavar='PATH', default=None, help='robot configuration YAML')
+    p.add_argument('--duration', type=float, default=20.0, metavar='S',
+                   help='simulated seconds (default 20)')
+    p.add_argument('--seed', type=int, default=0,
+                   help='seed of the small initial perturbation (0: none)')
+    p.add_argument('--gui', action='store_true', help='show the pybullet GUI')
+    p.add_argument('--out', metavar='DIR', default=None,
+                   help='write run.csv, summary.json and PNG plots here')
+    p.add_argument('--json', action='store_true', help='print the summary as one JSON object')
+    p.add_argument('--scenario', choices=('default', 'paper'), default='default',
+                   help="'paper': 5 s, the six steps twice, 100 frames")
+    p.set_defaults(func=cmd_run)
+
+
+def _progress_bar(fraction: float) -> None:
+    width = 30
+    done = int(round(fraction * width))
+    sys.stderr.write(f'\rskating [{"#" * done}{"." * (width - done)}] {fraction:4.0%}')
+    if fraction >= 1.0:
+        sys.stderr.write('\n')
+    sys.stderr.flush()
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    """Run ``skate run``."""
+    from skate_ros.runner import run_skating, RunOptions
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise ConfigError(f'--duration must be > 0 s, got {args.duration:g}')
+    duration = 5.0 if args.scenario == 'paper' and args.duration == 20.0 else args.duration
+    robot = load_robot(args.config)
+    progress = _progress_bar if (sys.stderr.isatty() and not args.json) else None
+    summary, record = run_skating(RunOptions(duration_s=duration, seed=args.seed,
+                                             scenario=args.scenario, gui=args.gui,
+                                             stop_on_fall=args.scenario != 'paper'),
+                                  robot, progress)
+    if args.out:
+        from skate_ros.csvio import write_run_csv
+        from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
+        from skate_ros.plots import plot_run
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        files = [write_run_csv(record, out / 'run.csv')]
+        files += plot_run(record, out)
+        files += [fig7_fig8_run(record, out / 'fig7_fig8_run.png'),
+                  overlay_model_vs_sim(record, out / 'eq17_overlay.png')]
+        (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+        summary['files'] = [str(f) for f in files] + [str(out / 'summary.json')]
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(format_summary(summary))
+    return 0
+
+
+def format_summary(s: dict) -> str:
+    """Return a run's summary as text."""
+    e = s['eq17']
+
+    def num(v, fmt='.3f'):
+        return 'n/a' if v is None else format(v, fmt)
+    lines = [
+        f'skate run ({s["scenario"]}, seed {s["seed"]}): {s["sim_time_s"]:.2f} s simulated',
+        f'  distance        {s["distance_m"]:.3f} m along the start heading '
+        f'(lateral {s["lateral_m"]:+.3f} m)',
+        f'  mean speed      {s["mean_speed_mps"]:.3f} m/s   Froude {s["froude"]:.4f}',
+        f'  cycles          {s["cycles"]}   air fraction {s["air_fraction"]:.3f}',
+        f'  fell            {"yes, at %.2f s" % s["fell_at_s"] if s["fell"] else "no"}'
+        f'   max tilt {s["max_tilt_deg"]:.1f} deg',
+        f'  eq. (17)        RMSE {num(e["rmse_mps2"])} m/s², correlation '
+        f'{num(e["correlation"])} over {e["samples"]} samples (paper vs measured)',
+        f'                  consistent model: RMSE {num(e["consistent"]["rmse_mps2"])} m/s², '
+        f'correlation {num(e["consistent"]["correlation"])}',
+        f'  speed of sim    {num(s["physics_steps_per_s"], ".0f")} physics steps/s, '
+        f'real-time factor {num(s["real_time_factor"], ".2f")}',
+    ]
+    for f in s.get('files', []):
+        lines.append(f'  wrote           {f}')
+    return '\n'.join(lines)
+
+
+# -- skate model ----------------------------------------------------------------------------
+def add_model_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``skate model``."""
+    p = sub.add_parser('model', help="equation (17)'s terms for given inputs",
+                       description='Compute the paper\'s A, B, C and ÿ (MODEL.md) and the '
+                                   'intermediate forces; constants default to the robot.')
+    p.add_argument('--config', metavar='PATH', default=None, help='robot configuration YAML')
+    for flag, unit in (('--fp', 'pushing force [N]'), ('--alpha-deg', 'α [deg]'),
+                       ('--beta-deg', 'β [deg]'), ('--theta-ddot', 'θ̈ [rad/s²]')):
+        p.add_argument(flag, type=float, default=None, help=unit)
+    for flag, unit in (('--mass', 'M_t [kg]'), ('--mu', 'μ_f'), ('--crr', 'C_rr'),
+                       ('--inertia', 'I [kg m²]'), ('--radius', 'r [m]'), ('--g', 'g [m/s²]')):
+        p.add_argument(flag, type=float, default=None, help=f'override {unit}')
+    p.add_argument('--json', action='store_true', help='print one JSON object')
+    p.set_defaults(func=cmd_model)
+
+
+def cmd_model(args: argparse.Namespace) -> int:
+    """Run ``skate model``."""
+    from skate_ros.model import ModelConstants, paper_terms
+    from skate_ros.monitor import model_constants
+    base = model_constants(load_robot(args.config))
+    try:
+        consts = ModelConstants(
+            mass_kg=base.mass_kg if args.mass is None else args.mass,
+            gravity_mps2=base.gravity_mps2 if args.g is None else args.g,
+            mu_f=base.mu_f if args.mu is None else args.mu,
+            c_rr=base.c_rr if args.crr is None else args.crr,
+            wheel_inertia_kgm2=base.wheel_inertia_kgm2 if args.inertia is None else args.inertia,
+            wheel_radius_m=base.wheel_radius_m if args.radius is None else args.radius)
+    except ValueError as err:
+        raise ConfigError(str(err)) from err
+    inputs = {'fp': 0.0 if args.fp is None else args.fp,
+              'alpha_deg': 90.0 if args.alpha_deg is None else args.alpha_deg,
+              'beta_deg': 90.0 if args.beta_deg is None else args.beta_deg,
+              'theta_ddot': 0.0 if args.theta_ddot is None else args.theta_ddot}
+    for k, v in inputs.items():
+        if not math.isfinite(v):
+            raise ConfigError(f'--{k.replace("_", "-")} must be finite, got {v}')
+    terms = paper_terms(consts, inputs['fp'], math.radians(inputs['alpha_deg']),
+                        math.radians(inputs['beta_deg']), inputs['theta_ddot'])
+    out = dict(terms.as_dict())
+    out['inputs'] = inputs
+    out['constants'] = {k: getattr(consts, k) for k in (
+        'mass_kg', 'gravity_mps2', 'mu_f', 'c_rr', 'wheel_inertia_kgm2', 'wheel_radius_m')}
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print('equation (17), as MODEL.md reads it: ÿ = A + B·θ̈ − C')
+        for k in ('A', 'B', 'B_theta_ddot', 'C', 'y_ddot'):
+            print(f'  {k:<13} {out[k]: .6g}')
+        for k in ('N_s', 'F_r', 'F_fs', 'MO_t', 'N_p', 'F_fp'):
+            print(f'  {k:<13} {out[k]: .6g} N')
+    return 0
+
+
+# -- skate figures --------------------------------------------------------------------------
+def add_figures_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``skate figures``."""
+    p = sub.add_parser('figures', help="rebuild the paper's figures 4, 5, 7, 8 as PNG",
+                       description="Rebuild the paper's Fig. 4 and 5 from the model and "
+                                   'Fig. 7 and 8 (and the model-vs-simulation overlay) '
+                                   'from a real 5 s paper-scenario run.')
+    p.add_argument('--config', metavar='PATH', default=None, help='robot configuration YAML')
+    p.add_argument('--out', metavar='DIR', required=True, help='folder for the PNGs')
+    p.set_defaults(func=cmd_figures)
+
+
+def cmd_figures(args: argparse.Namespace) -> int:
+    """Run ``skate figures``."""
+    from skate_ros.figures import (fig4_a_over_alpha, fig5_y_ddot_over_theta_ddot,
+                                   fig7_fig8_run, overlay_model_vs_sim)
+    from skate_ros.monitor import model_constants
+    from skate_ros.runner import run_skating, RunOptions
+    robot = load_robot(args.config)
+    consts = model_constants(robot)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    files = [fig4_a_over_alpha(consts, out / 'fig4_a_over_alpha.png'),
+             fig5_y_ddot_over_theta_ddot(consts, out / 'fig5_y_ddot_over_theta_ddot.png')]
+    _, record = run_skating(RunOptions(duration_s=5.0, scenario='paper', stop_on_fall=False),
+                            robot)
+    files += [fig7_fig8_run(record, out / 'fig7_fig8_run.png'),
+              overlay_model_vs_sim(record, out / 'eq17_overlay.png')]
+    for f in files:
+        print(f)
+    return 0

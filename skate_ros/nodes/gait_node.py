@@ -1,0 +1,158 @@
+"""gait_node: the six-step D-shape gait on /joint_trajectory, its balance loop closed over ROS.
+
+Subscribes /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom;
+publishes /joint_trajectory (a few points ahead, at the control rate, on sim time) and the
+current step on /skate/gait_step. The gait itself is skate_ros.gait.skating.DShapeGait,
+exactly as ``skate run`` uses it.
+"""
+
+from dataclasses import fields
+
+from builtin_interfaces.msg import Duration
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import UInt8
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from skate_ros.config import ConfigError
+from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES, with_changes
+from skate_ros.gait.skating import DShapeGait
+from skate_ros.nodes import conversions as cv
+from skate_ros.nodes.params import declare, descriptor, range_spec
+from skate_ros.readouts import ImuSample, JointReadout
+from skate_ros.robot import load_robot, SIDES
+
+POINTS_AHEAD = 3
+
+
+class GaitNode(Node):
+    """Runs DShapeGait on the latest sensor messages at the gait's control rate."""
+
+    def __init__(self) -> None:
+        """Declare parameters (the YAML's gait and balance sections), subscribe, publish."""
+        super().__init__('gait_node')
+        p = declare(self, {
+            'config_file': ('', descriptor('robot configuration YAML ("" = the package\'s '
+                                           'config/skater.yaml)', read_only=True)),
+            'enabled': (True, descriptor('skate (true) or hold the standing pose (false)')),
+        })
+        try:
+            robot = load_robot(p['config_file'] or None)
+            self.gait = DShapeGait(robot)
+        except ConfigError as err:
+            raise SystemExit(f'gait_node: {err}') from err
+        gp, bp = self.gait.params, self.gait.balance
+        declare(self, range_spec(GAIT_RANGES, {f.name: getattr(gp, f.name) for f in fields(gp)},
+                                 'gait'))
+        declare(self, range_spec(BALANCE_RANGES,
+                                 {f.name: getattr(bp, f.name) for f in fields(bp)}, 'balance'))
+        given = {f'gait.{k}': v.value for k, v in self.get_parameters_by_prefix('gait').items()}
+        given.update({f'balance.{k}': v.value
+                      for k, v in self.get_parameters_by_prefix('balance').items()})
+        try:
+            self._apply(given)
+        except (ConfigError, ValueError) as err:
+            raise SystemExit(f'gait_node: {err}') from err
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.robot = robot
+        self.imu = None
+        self.joints = None
+        self.wrench = {}
+        self.speed = 0.0
+        self.start = None
+        reliable = QoSProfile(depth=10)
+        self.create_subscription(Imu, 'imu/data', self._on_imu, qos_profile_sensor_data)
+        self.create_subscription(JointState, 'joint_states', self._on_joints, reliable)
+        self.create_subscription(Odometry, 'odom', self._on_odom, reliable)
+        for side in SIDES:
+            self.create_subscription(WrenchStamped, f'{side}_foot/wrench',
+                                     lambda m, s=side: self._on_wrench(s, m), reliable)
+        self.pub_traj = self.create_publisher(JointTrajectory, 'joint_trajectory', reliable)
+        self.pub_step = self.create_publisher(UInt8, 'skate/gait_step', reliable)
+        self.create_timer(1.0 / self.gait.params.control_rate_hz, self._tick)
+
+    def _apply(self, values: dict) -> None:
+        g = {k[5:]: v for k, v in values.items() if k.startswith('gait.')}
+        b = {k[8:]: v for k, v in values.items() if k.startswith('balance.')}
+        gp = with_changes(self.gait.params, 'parameter', **g) if g else self.gait.params
+        bp = with_changes(self.gait.balance, 'parameter', **b) if b else self.gait.balance
+        if 'enabled' in values:
+            self.gait.enabled = bool(values['enabled'])
+        self.gait.params, self.gait.balance = gp, bp
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        try:
+            self._apply({q.name: q.value for q in params})
+        except (ConfigError, ValueError) as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        return SetParametersResult(successful=True)
+
+    def _on_imu(self, m: Imu) -> None:
+        o, w, a = m.orientation, m.angular_velocity, m.linear_acceleration
+        self.imu = ImuSample(stamp_s=cv.seconds(m.header.stamp.sec, m.header.stamp.nanosec),
+                             orientation=np.array([o.x, o.y, o.z, o.w]),
+                             angular_velocity=np.array([w.x, w.y, w.z]),
+                             linear_acceleration=np.array([a.x, a.y, a.z]), accel_window_s=0.0)
+
+    def _on_joints(self, m: JointState) -> None:
+        n = len(m.name)
+        self.joints = JointReadout(names=tuple(m.name), positions=np.array(m.position),
+                                   velocities=np.array(m.velocity or [0.0] * n),
+                                   efforts=np.array(m.effort or [0.0] * n))
+
+    def _on_odom(self, m: Odometry) -> None:
+        self.speed = m.twist.twist.linear.x
+
+    def _on_wrench(self, side: str, m: WrenchStamped) -> None:
+        f = m.wrench.force
+        self.wrench[side] = np.array([f.x, f.y, f.z])
+
+    def _tick(self) -> None:
+        if self.imu is None or self.joints is None or len(self.wrench) < 2:
+            return
+        now = self.get_clock().now()
+        t = now.nanoseconds * 1e-9
+        if self.start is None:
+            self.start = t
+        legs = dict(zip(self.joints.names, self.joints.positions.tolist()))
+        world = cv.foot_forces_world(self.gait.kin, legs, self.imu.orientation, self.wrench)
+        cmd = self.gait.command(t - self.start, self.imu, self.joints,
+                                {s: float(f[2]) for s, f in world.items()}, self.speed)
+        msg = JointTrajectory()
+        msg.header.stamp = now.to_msg()
+        msg.joint_names = list(self.robot.leg_joint_names)
+        dt = self.gait.dt
+        for k in range(1, POINTS_AHEAD + 1):
+            pos = cmd.positions + cmd.velocities * dt * (k - 1)
+            sec, nanosec = cv.stamp(k * dt)
+            msg.points.append(JointTrajectoryPoint(
+                positions=pos.tolist(), velocities=cmd.velocities.tolist(),
+                time_from_start=Duration(sec=sec, nanosec=nanosec)))
+        self.pub_traj.publish(msg)
+        self.pub_step.publish(UInt8(data=cmd.phase.step))
+
+
+def main(args=None) -> None:
+    """Run gait_node until Ctrl-C."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = GaitNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

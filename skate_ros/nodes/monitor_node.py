@@ -1,0 +1,144 @@
+"""monitor_node: equation (17)'s terms live, on /skate/eq17, and their agreement on /diagnostics.
+
+Subscribes /joint_states, /imu/data, /ground_truth/odom (the measured torso motion),
+/left_foot/wrench, /right_foot/wrench and /skate/gait_step. The estimators are
+skate_ros.monitor.Eq17Monitor, exactly as ``skate run`` uses them.
+"""
+
+import math
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, UInt8
+
+from skate_ros.config import ConfigError
+from skate_ros.monitor import Eq17Monitor, LABELS
+from skate_ros.nodes import conversions as cv
+from skate_ros.nodes.params import declare, descriptor
+from skate_ros.readouts import quat_to_matrix
+from skate_ros.robot import load_robot, SIDES
+
+
+class MonitorNode(Node):
+    """Samples the latest messages at ``rate_hz`` and publishes the equation-(17) terms."""
+
+    def __init__(self) -> None:
+        """Declare parameters, subscribe, and start the sampling timer (sim time)."""
+        super().__init__('monitor_node')
+        p = declare(self, {
+            'config_file': ('', descriptor('robot configuration YAML ("" = the package\'s '
+                                           'config/skater.yaml)', read_only=True)),
+            'rate_hz': (200.0, descriptor('sampling rate of the estimators [Hz]', 1.0, 2000.0,
+                                          read_only=True)),
+        })
+        try:
+            robot = load_robot(p['config_file'] or None)
+        except ConfigError as err:
+            raise SystemExit(f'monitor_node: {err}') from err
+        self.robot = robot
+        self.monitor = Eq17Monitor(robot, 1.0 / p['rate_hz'])
+        self.step = 1
+        self.legs = None
+        self.wheels = None
+        self.orientation = None
+        self.truth = None
+        self.wrench = {}
+        reliable = QoSProfile(depth=10)
+        self.create_subscription(JointState, 'joint_states', self._on_joints, reliable)
+        self.create_subscription(Imu, 'imu/data', self._on_imu, qos_profile_sensor_data)
+        self.create_subscription(Odometry, 'ground_truth/odom', self._on_truth, reliable)
+        self.create_subscription(UInt8, 'skate/gait_step', self._on_step, reliable)
+        for side in SIDES:
+            self.create_subscription(WrenchStamped, f'{side}_foot/wrench',
+                                     lambda m, s=side: self._on_wrench(s, m), reliable)
+        self.pub_terms = self.create_publisher(Float64MultiArray, 'skate/eq17', reliable)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', reliable)
+        self.create_timer(1.0 / p['rate_hz'], self._tick)
+        self.create_timer(1.0, self._publish_diagnostics)
+
+    def _on_joints(self, m: JointState) -> None:
+        legs = dict(zip(m.name, m.position))
+        rates = dict(zip(m.name, m.velocity))
+        self.legs = legs
+        self.wheels = {s: (rates.get(f'{s}_front_wheel', 0.0), rates.get(f'{s}_rear_wheel', 0.0))
+                       for s in SIDES}
+
+    def _on_imu(self, m: Imu) -> None:
+        o = m.orientation
+        self.orientation = np.array([o.x, o.y, o.z, o.w])
+
+    def _on_truth(self, m: Odometry) -> None:
+        o, v = m.pose.pose.orientation, m.twist.twist.linear
+        q = np.array([o.x, o.y, o.z, o.w])
+        rot = quat_to_matrix(q)
+        self.truth = (rot @ np.array([v.x, v.y, v.z]), math.atan2(rot[1, 0], rot[0, 0]))
+
+    def _on_step(self, m: UInt8) -> None:
+        self.step = int(m.data)
+
+    def _on_wrench(self, side: str, m: WrenchStamped) -> None:
+        f = m.wrench.force
+        self.wrench[side] = np.array([f.x, f.y, f.z])
+
+    def _tick(self) -> None:
+        if self.legs is None or self.orientation is None or self.truth is None or \
+                len(self.wrench) < 2:
+            return
+        try:
+            forces = cv.foot_forces_world(self.monitor.kin, self.legs, self.orientation,
+                                          self.wrench)
+            axes = self.monitor.skate_axes(self.legs, self.orientation)
+        except KeyError as err:
+            self.get_logger().error(f'/joint_states lacks joint {err}',
+                                    throttle_duration_sec=5.0)
+            return
+        terms = self.monitor.estimate(self.step, forces, axes, self.wheels, self.truth[0],
+                                      self.truth[1])
+        msg = Float64MultiArray()
+        # One dimension per entry, so that each entry is named by its label.
+        msg.layout.dim = [MultiArrayDimension(label=k, size=1, stride=1) for k in LABELS]
+        msg.data = [float(terms[k]) for k in LABELS]
+        self.pub_terms.publish(msg)
+
+    def _publish_diagnostics(self) -> None:
+        s = self.monitor.summary()
+        status = DiagnosticStatus(name='skate_ros: eq17 monitor', hardware_id='model')
+        status.level = DiagnosticStatus.OK
+        status.message = 'paper model against the simulation'
+
+        def fmt(v):
+            return 'nan' if v is None else f'{v:.4g}'
+        status.values = [KeyValue(key='samples', value=str(s['samples'])),
+                         KeyValue(key='rmse_mps2', value=fmt(s['rmse_mps2'])),
+                         KeyValue(key='correlation', value=fmt(s['correlation'])),
+                         KeyValue(key='consistent_rmse_mps2',
+                                  value=fmt(s['consistent']['rmse_mps2']))]
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+
+
+def main(args=None) -> None:
+    """Run monitor_node until Ctrl-C."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = MonitorNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,264 @@
+"""sim_node: the pybullet world in its own process, with ROS 2 sensors, /clock and a command.
+
+Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom, /imu/data,
+/left_foot/wrench, /right_foot/wrench, /clock and /diagnostics; follows /joint_trajectory.
+All physics lives in skate_ros.world; this file only moves numbers in and out.
+"""
+
+from dataclasses import replace
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import TransformStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+from std_srvs.srv import SetBool, Trigger
+from tf2_msgs.msg import TFMessage
+from trajectory_msgs.msg import JointTrajectory
+
+from skate_ros.config import ConfigError
+from skate_ros.nodes import conversions as cv
+from skate_ros.nodes.params import declare, descriptor
+from skate_ros.robot import load_robot, SIDES
+from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
+from skate_ros.world import SkateWorld
+
+
+def _time(t: float) -> Time:
+    sec, nanosec = cv.stamp(t)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+class SimNode(Node):
+    """Owns one SkateWorld and steps it on a wall-clock timer."""
+
+    def __init__(self) -> None:
+        """Declare parameters, load the robot, and start the publishers and the timer."""
+        super().__init__('sim_node')
+        p = declare(self, {
+            'config_file': ('', descriptor('robot configuration YAML ("" = the package\'s '
+                                           'config/skater.yaml)', read_only=True)),
+            'physics_rate_hz': (1000.0, descriptor("physics rate [Hz]; the YAML's if 0",
+                                                   0.0, 20000.0, read_only=True)),
+            'publish_rate_hz': (200.0, descriptor('sensor publish rate [Hz]', 1.0, 2000.0)),
+            'real_time_factor': (1.0, descriptor('sim seconds per wall second; 0 = as fast '
+                                                 'as possible', 0.0, 100.0)),
+            'gui': (False, descriptor('open the pybullet GUI', read_only=True)),
+            'publish_clock': (True, descriptor('publish sim time on /clock')),
+            'step_count': (10, descriptor('physics steps that ~/step advances', 1, 100000)),
+        })
+        try:
+            robot = load_robot(p['config_file'] or None)
+        except ConfigError as err:
+            raise SystemExit(f'sim_node: {err}') from err
+        rate = p['physics_rate_hz']
+        if rate > 0 and rate != robot.config.world.physics_rate_hz:
+            self.get_logger().warn('physics_rate_hz overrides the YAML: '
+                                   f'{p["physics_rate_hz"]:g} Hz')
+            config = replace(robot.config, world=replace(robot.config.world,
+                                                         physics_rate_hz=p['physics_rate_hz']))
+            robot = replace(robot, config=config)
+        self.world = SkateWorld(robot, gui=p['gui'])
+        self.follower = TrajectoryFollower(self.world.joint_targets)
+        self.paused = False
+        self.rejected = 0
+        self.last_error = ''
+        reliable = QoSProfile(depth=10)
+        self.pub_joints = self.create_publisher(JointState, 'joint_states', reliable)
+        self.pub_odom = self.create_publisher(Odometry, 'odom', reliable)
+        self.pub_truth = self.create_publisher(Odometry, 'ground_truth/odom', reliable)
+        self.pub_tf = self.create_publisher(TFMessage, '/tf', QoSProfile(depth=100))
+        self.pub_imu = self.create_publisher(Imu, 'imu/data', qos_profile_sensor_data)
+        self.pub_wrench = {s: self.create_publisher(WrenchStamped, f'{s}_foot/wrench', reliable)
+                           for s in SIDES}
+        self.pub_clock = self.create_publisher(Clock, '/clock', reliable)
+        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', reliable)
+        self.create_subscription(JointTrajectory, 'joint_trajectory', self._on_trajectory,
+                                 reliable)
+        self.create_service(Trigger, '~/reset', self._on_reset)
+        self.create_service(SetBool, '~/pause', self._on_pause)
+        self.create_service(Trigger, '~/step', self._on_step)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.timer = None
+        self._make_timer(p['publish_rate_hz'], p['real_time_factor'])
+        self.create_timer(1.0, self._publish_diagnostics)
+
+    # -- parameters and timer -----------------------------------------------------------
+    def _make_timer(self, publish_rate_hz: float, rtf: float) -> None:
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+        ratio = self.world.robot.config.world.physics_rate_hz / publish_rate_hz
+        self.steps_per_tick = max(1, int(round(ratio)))
+        period = self.steps_per_tick * self.world.dt / rtf if rtf > 0 else 0.0
+        self.timer = self.create_timer(period, self._tick)
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        values = {q.name: q.value for q in params}
+        rate = values.get('publish_rate_hz', self.get_parameter('publish_rate_hz').value)
+        rtf = values.get('real_time_factor', self.get_parameter('real_time_factor').value)
+        physics = self.world.robot.config.world.physics_rate_hz
+        if 'publish_rate_hz' in values and rate > physics:
+            return SetParametersResult(successful=False, reason=(
+                f'publish_rate_hz {rate:g} exceeds the physics rate {physics:g} Hz'))
+        if 'publish_rate_hz' in values or 'real_time_factor' in values:
+            self._make_timer(rate, rtf)
+        return SetParametersResult(successful=True)
+
+    # -- commands -------------------------------------------------------------------------
+    def _on_trajectory(self, msg: JointTrajectory) -> None:
+        now = self.world.time_s
+        start = cv.seconds(msg.header.stamp.sec, msg.header.stamp.nanosec) or now
+        try:
+            points = [(pt.positions, pt.velocities,
+                       cv.seconds(pt.time_from_start.sec, pt.time_from_start.nanosec))
+                      for pt in msg.points]
+            plan = validate(msg.joint_names, points, self.world.robot.leg_joint_names, start)
+        except TrajectoryError as err:
+            self.rejected += 1
+            self.last_error = str(err)
+            self.get_logger().error(f'/joint_trajectory refused: {err}; keeping the last '
+                                    'good command', throttle_duration_sec=1.0)
+            return
+        self.follower.replace(plan, now)
+
+    def _on_reset(self, request, response):
+        self.world.reset()
+        self.follower = TrajectoryFollower(self.world.joint_targets)
+        response.success, response.message = True, 'world reset to the standing pose'
+        return response
+
+    def _on_pause(self, request, response):
+        self.paused = bool(request.data)
+        response.success = True
+        response.message = 'paused' if self.paused else 'running'
+        return response
+
+    def _on_step(self, request, response):
+        if not self.paused:
+            response.success, response.message = False, 'pause first (~/pause true)'
+            return response
+        n = int(self.get_parameter('step_count').value)
+        self._advance(n)
+        self._publish()
+        response.success, response.message = True, f'stepped {n} physics steps'
+        return response
+
+    # -- stepping and publishing ----------------------------------------------------------
+    def _advance(self, steps: int) -> None:
+        pos, vel = self.follower.sample(self.world.time_s)
+        self.world.set_joint_targets(pos, vel)
+        self.world.step(steps)
+
+    def _tick(self) -> None:
+        if not self.paused:
+            self._advance(self.steps_per_tick)
+        self._publish()
+
+    def _publish(self) -> None:
+        w = self.world
+        stamp = _time(w.time_s)
+        if self.get_parameter('publish_clock').value:
+            self.pub_clock.publish(Clock(clock=stamp))
+        js = w.joint_state()
+        msg = JointState()
+        msg.header.stamp = stamp
+        msg.name = list(js.names)
+        msg.position, msg.velocity, msg.effort = (js.positions.tolist(),
+                                                  js.velocities.tolist(), js.efforts.tolist())
+        self.pub_joints.publish(msg)
+        self._publish_odometry(stamp)
+        imu = w.imu()
+        m = Imu()
+        m.header.stamp, m.header.frame_id = stamp, 'imu_link'
+        (m.orientation.x, m.orientation.y, m.orientation.z,
+         m.orientation.w) = imu.orientation.tolist()
+        m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = \
+            imu.angular_velocity.tolist()
+        m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \
+            imu.linear_acceleration.tolist()
+        m.orientation_covariance = cv.diagonal(cv.IMU_ORIENTATION_VARIANCE)
+        m.angular_velocity_covariance = cv.diagonal(cv.IMU_GYRO_VARIANCE)
+        m.linear_acceleration_covariance = cv.diagonal(cv.IMU_ACCEL_VARIANCE)
+        self.pub_imu.publish(m)
+        for side, foot in w.foot_states().items():
+            force, torque = cv.wrench_in_foot(foot)
+            ws = WrenchStamped()
+            ws.header.stamp, ws.header.frame_id = stamp, f'{side}_foot_link'
+            ws.wrench.force.x, ws.wrench.force.y, ws.wrench.force.z = force.tolist()
+            ws.wrench.torque.x, ws.wrench.torque.y, ws.wrench.torque.z = torque.tolist()
+            self.pub_wrench[side].publish(ws)
+
+    def _publish_odometry(self, stamp: Time) -> None:
+        odom = self.world.odometry()
+        msg = Odometry()
+        msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, 'odom', 'base_link'
+        msg.pose.pose.position.x, msg.pose.pose.position.y = odom.x, odom.y
+        q = cv.yaw_quaternion(odom.yaw)
+        o = msg.pose.pose.orientation
+        o.x, o.y, o.z, o.w = q
+        msg.twist.twist.linear.x, msg.twist.twist.angular.z = odom.speed, odom.yaw_rate
+        msg.pose.covariance = cv.diagonal(cv.ODOM_POSE_VARIANCE)
+        msg.twist.covariance = cv.diagonal(cv.ODOM_TWIST_VARIANCE)
+        self.pub_odom.publish(msg)
+        tf = TransformStamped()
+        tf.header.stamp, tf.header.frame_id, tf.child_frame_id = stamp, 'odom', 'base_link'
+        tf.transform.translation.x, tf.transform.translation.y = odom.x, odom.y
+        r = tf.transform.rotation
+        r.x, r.y, r.z, r.w = q
+        self.pub_tf.publish(TFMessage(transforms=[tf]))
+        t = self.world.torso_state()
+        truth = Odometry()
+        truth.header.stamp, truth.header.frame_id = stamp, 'odom'
+        truth.child_frame_id = 'base_link'
+        pp, po = truth.pose.pose.position, truth.pose.pose.orientation
+        pp.x, pp.y, pp.z = t.position.tolist()
+        po.x, po.y, po.z, po.w = t.orientation.tolist()
+        tl, ta = truth.twist.twist.linear, truth.twist.twist.angular
+        tl.x, tl.y, tl.z = t.linear_velocity_body.tolist()
+        ta.x, ta.y, ta.z = t.angular_velocity_body.tolist()
+        truth.pose.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
+        truth.twist.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
+        self.pub_truth.publish(truth)
+
+    def _publish_diagnostics(self) -> None:
+        status = DiagnosticStatus(name='skate_ros: sim_node', hardware_id='pybullet')
+        status.level = DiagnosticStatus.WARN if self.rejected else DiagnosticStatus.OK
+        status.message = (f'{self.rejected} trajectories refused' if self.rejected
+                          else 'running')
+        status.values = [KeyValue(key='sim_time_s', value=f'{self.world.time_s:.3f}'),
+                         KeyValue(key='rejected_trajectories', value=str(self.rejected)),
+                         KeyValue(key='last_error', value=self.last_error),
+                         KeyValue(key='paused', value=str(self.paused))]
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = _time(self.world.time_s)
+        self.pub_diag.publish(arr)
+
+    def destroy_node(self) -> None:
+        """Close the world, then the node."""
+        self.world.close()
+        super().destroy_node()
+
+
+def main(args=None) -> None:
+    """Run sim_node until Ctrl-C."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = SimNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

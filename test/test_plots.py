@@ -1,0 +1,142 @@
+"""
+Tests of a run's CSV and plots (skate_ros.csvio, skate_ros.plots, the run figures).
+
+One real, short simulated run (2 s of the six-step gait in pybullet DIRECT) is shared by
+the module; no mocks. Every plot must write a real PNG (magic bytes, > 10 kB).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from skate_ros.csvio import read_run_csv, write_run_csv
+from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
+from skate_ros.plots import (
+    plot_d_path,
+    plot_eq17,
+    plot_gait_step,
+    plot_run,
+    plot_speed,
+    stroke_starts,
+)
+from skate_ros.runner import run_skating, RunOptions
+
+PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
+
+
+@pytest.fixture(scope='module')
+def record():
+    """Return the record of a real 2 s run (seed 0)."""
+    _summary, rec = run_skating(RunOptions(duration_s=2.0, seed=0))
+    return rec
+
+
+@pytest.fixture(scope='module')
+def csv_columns(record, tmp_path_factory):
+    """Return the record written to CSV and read back."""
+    path = write_run_csv(record, tmp_path_factory.mktemp('csv') / 'run.csv')
+    assert path.is_file()
+    return read_run_csv(path)
+
+
+def _assert_png(path):
+    assert path.is_file(), path
+    data = path.read_bytes()
+    assert data[:8] == PNG_MAGIC, path
+    assert len(data) > 10_000, f'{path} is only {len(data)} bytes'
+
+
+def test_csv_round_trip(record, csv_columns):
+    """The CSV holds every column, in order, with the same values (NaN included)."""
+    assert list(csv_columns) == list(record.columns)
+    n = len(record.columns['time_s'])
+    assert n > 100
+    for name, values in csv_columns.items():
+        assert values.shape == (n,), name
+        assert np.allclose(values, record.array(name), rtol=0.0, atol=0.0,
+                           equal_nan=True), name
+    # α is NaN while nothing pushes (from rest, before the first push): it round-trips.
+    assert np.isnan(csv_columns['eq17_alpha']).any()
+
+
+def test_csv_header_and_cells(record, tmp_path):
+    """The header is the column names; integers stay integers and NaN reads 'nan'."""
+    path = write_run_csv(record, tmp_path / 'sub' / 'run.csv')
+    lines = path.read_text().splitlines()
+    assert lines[0].split(',') == list(record.columns)
+    assert len(lines) == 1 + len(record.columns['time_s'])
+    first = dict(zip(lines[0].split(','), lines[1].split(',')))
+    assert first['step'] == '1'
+    assert first['eq17_alpha'] == 'nan'
+    assert float(first['z_m']) == float(record.columns['z_m'][0])
+
+
+def test_csv_refuses_ragged_columns(tmp_path):
+    """Columns of different lengths are refused, naming them."""
+    with pytest.raises(ValueError, match='differ in length'):
+        write_run_csv({'a': [1.0, 2.0], 'b': [1.0]}, tmp_path / 'bad.csv')
+
+
+def test_csv_refuses_bad_files(tmp_path):
+    """An empty file and a row of the wrong width are refused."""
+    empty = tmp_path / 'empty.csv'
+    empty.write_text('')
+    with pytest.raises(ValueError, match='header'):
+        read_run_csv(empty)
+    ragged = tmp_path / 'ragged.csv'
+    ragged.write_text('a,b\n1,2\n3\n')
+    with pytest.raises(ValueError, match=':3:'):
+        read_run_csv(ragged)
+
+
+def test_stroke_starts():
+    """A stroke starts at 0 and wherever the pushing side changes."""
+    step = np.array([1, 1, 2, 3, 4, 5, 6, 1, 2])
+    right = np.array([1, 1, 1, 1, 0, 0, 0, 1, 1])
+    assert stroke_starts(step, right).tolist() == [0, 4, 7]
+
+
+def test_plot_run_writes_four_pngs(record, tmp_path):
+    """plot_run writes d_path, speed, gait_step and eq17 PNGs."""
+    paths = plot_run(record, tmp_path / 'plots')
+    assert [p.name for p in paths] == ['d_path.png', 'speed.png', 'gait_step.png',
+                                       'eq17.png']
+    for p in paths:
+        _assert_png(p)
+
+
+@pytest.mark.parametrize('plot', [plot_speed, plot_gait_step, plot_eq17, fig7_fig8_run,
+                                  overlay_model_vs_sim])
+def test_plots_from_csv_columns(plot, csv_columns, tmp_path):
+    """Every plot also draws from the CSV's columns."""
+    _assert_png(plot(csv_columns, tmp_path / f'{plot.__name__}.png'))
+
+
+@pytest.mark.parametrize('colour_by', ['step', 'air'])
+def test_d_path_colourings(colour_by, csv_columns, tmp_path):
+    """The D is drawn coloured by step or by air/ground."""
+    _assert_png(plot_d_path(csv_columns, tmp_path / f'd_{colour_by}.png', colour_by))
+
+
+def test_run_figures_from_record(record, tmp_path):
+    """fig7_fig8_run and overlay_model_vs_sim draw from a RunRecord."""
+    _assert_png(fig7_fig8_run(record, tmp_path / 'fig7_fig8.png'))
+    _assert_png(overlay_model_vs_sim(record, str(tmp_path / 'overlay.png')))
+
+
+def test_plots_refuse_missing_columns(tmp_path):
+    """A record without the needed columns is refused, naming them."""
+    with pytest.raises(ValueError, match='eq17_y_ddot_model'):
+        plot_eq17({'time_s': [0.0, 0.1]}, tmp_path / 'x.png')
+    with pytest.raises(ValueError, match='colour_by'):
+        plot_d_path({'time_s': [0.0]}, tmp_path / 'x.png', colour_by='rainbow')
+
+
+def test_eq17_plot_tolerates_all_nan_angles(csv_columns, tmp_path):
+    """α and β NaN throughout (nothing ever pushes) still plot."""
+    cols = dict(csv_columns)
+    cols['eq17_alpha'] = np.full_like(cols['time_s'], math.nan)
+    cols['eq17_beta'] = np.full_like(cols['time_s'], math.nan)
+    cols['eq17_F_p'] = np.zeros_like(cols['time_s'])
+    _assert_png(plot_eq17(cols, tmp_path / 'nan.png'))
