@@ -100,7 +100,7 @@ def format_summary(s: dict) -> str:
 def add_model_parser(sub: argparse._SubParsersAction) -> None:
     """Register ``skate model``."""
     p = sub.add_parser('model', help="equation (17)'s terms for given inputs",
-                       description='Compute the paper\'s A, B, C and ÿ (MODEL.md) and the '
+                       description="Compute the paper's A, B, C and ÿ (MODEL.md) and the "
                                    'intermediate forces; constants default to the robot.')
     p.add_argument('--config', metavar='PATH', default=None, help='robot configuration YAML')
     for flag, unit in (('--fp', 'pushing force [N]'), ('--alpha-deg', 'α [deg]'),

@@ -1,4 +1,5 @@
-"""The robot's configuration file (``config/skater.yaml``): loading and validation.
+"""
+The robot's configuration file (``config/skater.yaml``): loading and validation.
 
 Every value is checked when the file is read; a bad file is refused with a
 :class:`ConfigError` that names the file, the field and the reason.
@@ -47,7 +48,8 @@ def number(values: Mapping[str, Any], key: str, where: str,
            low: float = -math.inf, high: float = math.inf,
            low_open: bool = False, high_open: bool = False,
            default: Optional[float] = None) -> float:
-    """Return ``values[key]`` as a finite float inside the given range.
+    """
+    Return ``values[key]`` as a finite float inside the given range.
 
     :param where: how to name the field in an error, e.g. ``'skater.yaml: world'``.
     :raises ConfigError: naming ``where.key`` when it is missing, not a number, not
@@ -107,7 +109,8 @@ class SkateConfig:
 
 
 def load_config(path: PathLike) -> SkateConfig:
-    """Load and validate the robot configuration at ``path``.
+    """
+    Load and validate the robot configuration at ``path``.
 
     :raises ConfigError: naming the file and the field that is missing or wrong.
     """

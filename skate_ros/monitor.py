@@ -1,4 +1,5 @@
-"""The monitor's estimators: equation (17)'s inputs and terms, live, from the robot's readouts.
+"""
+The monitor's estimators: equation (17)'s inputs and terms, live, from the robot's readouts.
 
 Per sample, as ``../shared/MODEL.md`` defines them (REP 103: travel is odom x):
 
@@ -95,7 +96,8 @@ class Eq17Monitor:
                  skate_axes: Mapping[str, Sequence[float]],
                  wheel_rates: Mapping[str, Sequence[float]],
                  torso_velocity: Sequence[float], torso_yaw: float) -> Dict[str, float]:
-        """Return one sample's terms (the keys of ``LABELS`` and two more).
+        """
+        Return one sample's terms (the keys of ``LABELS`` and two more).
 
         :param step: the gait step, 1-6.
         :param foot_forces: each skate's contact force in odom [N].

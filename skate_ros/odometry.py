@@ -1,4 +1,5 @@
-"""Wheel odometry of an inline skater: distance from the wheels, heading from the gyro.
+"""
+Wheel odometry of an inline skater: distance from the wheels, heading from the gyro.
 
 Two inline skates give no heading from their wheels (both roll along their own long
 axes), so, like most wheeled robots with an IMU, the integrator takes its heading from
@@ -25,7 +26,8 @@ class OdometryIntegrator:
 
     def update(self, dt: float, wheel_rates: Sequence[float], loads: Tuple[float, float],
                yaw_rate: float) -> None:
-        """Advance by ``dt`` [s].
+        """
+        Advance by ``dt`` [s].
 
         :param wheel_rates: the four wheels' rates [rad/s], left front, left rear, right
             front, right rear; positive rolling forward.

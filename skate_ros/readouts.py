@@ -1,4 +1,5 @@
-"""What the world reports: plain, typed samples of joints, torso, IMU, feet and odometry.
+"""
+What the world reports: plain, typed samples of joints, torso, IMU, feet and odometry.
 
 World-frame quantities are in the ``odom`` frame of REP 105 (the world's origin, x along
 the start heading, z up); body quantities are in ``base_link`` or ``imu_link``.
@@ -27,7 +28,8 @@ class JointReadout:
 
 @dataclass(frozen=True)
 class TorsoState:
-    """Ground truth of the torso (``base_link``) in the ``odom`` frame.
+    """
+    Ground truth of the torso (``base_link``) in the ``odom`` frame.
 
     ``linear_velocity`` [m/s] and ``angular_velocity`` [rad/s] are world-frame;
     ``linear_velocity_body`` and ``angular_velocity_body`` are the same in ``base_link``.
@@ -59,7 +61,8 @@ class TorsoState:
 
 @dataclass(frozen=True)
 class ImuSample:
-    """An IMU sample in ``imu_link`` as a real IMU gives it (REP 145).
+    """
+    An IMU sample in ``imu_link`` as a real IMU gives it (REP 145).
 
     ``orientation`` is imu_link → odom; ``angular_velocity`` [rad/s] is in imu_link;
     ``linear_acceleration`` [m/s²] is the specific force in imu_link (+g up at rest),
@@ -75,7 +78,8 @@ class ImuSample:
 
 @dataclass(frozen=True)
 class FootState:
-    """One skate: its contact with the floor and its pose (odom frame).
+    """
+    One skate: its contact with the floor and its pose (odom frame).
 
     ``force`` [N] is the sum of the floor's forces on the skate's links; ``torque`` [N·m]
     is their moment about the ankle point ``ankle_position``; ``cop`` is the centre of
@@ -109,7 +113,8 @@ class FootState:
 
 @dataclass(frozen=True)
 class WheelOdometry:
-    """Pose and twist integrated from the wheels' rotation and the gyro (odom frame).
+    """
+    Pose and twist integrated from the wheels' rotation and the gyro (odom frame).
 
     ``x``, ``y`` [m], ``yaw`` [rad]; ``speed`` [m/s] along the heading; ``yaw_rate``
     [rad/s]; ``distance`` is the path length rolled [m].

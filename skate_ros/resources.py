@@ -8,7 +8,8 @@ PACKAGE = 'skate_ros'
 
 
 def share_dir() -> Path:
-    """Return the folder that holds this package's ``urdf/`` and ``config/``.
+    """
+    Return the folder that holds this package's ``urdf/`` and ``config/``.
 
     Looked up in order: the ``SKATE_ROS_SHARE`` environment variable; the source tree
     this module sits in (a checkout or an editable install); the ament index (a colcon

@@ -1,4 +1,5 @@
-"""The robot description: ``urdf/skater.urdf`` plus ``config/skater.yaml`` as one typed object.
+"""
+The robot description: ``urdf/skater.urdf`` plus ``config/skater.yaml`` as one typed object.
 
 The simulation, the gait and the equation-(17) model all take their numbers from
 :class:`Robot`, so they speak of one robot. Frames follow REP 103 (x forward, y left,
@@ -94,7 +95,8 @@ class Robot:
         return [f'{side}_{j}' for j in LEG_JOINTS]
 
     def summary(self) -> dict:
-        """Return the robot's summary as a JSON-ready dict (see ``skate info --json``).
+        """
+        Return the robot's summary as a JSON-ready dict (see ``skate info --json``).
 
         Unbounded joint limits (a continuous wheel's ``lower``/``upper``) are ``None``
         (JSON ``null``): strict JSON has no Infinity.
@@ -244,7 +246,8 @@ def _require(joints: Dict[str, Joint], name: str, jtype: Tuple[str, ...], src: s
 
 
 def load_robot(config_path: Optional[PathLike] = None) -> Robot:
-    """Load the robot from its configuration file (default ``config/skater.yaml``).
+    """
+    Load the robot from its configuration file (default ``config/skater.yaml``).
 
     :raises ConfigError: naming the file and the field when the YAML or the URDF is
         missing, malformed, or does not describe a 12-DOF skater with 4 wheels.

@@ -1,4 +1,5 @@
-"""The in-process skating run that ``skate run`` (and the benchmarks) use.
+"""
+The in-process skating run that ``skate run`` (and the benchmarks) use.
 
 World and gait in one process, stepped in a fixed ratio: ``physics_rate_hz /
 control_rate_hz`` physics steps per gait tick. The gait sees only what a real robot senses

@@ -1,4 +1,5 @@
-"""Joint trajectories with joint_trajectory_controller semantics, in plain Python.
+"""
+Joint trajectories with joint_trajectory_controller semantics, in plain Python.
 
 A trajectory names joints (any order) and holds points, each with positions, optional
 velocities, and a ``time_from_start`` [s] that must increase strictly. It starts at a
@@ -34,7 +35,8 @@ Point = Tuple[Sequence[float], Sequence[float], float]
 
 def validate(names: Sequence[str], points: Sequence[Point],
              order: Sequence[str], start_s: float) -> Trajectory:
-    """Check a trajectory and return it reordered into ``order``.
+    """
+    Check a trajectory and return it reordered into ``order``.
 
     :param names: the joint names the trajectory gives, in its own order.
     :param points: ``(positions, velocities, time_from_start_s)`` per point; an empty

@@ -1,4 +1,5 @@
-"""SkateWorld: the skater on a flat floor, in a pybullet client of its own.
+"""
+SkateWorld: the skater on a flat floor, in a pybullet client of its own.
 
 The torso is a free-floating base: nothing holds it, and no code pushes it except the
 explicit disturbance API (:meth:`SkateWorld.push_torso`), used by tests and benchmarks.
@@ -30,7 +31,8 @@ class SkateWorld:
     """The skater and the floor, stepped at a fixed rate in a pybullet client of its own."""
 
     def __init__(self, robot: Optional[Robot] = None, gui: bool = False) -> None:
-        """Connect a pybullet client (DIRECT, or GUI on request) and load the skater.
+        """
+        Connect a pybullet client (DIRECT, or GUI on request) and load the skater.
 
         :param robot: the robot description; default: ``load_robot()``.
         """
@@ -106,7 +108,8 @@ class SkateWorld:
     # -- state --------------------------------------------------------------------------
     def reset(self, forward_speed: float = 0.0,
               perturbation: Optional[Sequence[float]] = None) -> None:
-        """Return to the initial standing pose at the origin, wheels on the floor, at rest.
+        """
+        Return to the initial standing pose at the origin, wheels on the floor, at rest.
 
         :param forward_speed: initial speed along +x [m/s] given to the whole robot (its
             wheels spun to match); an initial condition for free-roll tests, not a force.
@@ -148,7 +151,8 @@ class SkateWorld:
 
     def set_joint_targets(self, positions: Targets,
                           velocities: Optional[Targets] = None) -> None:
-        """Command the 12 leg servos.
+        """
+        Command the 12 leg servos.
 
         :param positions: joint angles [rad], either a mapping from leg joint names
             (a subset is fine: the rest keep their targets) or a sequence of 12 in
@@ -212,7 +216,8 @@ class SkateWorld:
         return self._targets.copy()
 
     def push_torso(self, force_world: Sequence[float], duration_s: float) -> None:
-        """Apply an external force [N] (odom frame) to the torso's centre for ``duration_s``.
+        """
+        Apply an external force [N] (odom frame) to the torso's centre for ``duration_s``.
 
         This is the deliberate disturbance API (push-recovery tests and benchmarks); the
         world applies no other force to the torso.
@@ -279,7 +284,8 @@ class SkateWorld:
                           angular_velocity_body=rot.T @ np.array(ang))
 
     def imu(self) -> ImuSample:
-        """Return an IMU sample at imu_link (the torso origin), as a real IMU reports it.
+        """
+        Return an IMU sample at imu_link (the torso origin), as a real IMU reports it.
 
         The specific force is the torso's mean acceleration since the previous call
         (an IMU's anti-alias averaging) minus gravity, in imu_link; at rest it reads

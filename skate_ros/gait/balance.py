@@ -1,4 +1,5 @@
-"""Balance from what a real robot senses: IMU attitude, joint encoders, foot contact forces.
+"""
+Balance from what a real robot senses: IMU attitude, joint encoders, foot contact forces.
 
 Four loops, each small (see the README's "How the skater keeps its balance"):
 
@@ -62,7 +63,8 @@ class TiltCompensation:
         self.roll = self.pitch = 0.0
 
     def update(self, roll: float, pitch: float) -> np.ndarray:
-        """Feed the measured roll and pitch [rad]; return R (level → torso is R.T).
+        """
+        Feed the measured roll and pitch [rad]; return R (level → torso is R.T).
 
         Mapping the plan through the measured tilt itself (R = R_tilt) would keep any tilt;
         through none (R = I) the stiff legs bring the torso back at the servos' stiffness;
@@ -85,7 +87,8 @@ class LoadSharing:
         self.delta = 0.0
 
     def update(self, share_wanted: float, share_measured: float, active: bool) -> float:
-        """Return how much longer [m] the stationary leg should be than the pushing leg.
+        """
+        Return how much longer [m] the stationary leg should be than the pushing leg.
 
         :param share_wanted: the stationary skate's wanted share of the load, 0..1.
         :param share_measured: its measured share, 0..1.

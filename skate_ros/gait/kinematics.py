@@ -1,4 +1,5 @@
-"""Kinematics of the skater's 6-DOF legs: analytic inverse kinematics, forward kinematics, CoM.
+"""
+Kinematics of the skater's 6-DOF legs: analytic inverse kinematics, forward kinematics, CoM.
 
 Each leg is hip yaw (z), hip roll (x), hip pitch (y), knee pitch (y), ankle pitch (y),
 ankle roll (x), with the three hip axes meeting at the hip point and the two ankle axes at
@@ -70,7 +71,8 @@ class LegKinematics:
 
     def inverse(self, side: str, foot_pos: Sequence[float], foot_rot: np.ndarray,
                 strict: bool = True) -> np.ndarray:
-        """Return the six joint angles [rad] that put the ``side`` ankle at ``foot_pos``.
+        """
+        Return the six joint angles [rad] that put the ``side`` ankle at ``foot_pos``.
 
         :param foot_pos: ankle point in base_link [m].
         :param foot_rot: foot orientation in base_link (3×3).
@@ -106,7 +108,8 @@ class LegKinematics:
         return np.array([hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll])
 
     def forward(self, side: str, q: Sequence[float]) -> Tuple[np.ndarray, np.ndarray]:
-        """Return the ``side`` ankle position [m] and foot rotation in base_link for angles ``q``.
+        """
+        Return the ``side`` ankle position [m] and foot rotation in base_link for angles ``q``.
 
         Walks the URDF chain (joint origins and axes), so it checks :meth:`inverse`.
         """

@@ -1,4 +1,5 @@
-"""The gait's and the balance loop's parameters, read from ``config/skater.yaml``.
+"""
+The gait's and the balance loop's parameters, read from ``config/skater.yaml``.
 
 Lengths in m, times in s, angles in rad, rates in Hz. Each field is checked against its
 range when read; a bad value is refused with a :class:`~skate_ros.config.ConfigError`

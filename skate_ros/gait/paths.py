@@ -1,4 +1,5 @@
-"""The pushing skate's 'D' and the splay that lets it push.
+"""
+The pushing skate's 'D' and the splay that lets it push.
 
 Seen from above, the pushing skate traces a 'D' relative to its hip: from the top-left
 corner (beside the stationary skate) it is pushed out and back on the floor, slowly, along
@@ -20,7 +21,8 @@ from skate_ros.gait.params import GaitParams
 
 @dataclass(frozen=True)
 class FootOffset:
-    """Offset of the pushing skate from its place beside the stationary skate.
+    """
+    Offset of the pushing skate from its place beside the stationary skate.
 
     ``back``, ``out``, ``up`` [m] and their rates [m/s]; ``back`` is positive backward.
     """
@@ -54,7 +56,8 @@ def _return_profile(sigma: float, m0: float) -> tuple:
 
 def d_offset(params: GaitParams, ground_phase: float, air_phase: float, in_air: bool,
              scale: float = 1.0) -> FootOffset:
-    """Return the pushing skate's offset on the D at the given point of the stroke.
+    """
+    Return the pushing skate's offset on the D at the given point of the stroke.
 
     :param ground_phase: 0..1 through the push on the floor.
     :param air_phase: 0..1 through the air return.
@@ -81,7 +84,8 @@ def d_offset(params: GaitParams, ground_phase: float, air_phase: float, in_air: 
 
 
 def push_splay(params: GaitParams, offset: FootOffset, speed_mps: float) -> float:
-    """Return the toe-out [rad] that lets the pushing skate push at measured ``speed_mps``.
+    """
+    Return the toe-out [rad] that lets the pushing skate push at measured ``speed_mps``.
 
     A skate rolls only along its long axis. Pushed out at ``out_rate`` and back at
     ``back_rate`` relative to the hip, a skate turned out by β drives the body forward at

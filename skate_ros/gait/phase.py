@@ -1,4 +1,5 @@
-"""Where the six-step cycle is: step 1-6 and the phase within the stroke.
+"""
+Where the six-step cycle is: step 1-6 and the phase within the stroke.
 
 A cycle is two strokes. In the first (steps 1-3) the right skate pushes and the left is
 stationary; in the second (steps 4-6) the left pushes. Within a stroke of period T, the

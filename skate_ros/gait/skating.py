@@ -1,4 +1,5 @@
-"""DShapeGait: the paper's six-step skating motion with balance, as 12 joint setpoints.
+"""
+DShapeGait: the paper's six-step skating motion with balance, as 12 joint setpoints.
 
 Each control tick takes what a real robot senses (IMU sample, joint encoders, the two
 skates' contact forces, the wheel odometry's speed) and returns the 12 leg joints' target
@@ -45,7 +46,8 @@ class DShapeGait:
 
     def __init__(self, robot: Robot, params: Optional[GaitParams] = None,
                  balance: Optional[BalanceParams] = None) -> None:
-        """Build the gait for ``robot``; parameters default to its configuration file.
+        """
+        Build the gait for ``robot``; parameters default to its configuration file.
 
         :raises ConfigError: when a parameter is out of range or the D is unreachable.
         """
@@ -102,7 +104,8 @@ class DShapeGait:
 
     def command(self, time_s: float, imu: ImuSample, joints: JointReadout,
                 foot_forces: Mapping[str, float], speed_mps: float) -> GaitCommand:
-        """Return the leg targets for this tick.
+        """
+        Return the leg targets for this tick.
 
         :param time_s: time since the gait started [s].
         :param imu: the IMU sample (orientation imu_link → odom; gyro in imu_link).

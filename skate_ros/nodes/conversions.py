@@ -1,4 +1,5 @@
-"""Readouts ↔ message fields, as plain numbers: no rclpy, no message classes.
+"""
+Readouts ↔ message fields, as plain numbers: no rclpy, no message classes.
 
 The nodes fill their messages from these functions, so what goes into each field is
 tested here with plain pytest. Frames: REP 103 axes, REP 105 ``odom`` → ``base_link``,
@@ -49,7 +50,8 @@ def yaw_quaternion(yaw: float) -> Tuple[float, float, float, float]:
 
 
 def wrench_in_foot(foot: FootState) -> Tuple[np.ndarray, np.ndarray]:
-    """Return a skate's contact force [N] and torque about its ankle [N·m] in its foot frame.
+    """
+    Return a skate's contact force [N] and torque about its ankle [N·m] in its foot frame.
 
     That is what a six-axis force/torque sensor at the ankle would read
     (``<side>_foot_link``, origin at the ankle).
@@ -65,7 +67,8 @@ def wrench_in_world(force_foot: Sequence[float], foot_rotation: np.ndarray) -> n
 
 def foot_forces_world(kin, leg_positions, orientation: Sequence[float],
                       forces_foot) -> dict:
-    """Return each skate's contact force in odom [N] from foot-frame wrenches.
+    """
+    Return each skate's contact force in odom [N] from foot-frame wrenches.
 
     :param kin: a :class:`skate_ros.gait.kinematics.LegKinematics`.
     :param leg_positions: ``{joint name: angle}`` from /joint_states.

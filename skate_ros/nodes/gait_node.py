@@ -1,4 +1,5 @@
-"""gait_node: the six-step D-shape gait on /joint_trajectory, its balance loop closed over ROS.
+"""
+gait_node: the six-step D-shape gait on /joint_trajectory, its balance loop closed over ROS.
 
 Subscribes /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom;
 publishes /joint_trajectory (a few points ahead, at the control rate, on sim time) and the

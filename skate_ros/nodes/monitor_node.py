@@ -1,4 +1,5 @@
-"""monitor_node: equation (17)'s terms live, on /skate/eq17, and their agreement on /diagnostics.
+"""
+monitor_node: equation (17)'s terms live, on /skate/eq17, and their agreement on /diagnostics.
 
 Subscribes /joint_states, /imu/data, /ground_truth/odom (the measured torso motion),
 /left_foot/wrench, /right_foot/wrench and /skate/gait_step. The estimators are

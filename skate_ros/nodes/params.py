@@ -29,7 +29,8 @@ def declare(node: Node, spec: Dict[str, Tuple[Any, ParameterDescriptor]]) -> Dic
 
 def range_spec(ranges: Dict[str, tuple], values: Dict[str, float],
                prefix: str) -> Dict[str, Tuple[Any, ParameterDescriptor]]:
-    """Return a spec for a config section's fields: defaults from the YAML, ranges as checked.
+    """
+    Return a spec for a config section's fields: defaults from the YAML, ranges as checked.
 
     Open bounds are not expressible in a descriptor; the section's own check still refuses
     them when the node applies a value (see ``skate_ros.gait.params.with_changes``).

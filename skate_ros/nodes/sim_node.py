@@ -1,4 +1,5 @@
-"""sim_node: the pybullet world in its own process, with ROS 2 sensors, /clock and a command.
+"""
+sim_node: the pybullet world in its own process, with ROS 2 sensors, /clock and a command.
 
 Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom, /imu/data,
 /left_foot/wrench, /right_foot/wrench, /clock and /diagnostics; follows /joint_trajectory.
