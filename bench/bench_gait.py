@@ -1,0 +1,69 @@
+"""Benchmark the skating gait: sustained speed, falls over seeded runs, push recovery.
+
+Prints its figures; run from the repository: ``python3 bench/bench_gait.py --seeds 20``.
+"""
+
+import argparse
+import json
+
+import numpy as np
+
+from skate_ros.runner import perturbation, run_skating, RunOptions, SkateRun
+
+
+def push_survived(impulse_ns: float, duration_s: float = 20.0, at_s: float = 6.0) -> bool:
+    """Run seed 0, push the torso sideways mid-glide with ``impulse_ns`` over 0.1 s."""
+    run = SkateRun(RunOptions(duration_s=duration_s, seed=0))
+    w, g = run.world, run.gait
+    w.reset(perturbation=perturbation(0))
+    g.reset()
+    n = run.steps_per_tick
+    fell = False
+    try:
+        while w.time_s < at_s + 3.0:
+            imu, joints, feet, odom = w.imu(), w.joint_state(), w.foot_states(), w.odometry()
+            cmd = g.command(w.time_s, imu, joints, {s: f.normal_force for s, f in feet.items()},
+                            odom.speed)
+            w.set_joint_targets(cmd.positions, cmd.velocities)
+            if abs(w.time_s - at_s) < 0.5 * n * w.dt:
+                # Deliberate disturbance through the world's API.
+                w.push_torso([0.0, impulse_ns / 0.1, 0.0], 0.1)
+            w.step(n)
+            t = w.torso_state()
+            if t.tilt_rad > g.balance.fallen_tilt_rad or t.position[2] < g.balance.fallen_height_m:
+                fell = True
+                break
+    finally:
+        run.close()
+    return not fell
+
+
+def main() -> None:
+    """Parse arguments, run, print the figures."""
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument('--seeds', type=int, default=20)
+    ap.add_argument('--duration', type=float, default=20.0)
+    ap.add_argument('--impulses', type=float, nargs='*', default=[0.1, 0.2, 0.4, 0.8])
+    a = ap.parse_args()
+    runs = []
+    for seed in range(a.seeds):
+        s, _ = run_skating(RunOptions(duration_s=a.duration, seed=seed))
+        runs.append(s)
+        print(f'seed {seed:2d}: {s["distance_m"]:6.2f} m, mean {s["mean_speed_mps"]:.3f} m/s, '
+              f'Froude {s["froude"]:.4f}, air {s["air_fraction"]:.2f}, '
+              f'fell {s["fell_at_s"] if s["fell"] else "no"}, rtf {s["real_time_factor"]:.2f}',
+              flush=True)
+    falls = sum(r['fell'] for r in runs)
+    ok = [r for r in runs if not r['fell']]
+    print(f'falls: {falls} of {len(runs)} runs of {a.duration:g} s')
+    if ok:
+        print(f'no-fall runs: mean speed {np.mean([r["mean_speed_mps"] for r in ok]):.3f} m/s, '
+              f'Froude {np.mean([r["froude"] for r in ok]):.4f}, air fraction '
+              f'{np.mean([r["air_fraction"] for r in ok]):.3f}')
+    survived = [j for j in a.impulses if push_survived(j)]
+    print(json.dumps({'largest_sideways_impulse_survived_Ns': max(survived) if survived
+                      else 0.0, 'tried_Ns': a.impulses}))
+
+
+if __name__ == '__main__':
+    main()
