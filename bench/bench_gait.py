@@ -1,4 +1,5 @@
-"""Benchmark the skating gait: sustained speed, falls over seeded runs, push recovery.
+"""
+Benchmark the skating gait: sustained speed, falls over seeded runs, push recovery.
 
 Prints its figures; run from the repository: ``python3 bench/bench_gait.py --seeds 20``.
 """
