@@ -6,10 +6,13 @@ friction, contact stiffness, wheel motors off) in the same process, and the same
 work: a 200 Hz control loop (12 position targets in, 16 joint states out, every 5
 physics steps) and, every step, the reads ``SkateWorld.step`` makes internally (torso
 velocity, 4 wheel states, the floor's contact points). The world does that through its
-API, the raw loop with bare pybullet calls. Runs are interleaved to share the machine's
-noise; the best of the repeats is reported. Usage::
+API, the raw loop with bare pybullet calls. Both live side by side and take turns in
+chunks of ``--chunk`` steps, so they share the machine's noise; the best of the repeats
+is reported, by wall clock (and real-time factor) and by this process's CPU time (which
+a loaded machine disturbs less). Both end in the same, bit-identical state: the same
+physics was done. Usage::
 
-    python3 bench/bench_world.py [--steps 20000] [--repeats 3]
+    python3 bench/bench_world.py [--steps 20000] [--repeats 3] [--chunk 500]
 """
 
 import argparse
@@ -18,7 +21,7 @@ import math
 from pathlib import Path
 import sys
 import time
-from typing import Callable, List, Tuple
+from typing import Callable, Dict, List, Tuple
 
 import numpy as np
 import pybullet as pb
@@ -108,33 +111,23 @@ class RawSkater:
         pb.disconnect(physicsClientId=self.cid)
 
 
-def run_world(robot: Robot, targets: np.ndarray, steps: int) -> Tuple[float, np.ndarray]:
-    """Time ``steps`` SkateWorld steps with the 200 Hz loop; return (seconds, state)."""
-    world = SkateWorld(robot)
-    try:
-        gc.collect()
-        t0 = time.perf_counter()
-        for k in range(steps):
+def world_chunk(world: SkateWorld, targets: np.ndarray) -> Callable[[int, int], None]:
+    """Return a function running SkateWorld steps k0..k1 with the 200 Hz control loop."""
+    def run(k0: int, k1: int) -> None:
+        for k in range(k0, k1):
             if k % CONTROL_EVERY == 0:
                 world.set_joint_targets(targets[k // CONTROL_EVERY])
                 world.joint_state()
             world.step(1)
-        elapsed = time.perf_counter() - t0
-        t = world.torso_state()
-        state = np.concatenate([world.joint_state().positions, t.position, t.orientation])
-    finally:
-        world.close()
-    return elapsed, state
+    return run
 
 
-def run_raw(robot: Robot, targets: np.ndarray, steps: int) -> Tuple[float, np.ndarray]:
-    """Time ``steps`` bare pybullet steps with the same per-step work; (seconds, state)."""
-    raw = RawSkater(robot)
+def raw_chunk(raw: RawSkater, targets: np.ndarray) -> Callable[[int, int], None]:
+    """Return a function running bare pybullet steps k0..k1 with the same per-step work."""
     c, b, floor, wheels, every = raw.cid, raw.body, raw.floor, raw.wheels, raw.all
-    try:
-        gc.collect()
-        t0 = time.perf_counter()
-        for k in range(steps):
+
+    def run(k0: int, k1: int) -> None:
+        for k in range(k0, k1):
             if k % CONTROL_EVERY == 0:
                 raw.set_targets(targets[k // CONTROL_EVERY])
                 pb.getJointStates(b, every, physicsClientId=c)
@@ -142,13 +135,47 @@ def run_raw(robot: Robot, targets: np.ndarray, steps: int) -> Tuple[float, np.nd
             pb.getBaseVelocity(b, physicsClientId=c)
             pb.getJointStates(b, wheels, physicsClientId=c)
             pb.getContactPoints(b, floor, physicsClientId=c)
-        elapsed = time.perf_counter() - t0
-        pos, orn = pb.getBasePositionAndOrientation(b, physicsClientId=c)
-        joints = [s[0] for s in pb.getJointStates(b, every, physicsClientId=c)]
-        state = np.concatenate([joints, pos, orn])
+    return run
+
+
+def world_state(world: SkateWorld) -> np.ndarray:
+    """Return the world's joint positions and torso pose."""
+    t = world.torso_state()
+    return np.concatenate([world.joint_state().positions, t.position, t.orientation])
+
+
+def raw_state(raw: RawSkater) -> np.ndarray:
+    """Return the raw skater's joint positions and torso pose, in the same order."""
+    pos, orn = pb.getBasePositionAndOrientation(raw.body, physicsClientId=raw.cid)
+    joints = [s[0] for s in pb.getJointStates(raw.body, raw.all, physicsClientId=raw.cid)]
+    return np.concatenate([joints, pos, orn])
+
+
+def one_repeat(robot: Robot, targets: np.ndarray, steps: int, chunk: int,
+               flip: bool) -> Tuple[Dict[str, float], Dict[str, float], Dict[str, np.ndarray]]:
+    """Run both loops from fresh, alternating chunks; return wall and CPU seconds, states."""
+    world, raw = SkateWorld(robot), RawSkater(robot)
+    try:
+        loops = {'world': world_chunk(world, targets), 'raw': raw_chunk(raw, targets)}
+        wall = dict.fromkeys(loops, 0.0)
+        cpu = dict.fromkeys(loops, 0.0)
+        gc.collect()
+        gc.disable()
+        try:
+            for n, k0 in enumerate(range(0, steps, chunk)):
+                k1 = min(steps, k0 + chunk)
+                for name in (('world', 'raw') if (n % 2 == 0) != flip else ('raw', 'world')):
+                    w0, c0 = time.perf_counter(), time.process_time()
+                    loops[name](k0, k1)
+                    wall[name] += time.perf_counter() - w0
+                    cpu[name] += time.process_time() - c0
+        finally:
+            gc.enable()
+        states = {'world': world_state(world), 'raw': raw_state(raw)}
     finally:
+        world.close()
         raw.close()
-    return elapsed, state
+    return wall, cpu, states
 
 
 def main(argv: List[str] = None) -> int:
@@ -157,31 +184,36 @@ def main(argv: List[str] = None) -> int:
     parser.add_argument('--steps', type=int, default=20000,
                         help='physics steps per run (default 20000 = 20 s simulated)')
     parser.add_argument('--repeats', type=int, default=3,
-                        help='runs of each loop, interleaved; the best counts (default 3)')
+                        help='runs of both loops; the best counts (default 3)')
+    parser.add_argument('--chunk', type=int, default=500,
+                        help='steps each loop runs before the other takes its turn')
     args = parser.parse_args(argv)
-    if args.steps < CONTROL_EVERY or args.repeats < 1:
-        parser.error('--steps must be >= 5 and --repeats >= 1')
+    if args.steps < CONTROL_EVERY or args.repeats < 1 or args.chunk < 1:
+        parser.error('--steps must be >= 5, --repeats and --chunk >= 1')
     robot = load_robot()
     dt = 1.0 / robot.config.world.physics_rate_hz
     targets = control_targets(robot, args.steps // CONTROL_EVERY + 1, CONTROL_EVERY * dt)
-    runners: List[Tuple[str, Callable]] = [('world', run_world), ('raw', run_raw)]
-    times = {name: [] for name, _ in runners}
-    states = {}
+    best_wall = {'world': math.inf, 'raw': math.inf}
+    best_cpu = dict(best_wall)
     for r in range(args.repeats):
-        for name, run in (runners if r % 2 == 0 else runners[::-1]):
-            elapsed, states[name] = run(robot, targets, args.steps)
-            times[name].append(elapsed)
-            print(f'  run {r + 1} {name:<5} {args.steps / elapsed:8.0f} steps/s', flush=True)
-    rate = {name: args.steps / min(t) for name, t in times.items()}
+        wall, cpu, states = one_repeat(robot, targets, args.steps, args.chunk, r % 2 == 1)
+        for name in best_wall:
+            best_wall[name] = min(best_wall[name], wall[name])
+            best_cpu[name] = min(best_cpu[name], cpu[name])
+        print(f'  repeat {r + 1}: world {args.steps / wall["world"]:6.0f} steps/s, '
+              f'raw {args.steps / wall["raw"]:6.0f} steps/s (wall clock)', flush=True)
     same = np.array_equal(states['world'], states['raw'])
     gap = float(np.max(np.abs(states['world'] - states['raw'])))
+    rate = {name: args.steps / s for name, s in best_wall.items()}
+    cpu_rate = {name: args.steps / s for name, s in best_cpu.items()}
     print(f'steps per run      {args.steps} ({args.steps * dt:g} s simulated, dt {dt:g} s), '
-          f'best of {args.repeats}')
-    print(f'SkateWorld         {rate["world"]:8.0f} steps/s   real-time factor '
-          f'{rate["world"] * dt:6.2f}')
-    print(f'raw pybullet       {rate["raw"]:8.0f} steps/s   real-time factor '
-          f'{rate["raw"] * dt:6.2f}')
-    print(f'ratio world / raw  {rate["world"] / rate["raw"]:8.3f}   (goal >= 0.9)')
+          f'chunks of {args.chunk} alternating, best of {args.repeats}')
+    print('                   wall clock        real-time factor   CPU time')
+    for name, label in (('world', 'SkateWorld'), ('raw', 'raw pybullet')):
+        print(f'{label:<18} {rate[name]:8.0f} steps/s  {rate[name] * dt:8.2f}         '
+              f'{cpu_rate[name]:8.0f} steps/s')
+    print(f'ratio world / raw  {rate["world"] / rate["raw"]:8.3f}          (goal >= 0.9)'
+          f'      {cpu_rate["world"] / cpu_rate["raw"]:8.3f}')
     print(f'same final state   {"yes, bit-identical" if same else f"no (max gap {gap:.3g})"}')
     return 0
 
