@@ -321,11 +321,13 @@ class SkateWorld:
         wheel_rates = pb.getJointStates(self.body, self._wheels, physicsClientId=c)
         for k, s in enumerate(SIDES):
             foot = pb.getLinkState(self.body, self._index[f'{s}_ankle_roll'],
+                                   computeForwardKinematics=True,
                                    physicsClientId=c)
             ankle = np.array(foot[4])
             rot = quat_to_matrix(np.array(foot[5]))
             axis = rot[:, 0]
             wheels = pb.getLinkStates(self.body, [self._index[f'{s}_{w}'] for w in WHEELS],
+                                      computeForwardKinematics=True,
                                       physicsClientId=c)
             clearance = min(w[0][2] for w in wheels) - self.robot.wheel_radius_m
             torque = np.zeros(3)

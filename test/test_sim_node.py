@@ -1,0 +1,322 @@
+"""
+launch_testing integration test of sim_node alone under ROS 2 Jazzy (colcon test).
+
+Launches the installed sim_node with the package's parameters file (no gait), then checks
+its contract from outside, over ROS: frames and covariances of what it publishes; ~/pause
+stops sim time, ~/step advances exactly step_count physics steps, ~/reset returns the
+robot to the origin; parameters outside their range (or read-only) are refused with a
+reason and the old value kept, an accepted publish_rate_hz changes the rate; a good
+/joint_trajectory moves a joint there, a bad one changes nothing; exit code 0.
+Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
+"""
+
+import math
+import os
+import threading
+import time
+import unittest
+
+import pytest
+
+rclpy = pytest.importorskip(
+    'rclpy', reason='ROS 2 Jazzy (rclpy) is not installed here; this test runs under colcon test')
+pytest.importorskip(
+    'launch_testing',
+    reason='launch_testing (ROS 2 Jazzy) is not installed here; this test runs under colcon test')
+pytest.importorskip(
+    'launch_ros',
+    reason='launch_ros (ROS 2 Jazzy) is not installed here; this test runs under colcon test')
+
+from ament_index_python.packages import get_package_share_directory  # noqa: E402, I100
+from builtin_interfaces.msg import Duration  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from geometry_msgs.msg import WrenchStamped  # noqa: E402
+import launch  # noqa: E402
+import launch_ros.actions  # noqa: E402
+import launch_testing  # noqa: E402
+import launch_testing.actions  # noqa: E402
+import launch_testing.asserts  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402
+from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.qos import qos_profile_sensor_data, QoSProfile  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import Imu, JointState  # noqa: E402
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+from tf2_msgs.msg import TFMessage  # noqa: E402
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
+import yaml  # noqa: E402
+
+RELIABLE = QoSProfile(depth=10)
+TOPICS = {
+    '/joint_states': (JointState, RELIABLE),
+    '/odom': (Odometry, RELIABLE),
+    '/ground_truth/odom': (Odometry, RELIABLE),
+    '/imu/data': (Imu, qos_profile_sensor_data),
+    '/left_foot/wrench': (WrenchStamped, RELIABLE),
+    '/right_foot/wrench': (WrenchStamped, RELIABLE),
+    '/clock': (Clock, RELIABLE),
+    '/tf': (TFMessage, QoSProfile(depth=100)),
+    '/diagnostics': (DiagnosticArray, RELIABLE),
+}
+SIM_DIAGNOSTICS = 'skate_ros: sim_node'
+TIMEOUT_S = 60.0
+
+
+def params_file() -> str:
+    """Return the installed parameters file of the three nodes."""
+    return os.path.join(get_package_share_directory('skate_ros'), 'config', 'skate_ros.yaml')
+
+
+@pytest.mark.launch_test
+def generate_test_description():
+    """Launch sim_node by itself with the package's parameters (no gait publishing)."""
+    sim = launch_ros.actions.Node(package='skate_ros', executable='sim_node', name='sim_node',
+                                  output='screen', parameters=[params_file()])
+    return launch.LaunchDescription([sim, launch_testing.actions.ReadyToTest()]), {'sim': sim}
+
+
+class TestSimNode(unittest.TestCase):
+    """Talks to sim_node over topics, services and parameters, as any ROS user would."""
+
+    @classmethod
+    def setUpClass(cls):
+        """Start rclpy, subscribe, make the service clients, and spin on a thread."""
+        with open(params_file()) as f:
+            cls.params = yaml.safe_load(f)['sim_node']['ros__parameters']
+        rclpy.init()
+        cls.node = rclpy.create_node('sim_node_test')
+        cls.lock = threading.Lock()
+        cls.received = {topic: [] for topic in TOPICS}
+        cls.sim_diagnostics = None
+        for topic, (kind, qos) in TOPICS.items():
+            cls.node.create_subscription(kind, topic,
+                                         lambda m, t=topic: cls._on_message(t, m), qos)
+        cls.pub_traj = cls.node.create_publisher(JointTrajectory, '/joint_trajectory',
+                                                 RELIABLE)
+        cls.clients = {
+            'pause': cls.node.create_client(SetBool, '/sim_node/pause'),
+            'step': cls.node.create_client(Trigger, '/sim_node/step'),
+            'reset': cls.node.create_client(Trigger, '/sim_node/reset'),
+            'set': cls.node.create_client(SetParameters, '/sim_node/set_parameters'),
+            'get': cls.node.create_client(GetParameters, '/sim_node/get_parameters'),
+        }
+        cls.executor = SingleThreadedExecutor()
+        cls.executor.add_node(cls.node)
+        cls.spinner = threading.Thread(target=cls.executor.spin, daemon=True)
+        cls.spinner.start()
+
+    @classmethod
+    def tearDownClass(cls):
+        """Stop spinning, destroy the node, shut rclpy down."""
+        cls.executor.shutdown()
+        cls.spinner.join(timeout=10.0)
+        cls.node.destroy_node()
+        rclpy.shutdown()
+
+    @classmethod
+    def _on_message(cls, topic, msg):
+        with cls.lock:
+            kept = cls.received[topic]
+            kept.append((time.monotonic(), msg))
+            if len(kept) > 4000:
+                del kept[:2000]
+            if topic == '/diagnostics':
+                for status in msg.status:
+                    if status.name == SIM_DIAGNOSTICS:
+                        cls.sim_diagnostics = {kv.key: kv.value for kv in status.values}
+
+    # -- helpers ---------------------------------------------------------------------------
+    def latest(self, topic):
+        """Return the last message received on ``topic``, or None."""
+        with self.lock:
+            kept = self.received[topic]
+            return kept[-1][1] if kept else None
+
+    def wait_until(self, predicate, timeout_s, what):
+        """Poll ``predicate`` every 20 ms until it is true; fail naming ``what`` otherwise."""
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            value = predicate()
+            if value:
+                return value
+            time.sleep(0.02)
+        self.fail(f'timed out after {timeout_s:g} s waiting for {what}')
+
+    def wait_for(self, topic, timeout_s=TIMEOUT_S):
+        """Return the latest message on ``topic``, waiting for a first one."""
+        return self.wait_until(lambda: self.latest(topic), timeout_s, f'a message on {topic}')
+
+    def sim_time(self):
+        """Return the latest /clock time [s] (waiting for /clock)."""
+        clock = self.wait_for('/clock').clock
+        return clock.sec + clock.nanosec * 1e-9
+
+    def call(self, name, request, timeout_s=10.0):
+        """Call one of sim_node's services and return the response."""
+        client = self.clients[name]
+        self.assertTrue(client.wait_for_service(timeout_sec=TIMEOUT_S),
+                        f'service {client.srv_name} never appeared')
+        future = client.call_async(request)
+        self.wait_until(future.done, timeout_s, f'a response from {client.srv_name}')
+        return future.result()
+
+    def set_parameter(self, name, value):
+        """Set one parameter of sim_node; return its SetParametersResult."""
+        request = SetParameters.Request(
+            parameters=[Parameter(name, value=value).to_parameter_msg()])
+        return self.call('set', request).results[0]
+
+    def get_parameter(self, name):
+        """Return one parameter value of sim_node (a ParameterValue message)."""
+        return self.call('get', GetParameters.Request(names=[name])).values[0]
+
+    def joint_states_rate(self, seconds):
+        """Return the /joint_states rate [Hz] over ``seconds`` of wall time."""
+        start = time.monotonic()
+        time.sleep(seconds)
+        with self.lock:
+            times = [t for t, _ in self.received['/joint_states'] if t >= start]
+        self.assertGreater(len(times), 2, '/joint_states stopped arriving')
+        return (len(times) - 1) / (times[-1] - times[0])
+
+    def leg_positions(self):
+        """Return {joint: position} of the latest /joint_states."""
+        js = self.wait_for('/joint_states')
+        return dict(zip(js.name, js.position))
+
+    # -- what it publishes -----------------------------------------------------------------
+    def test_messages_carry_their_frames_stamps_and_covariances(self):
+        """Frames as the URDF and REP 105/145 name them; 16 joints; stamps non-zero."""
+        js = self.wait_for('/joint_states')
+        self.assertEqual(len(js.name), 16)
+        self.assertTrue(js.header.stamp.sec or js.header.stamp.nanosec)
+        odom = self.wait_for('/odom')
+        self.assertEqual((odom.header.frame_id, odom.child_frame_id), ('odom', 'base_link'))
+        self.assertTrue(all(odom.pose.covariance[7 * i] > 0 for i in range(6)))
+        truth = self.wait_for('/ground_truth/odom')
+        self.assertEqual((truth.header.frame_id, truth.child_frame_id), ('odom', 'base_link'))
+        imu = self.wait_for('/imu/data')
+        self.assertEqual(imu.header.frame_id, 'imu_link')
+        for cov in (imu.orientation_covariance, imu.angular_velocity_covariance,
+                    imu.linear_acceleration_covariance):
+            self.assertTrue(all(cov[4 * i] > 0 for i in range(3)))
+            self.assertNotEqual(cov[0], -1.0)
+        q = imu.orientation
+        self.assertAlmostEqual(math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2), 1.0,
+                               places=6)
+        for side in ('left', 'right'):
+            w = self.wait_for(f'/{side}_foot/wrench')
+            self.assertEqual(w.header.frame_id, f'{side}_foot_link')
+        tf = self.wait_for('/tf').transforms[0]
+        self.assertEqual((tf.header.frame_id, tf.child_frame_id), ('odom', 'base_link'))
+
+    def test_joint_states_at_the_configured_rate(self):
+        """/joint_states arrives at publish_rate_hz within 10%."""
+        self.wait_for('/joint_states')
+        time.sleep(0.5)
+        rate = self.joint_states_rate(3.0)
+        expected = float(self.params['publish_rate_hz'])
+        self.assertAlmostEqual(rate, expected, delta=0.1 * expected,
+                               msg=f'/joint_states at {rate:.1f} Hz')
+
+    # -- services --------------------------------------------------------------------------
+    def test_pause_stops_sim_time_and_step_advances_exactly_step_count_steps(self):
+        """~/pause true freezes /clock; ~/step adds step_count/physics_rate_hz seconds."""
+        self.wait_for('/clock')
+        refused = self.call('step', Trigger.Request())
+        self.assertFalse(refused.success, '~/step must refuse while running')
+        self.assertTrue(self.call('pause', SetBool.Request(data=True)).success)
+        try:
+            time.sleep(0.3)     # the last running tick's /clock is in
+            t0 = self.sim_time()
+            time.sleep(0.5)
+            self.assertEqual(self.sim_time(), t0, 'sim time advanced while paused')
+            response = self.call('step', Trigger.Request())
+            self.assertTrue(response.success, response.message)
+            t1 = self.wait_until(lambda: self.sim_time() != t0 and self.sim_time(), 5.0,
+                                 '/clock after ~/step')
+            dt = self.params['step_count'] / self.params['physics_rate_hz']
+            self.assertAlmostEqual(t1 - t0, dt, delta=1e-6)
+        finally:
+            self.assertTrue(self.call('pause', SetBool.Request(data=False)).success)
+        t2 = self.sim_time()
+        self.wait_until(lambda: self.sim_time() > t2 + 0.1, 10.0, 'sim time after unpausing')
+
+    def test_reset_returns_the_robot_to_the_origin(self):
+        """~/reset answers success and the ground truth is back at the origin at rest."""
+        self.wait_for('/ground_truth/odom')
+        response = self.call('reset', Trigger.Request())
+        self.assertTrue(response.success, response.message)
+        time.sleep(0.3)
+        p = self.latest('/ground_truth/odom').pose.pose.position
+        self.assertLess(math.hypot(p.x, p.y), 0.01)
+        odom = self.latest('/odom').pose.pose.position
+        self.assertLess(math.hypot(odom.x, odom.y), 0.01)
+
+    # -- parameters ------------------------------------------------------------------------
+    def test_parameters_out_of_range_or_read_only_are_refused_and_kept(self):
+        """Refusals carry a reason; the value in force does not change."""
+        rate = self.get_parameter('publish_rate_hz').double_value
+        for name, value in (('publish_rate_hz', 5000.0),      # beyond the descriptor range
+                            ('publish_rate_hz', 1500.0),      # above the physics rate
+                            ('real_time_factor', -1.0),
+                            ('physics_rate_hz', 500.0)):      # read-only
+            result = self.set_parameter(name, value)
+            self.assertFalse(result.successful, f'{name}={value} was accepted')
+            self.assertTrue(result.reason, f'{name}={value} refused without a reason')
+        self.assertEqual(self.get_parameter('publish_rate_hz').double_value, rate)
+        self.assertEqual(self.get_parameter('physics_rate_hz').double_value,
+                         float(self.params['physics_rate_hz']))
+        time.sleep(0.5)
+        self.assertAlmostEqual(self.joint_states_rate(2.0), rate, delta=0.1 * rate)
+
+    def test_an_accepted_publish_rate_changes_the_rate(self):
+        """publish_rate_hz 50 gives 50 Hz within 10%; the configured rate comes back after."""
+        original = self.get_parameter('publish_rate_hz').double_value
+        try:
+            self.assertTrue(self.set_parameter('publish_rate_hz', 50.0).successful)
+            time.sleep(0.5)
+            self.assertAlmostEqual(self.joint_states_rate(3.0), 50.0, delta=5.0)
+        finally:
+            self.assertTrue(self.set_parameter('publish_rate_hz', original).successful)
+
+    # -- /joint_trajectory -----------------------------------------------------------------
+    def test_a_good_trajectory_is_followed_and_a_bad_one_changes_nothing(self):
+        """A hip-yaw move of 0.1 rad is reached; a NaN trajectory after it is refused."""
+        legs = self.leg_positions()
+        names = [n for n in legs if not n.endswith('_wheel')]
+        self.assertEqual(len(names), 12)
+        target = dict(legs)
+        target['left_hip_yaw'] = legs['left_hip_yaw'] + 0.1
+        msg = JointTrajectory(joint_names=list(reversed(names)))    # order is free
+        msg.points = [JointTrajectoryPoint(positions=[target[n] for n in msg.joint_names],
+                                           time_from_start=Duration(nanosec=500_000_000))]
+        self.pub_traj.publish(msg)
+
+        def reached():
+            return abs(self.leg_positions()['left_hip_yaw'] - target['left_hip_yaw']) < 0.02
+        self.wait_until(reached, 10.0, 'left_hip_yaw to reach the trajectory point')
+        before = self.sim_diagnostics or {'rejected_trajectories': '0'}
+        bad = JointTrajectory(joint_names=names)
+        bad.points = [JointTrajectoryPoint(positions=[math.nan] * 12,
+                                           time_from_start=Duration(nanosec=100_000_000))]
+
+        def refused():
+            self.pub_traj.publish(bad)
+            d = self.sim_diagnostics
+            return d and int(d['rejected_trajectories']) > int(before['rejected_trajectories'])
+        self.wait_until(refused, 15.0, 'sim_node to count the refused trajectory')
+        self.assertIn('non-finite', self.sim_diagnostics['last_error'])
+        time.sleep(0.5)
+        self.assertTrue(reached(), 'a refused trajectory moved the joint')
+
+
+@launch_testing.post_shutdown_test()
+class TestSimNodeShutdown(unittest.TestCase):
+    """sim_node exits cleanly when launch stops it."""
+
+    def test_exit_code(self, proc_info):
+        """Exit code 0."""
+        launch_testing.asserts.assertExitCodes(proc_info, allowable_exit_codes=[0])
