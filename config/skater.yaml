@@ -53,6 +53,7 @@ gait:
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).
   tilt_gain: 0.5               # see balance.py
+  single_support_roll_gain: -0.5  # roll feedback in single support (foot under the lean)
   tilt_filter_hz: 20.0         # low-pass on the measured tilt [Hz]
   load_share_gain: 0.0
   load_share_limit_m: 0.008    # largest leg-length difference the loop may use
@@ -61,5 +62,8 @@ balance:
                                # returning skate lands along the start heading
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
+  capture_min_m: 0.015         # lift off only with the CoM's capture point this far inside
+  capture_max_m: 0.08          #   the stationary skate's line, and at most this far [m]
+  max_wait_s: 0.3              # longest a lift-off waits for that [s]
   fallen_tilt_rad: 0.6         # a run counts as fallen beyond this torso tilt
   fallen_height_m: 0.25        # ... or with the torso origin below this height

@@ -74,7 +74,7 @@ class Eq17Monitor:
 
     def reset(self) -> None:
         """Forget the past samples."""
-        self._rate_prev: Optional[float] = None
+        self._rate_prev: Dict[str, float] = {}
         self._vel_prev: Optional[float] = None
         self._theta_filter = LowPass(THETA_DDOT_CUTOFF_HZ, self.dt)
         self._acc_filter = LowPass(THETA_DDOT_CUTOFF_HZ, self.dt)
@@ -107,7 +107,6 @@ class Eq17Monitor:
         :param torso_yaw: the torso's heading [rad], for travel below 0.05 m/s.
         """
         push = pushing_side(step)
-        stationary = {'right': 'left', 'left': 'right'}.get(push) if push else None
         v = np.asarray(torso_velocity, dtype=float)
         travel = v[:2] if np.hypot(v[0], v[1]) > 0.05 else np.array(
             [math.cos(torso_yaw), math.sin(torso_yaw)])
@@ -119,11 +118,14 @@ class Eq17Monitor:
             beta = ground_angle(skate_axes[push], travel)
         else:
             f_p, alpha, beta = 0.0, math.nan, math.nan
-        # θ̈ of the stationary skate (between strokes: the one the gait calls stationary).
-        ref = stationary or self._last_stationary()
-        rate = float(np.mean(wheel_rates[ref]))
-        raw = 0.0 if self._rate_prev is None else (rate - self._rate_prev) / self.dt
-        self._rate_prev = rate
+        # θ̈ of the stationary skate (between strokes: the one the gait calls stationary,
+        # the left in steps 1-3 and the right in 4-6; no memory of earlier samples).
+        ref = 'left' if int(step) in (1, 2, 3) else 'right'
+        # Each skate's rate is differenced against its own last rate, never the other's.
+        rates = {s: float(np.mean(wheel_rates[s])) for s in SIDES}
+        prev = self._rate_prev.get(ref)
+        raw = 0.0 if prev is None else (rates[ref] - prev) / self.dt
+        self._rate_prev = rates
         theta_ddot = float(self._theta_filter(raw))
         v_travel = float(v[:2] @ travel)
         acc = 0.0 if self._vel_prev is None else (v_travel - self._vel_prev) / self.dt
@@ -142,14 +144,9 @@ class Eq17Monitor:
             'y_ddot_consistent': float(consistent_y_ddot(self.consts, f_p, a_, b_)),
             'y_ddot_contact': contact,
         }
-        if stationary:
-            self._stationary = stationary
         for k, val in sample.items():
             self.history[k].append(val)
         return sample
-
-    def _last_stationary(self) -> str:
-        return getattr(self, '_stationary', 'left')
 
     def update(self, phase, torso, joints, feet, imu) -> Dict[str, float]:
         """Estimate from the world's readouts (in-process runs): see :meth:`estimate`."""

@@ -59,10 +59,11 @@ class TiltCompensation:
     def __init__(self, params: BalanceParams, dt: float) -> None:
         """Filter roll and pitch at ``params.tilt_filter_hz`` for a loop of period ``dt``."""
         self.gain = params.tilt_gain
+        self.single_gain = params.single_support_roll_gain
         self.filter = LowPass(params.tilt_filter_hz, dt)
         self.roll = self.pitch = 0.0
 
-    def update(self, roll: float, pitch: float) -> np.ndarray:
+    def update(self, roll: float, pitch: float, single_support: bool = False) -> np.ndarray:
         """
         Feed the measured roll and pitch [rad]; return R (level → torso is R.T).
 
@@ -71,9 +72,16 @@ class TiltCompensation:
         through the opposite tilt scaled by ``tilt_gain`` they aim past upright, which adds
         restoring stiffness in double support and moves the stance foot under a lean in
         single support.
+
+        In single support the skate is a line contact: no ankle torque moves the centre of
+        pressure sideways, and the stance leg is an inverted pendulum about the skate's
+        line. There the roll is fed back the other way, by ``single_support_roll_gain``:
+        the stance foot is moved under the lean (the torso is bent into the fall, whose
+        reaction swings the legs and the CoM back over the skate).
         """
         self.roll, self.pitch = (float(v) for v in self.filter([roll, pitch]))
-        return rot_y(-self.gain * self.pitch) @ rot_x(-self.gain * self.roll)
+        k_roll = -self.single_gain if single_support else self.gain
+        return rot_y(-self.gain * self.pitch) @ rot_x(-k_roll * self.roll)
 
 
 class LoadSharing:

@@ -30,6 +30,8 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
 }
 BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
+    'single_support_roll_gain': (-2.0, 4.0, False, False,
+                                 'roll fed back in single support, foot under the lean'),
     'tilt_filter_hz': (0.0, 500.0, True, False, 'low-pass on the measured tilt [Hz]'),
     'load_share_gain': (0.0, 1.0, False, False, 'leg-length rate per load-share error'),
     'load_share_limit_m': (0.0, 0.03, False, False, 'largest leg-length difference [m]'),
@@ -37,6 +39,10 @@ BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'heading_gain': (0.0, 20.0, False, False, 'rate the torso turns back over a skate'),
     'steer_limit_rad': (0.0, 0.8, False, False, 'largest steering of the stance skate'),
     'lean_steer_gain': (0.0, 5.0, False, False, 'stance steering per lateral CoM speed'),
+    'capture_min_m': (-0.2, 0.2, False, False, 'lift off once the capture point is this far '
+                      'inside the stance line [m]'),
+    'capture_max_m': (-0.2, 0.3, False, False, '... and at most this far inside [m]'),
+    'max_wait_s': (0.0, 2.0, False, False, 'longest hold of a lift-off for balance [s]'),
     'fallen_tilt_rad': (0.0, math.pi, True, False, 'tilt beyond which a run has fallen'),
     'fallen_height_m': (0.0, 1.0, False, False, 'torso height below which it has fallen'),
 }
@@ -71,6 +77,7 @@ class BalanceParams:
     """The balance loop's gains and the fall criteria (see ``config/skater.yaml``)."""
 
     tilt_gain: float
+    single_support_roll_gain: float
     tilt_filter_hz: float
     load_share_gain: float
     load_share_limit_m: float
@@ -78,6 +85,9 @@ class BalanceParams:
     heading_gain: float
     steer_limit_rad: float
     lean_steer_gain: float
+    capture_min_m: float
+    capture_max_m: float
+    max_wait_s: float
     fallen_tilt_rad: float
     fallen_height_m: float
 

@@ -18,7 +18,7 @@ import numpy as np
 from skate_ros.config import ConfigError
 from skate_ros.gait.balance import (capture_offset, lever_share, LoadSharing, LowPass,
                                     roll_pitch_yaw, TiltCompensation)
-from skate_ros.gait.kinematics import LegKinematics, rot_z, UnreachableError
+from skate_ros.gait.kinematics import LegKinematics, rot_x, rot_y, rot_z, UnreachableError
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
 from skate_ros.gait.paths import d_offset, push_splay, smoothstep
@@ -69,7 +69,13 @@ class DShapeGait:
         self.com_vel_filter = LowPass(8.0, self.dt)
         self._rel_yaw = dict.fromkeys(SIDES, 0.0)
         self._rel_lift = 0.0
-        self._com_prev = None
+        self._com_prev = {}
+        self._est_prev = {}
+        self.est_vel_filter = LowPass(8.0, self.dt)
+        self._capture_inside = None
+        self._clock = 0.0
+        self._last_time = None
+        self._waited = 0.0
         self._stroke = 0
         self._splay = 0.0
         self._landing = 0.0
@@ -102,6 +108,31 @@ class DShapeGait:
                 f'{self.robot.config.path.name}: gait.lift_height_m: lifting '
                 f'{p.lift_height_m:g} m folds the leg beyond its range')
 
+    def _advance_clock(self, time_s: float) -> GaitPhase:
+        """
+        Advance the gait's own clock to ``time_s``, holding it before a lift-off.
+
+        The pushing skate leaves the floor only once the capture point of the centre of
+        mass lies inside the stationary skate's line by ``capture_min_m`` to
+        ``capture_max_m`` (it will then fall toward the returning skate, not over the
+        stationary one); until then, for at most ``max_wait_s``, both skates stay down.
+        """
+        p, b = self.params, self.balance
+        dt = max(time_s - (self._last_time or 0.0), 0.0)
+        self._last_time = time_s
+        now = phase_at(p, self._clock)
+        ahead = phase_at(p, self._clock + dt)
+        lifting = ahead.in_air and not now.in_air and ahead.stroke == now.stroke
+        xi = self._capture_inside
+        ready = xi is None or b.capture_min_m <= xi <= b.capture_max_m
+        if lifting and not ready and self._waited < b.max_wait_s:
+            self._waited += dt
+            return now
+        if not ahead.in_air and ahead.ground_phase < 0.5:
+            self._waited = 0.0
+        self._clock += dt
+        return ahead
+
     def command(self, time_s: float, imu: ImuSample, joints: JointReadout,
                 foot_forces: Mapping[str, float], speed_mps: float) -> GaitCommand:
         """
@@ -114,7 +145,7 @@ class DShapeGait:
         :param speed_mps: forward speed from the wheel odometry [m/s].
         """
         p, b = self.params, self.balance
-        ph = phase_at(p, time_s)
+        ph = self._advance_clock(time_s)
         scale = smoothstep(time_s / p.start_ramp_s) if p.start_ramp_s > 0 else 1.0
         if not self.enabled:
             scale = 0.0
@@ -122,24 +153,34 @@ class DShapeGait:
             self._stroke = ph.stroke
             self.load.hand_over()
         roll, pitch, yaw = roll_pitch_yaw(np.asarray(imu.orientation))
-        r_level_to_torso = self.tilt.update(roll, pitch).T
-        r_tilt = r_level_to_torso.T
+        r_level_to_torso = self.tilt.update(roll, pitch, ph.in_air).T
+        # The torso's measured attitude (no yaw), for estimating where the CoM is.
+        r_tilt = rot_y(pitch) @ rot_x(roll)
+        r_plan = r_level_to_torso.T
 
         q = dict(zip(joints.names, np.asarray(joints.positions).tolist()))
         q_left = [q[n] for n in self.robot.leg_joints('left')]
         q_right = [q[n] for n in self.robot.leg_joints('right')]
-        com = r_tilt @ self.kin.center_of_mass(q_left, q_right)
-        com = self.com_filter(com)
-        feet_now = {s: r_tilt @ self.kin.forward(s, ql)[0]
-                    for s, ql in (('left', q_left), ('right', q_right))}
+        com_torso = self.kin.center_of_mass(q_left, q_right)
+        ankles = {'left': self.kin.forward('left', q_left)[0],
+                  'right': self.kin.forward('right', q_right)[0]}
+        # The feet are planned from the CoM mapped through the tilt loop's rotation.
+        com = self.com_filter(r_plan @ com_torso)
         stat, push = ph.stationary, ph.pushing
         s_sign = SIGN[stat]
-        # CoM velocity over the stationary skate (level frame), for landing and steering.
-        rel = com - feet_now[stat]
-        if self._com_prev is None:
-            self._com_prev = rel
-        com_vel = self.com_vel_filter((rel - self._com_prev) / self.dt)
-        self._com_prev = rel
+        # CoM velocity over the stationary skate (plan frame), for landing and steering.
+        rel_plan = com - r_plan @ ankles[stat]
+        prev = self._com_prev.get(stat, rel_plan)
+        com_vel = self.com_vel_filter((rel_plan - prev) / self.dt)
+        self._com_prev = {stat: rel_plan}
+        # Capture point inside the stationary skate's line (toward the pushing skate), from
+        # the measured attitude [m]: it gates the lift-off (_advance_clock).
+        rel = r_tilt @ (com_torso - ankles[stat])
+        prev_est = self._est_prev.get(stat, rel)
+        vel_est = self.est_vel_filter((rel - prev_est) / self.dt)
+        self._est_prev = {stat: rel}
+        tau = math.sqrt(max(float(-rel[2]), 0.05) / self.robot.gravity_mps2)
+        self._capture_inside = -s_sign * float(rel[1] + tau * vel_est[1])
 
         offset = d_offset(p, ph.ground_phase, ph.air_phase, ph.in_air, scale)
         half = p.stance_width_m / 2.0

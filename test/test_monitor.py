@@ -1,0 +1,428 @@
+"""
+Tests of the equation-(17) monitor's estimators on controlled scenes in a real SkateWorld.
+
+No mocks: every scene is a pybullet world (DIRECT) held in a known state, sampled at the
+control period (the gait's rate, 5 physics steps per sample) through
+:meth:`Eq17Monitor.update`, with the gait step taken from ``phase_at``. The expected
+numbers come from the scene's known inputs (the applied force, the commanded joint
+angles, C_rr·g), not from the code under test:
+
+* **F_p and α**: a skater standing in a V (hip yaws ±s) on wheels without rolling
+  resistance can take a horizontal force on each skate only across that skate's long
+  axis, so a known push P splits as f_L·n_L + f_R·n_R = −P with n the skates' normals at
+  the commanded angles: a 2×2 solve. (With C_rr > 0 a wheel at rest also holds up to
+  C_rr·N along its axis, which makes the split indeterminate by ~0.1 N.) In the default
+  world the parallel stance's split is indeterminate; there the right skate's measured
+  force is the reference, grounded by Newton: both skates together balance the push.
+* **β**: the commanded hip yaw (at rest, against the torso's heading); while rolling, 0
+  (wheels roll along their axes), however the torso is turned.
+* **θ̈ and ÿ**: Bullet's rolling friction is a torque C_rr·r·N on each wheel, so a robot
+  of mass M with 4 wheels of inertia I rolls at ÿ = (F − C_rr·M·g) / (M + 4·I/r²) under
+  a forward push F, and its wheels at θ̈ = ÿ / r.
+"""
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from skate_ros.gait.params import gait_params
+from skate_ros.gait.phase import GaitPhase, phase_at
+from skate_ros.gait.skating import DShapeGait
+from skate_ros.model import agreement
+from skate_ros.monitor import Eq17Monitor
+from skate_ros.resources import default_config_path
+from skate_ros.robot import load_robot, Robot, SIDES
+from skate_ros.world import SkateWorld
+
+# Sampled after the low-pass (10 Hz: time constant 16 ms) and the start-up transient of a
+# reset world (its contacts settle in ~0.35 s) have died out.
+SETTLE_S = 0.5
+
+
+# -- fixtures and helpers -------------------------------------------------------------------
+
+@pytest.fixture(scope='module')
+def world():
+    """Yield one SkateWorld with the default robot for the module."""
+    w = SkateWorld()
+    yield w
+    w.close()
+
+
+@pytest.fixture(scope='module')
+def free_wheel_world(tmp_path_factory):
+    """Yield a world whose configuration differs from the default only in C_rr = 0."""
+    text = default_config_path().read_text()
+    text, n = re.subn(r'(?m)^(\s*c_rr:\s*)[0-9.eE+-]+', r'\g<1>0.0', text)
+    assert n == 1
+    text, n = re.subn(r'(?m)^(\s*urdf:\s*)\S+', rf'\g<1>{load_robot().urdf_path}', text)
+    assert n == 1
+    path = tmp_path_factory.mktemp('free_wheels') / 'free_wheels.yaml'
+    path.write_text(text)
+    w = SkateWorld(load_robot(path))
+    assert w.robot.c_rr == 0.0
+    yield w
+    w.close()
+
+
+def control_period(robot: Robot) -> tuple:
+    """Return the gait's control period [s] and the physics steps in one."""
+    params = gait_params(robot.config.raw)
+    ratio = robot.config.world.physics_rate_hz / params.control_rate_hz
+    assert ratio == round(ratio)
+    return 1.0 / params.control_rate_hz, int(round(ratio))
+
+
+def phase_of(robot: Robot, step: int) -> GaitPhase:
+    """Return a gait phase (from ``phase_at``) in which the gait is in ``step`` (1-6)."""
+    p = gait_params(robot.config.raw)
+    fg = p.ground_fraction
+    within = {1: fg / 4, 2: 3 * fg / 4, 3: (1 + fg) / 2}[(step - 1) % 3 + 1]
+    stroke = 0 if step <= 3 else 1
+    phase = phase_at(p, (stroke + within) * p.stroke_period_s)
+    assert phase.step == step
+    return phase
+
+
+def weight(w: SkateWorld) -> float:
+    """Return M_t·g [N]."""
+    return w.robot.total_mass_kg * w.robot.gravity_mps2
+
+
+def effective_mass(robot: Robot) -> float:
+    """Return M_t + 4·I/r² [kg]: the robot's mass plus its four rolling wheels' inertia."""
+    return robot.total_mass_kg + 4 * robot.wheel_inertia_kgm2 / robot.wheel_radius_m ** 2
+
+
+def watch(w: SkateWorld, monitors, seconds: float, targets=None) -> dict:
+    """
+    Step ``w`` for ``seconds``, feeding each (monitor, phase) pair every control period.
+
+    ``targets(k)`` may return leg targets for sample k. Returns per sample: the time [s],
+    each monitor's terms, both skates' contact forces [N] and the torso's state.
+    """
+    dt, steps = control_period(w.robot)
+    out = {'t': [], 'terms': [[] for _ in monitors], 'force': {s: [] for s in SIDES},
+           'torso': []}
+    for k in range(int(round(seconds / dt))):
+        if targets is not None:
+            cmd = targets(k)
+            if cmd:
+                w.set_joint_targets(cmd)
+        w.step(steps)
+        torso, joints, feet, imu = w.torso_state(), w.joint_state(), w.foot_states(), w.imu()
+        for i, (monitor, phase) in enumerate(monitors):
+            out['terms'][i].append(monitor.update(phase, torso, joints, feet, imu))
+        for s in SIDES:
+            out['force'][s].append(feet[s].force.copy())
+        out['torso'].append(torso)
+        out['t'].append(w.time_s)
+    out['t'] = np.array(out['t'])
+    out['force'] = {s: np.array(f) for s, f in out['force'].items()}
+    return out
+
+
+def series(record: dict, key: str, i: int = 0) -> np.ndarray:
+    """Return monitor ``i``'s term ``key`` over the record's samples."""
+    return np.array([terms[key] for terms in record['terms'][i]])
+
+
+def new_monitor(w: SkateWorld) -> Eq17Monitor:
+    """Return a monitor sampled at the gait's control period."""
+    return Eq17Monitor(w.robot, control_period(w.robot)[0])
+
+
+# -- F_p and α: pushed sideways with a known force ------------------------------------------
+
+def test_sideways_push_reads_the_right_skates_force_and_alpha_90(world):
+    """
+    A sideways push of 0.15·μ_f·M_t·g on the standing skater: F_p within 5%, α 90° ± 5°.
+
+    Step 1: the right skate pushes. The standing skater rocks for about a second under
+    the push (a damped sway, period ~0.3 s) before it holds still; the window is
+    1.2-1.5 s into the push. Both skates' horizontal forces then balance the push within
+    5% (so the right skate's measured force is a grounded reference), and the monitor's
+    F_p is that force's magnitude within 5%.
+    """
+    world.reset()
+    world.step(500)
+    push = np.array([0.0, 0.15 * world.robot.mu_f * weight(world), 0.0])
+    world.push_torso(push, 1.8)
+    monitor = new_monitor(world)
+    r = watch(world, [(monitor, phase_of(world.robot, 1))], 1.5)
+    win = r['t'] - r['t'][0] >= 1.2 - 1e-9
+    total = r['force']['left'][win, :2] + r['force']['right'][win, :2]
+    np.testing.assert_allclose(np.mean(total, axis=0), -push[:2],
+                               atol=0.05 * np.linalg.norm(push))
+    reference = float(np.mean(np.hypot(r['force']['right'][win, 0],
+                                       r['force']['right'][win, 1])))
+    assert reference > 0.2 * push[1], 'the right skate takes a real share'
+    f_p = series(r, 'F_p')[win]
+    assert float(np.mean(f_p)) == pytest.approx(reference, rel=0.05)
+    np.testing.assert_allclose(np.degrees(series(r, 'alpha')[win]), 90.0, atol=5.0)
+    assert max(t.tilt_rad for t in r['torso']) < math.radians(3.0), 'it must not tip'
+
+
+# (push along x, push along y) as shares of μ_f·M_t·g, and the gait step (which skate).
+V_PUSHES = [((0.0, 0.10), 1), ((0.0, 0.10), 4), ((0.05, 0.0), 1), ((0.023, 0.092), 1),
+            ((-0.023, 0.092), 4)]
+
+
+@pytest.mark.parametrize('share, step', V_PUSHES)
+def test_v_stance_push_reads_the_share_statics_gives(free_wheel_world, share, step):
+    """
+    Skates in a V at hip yaw ±0.3 rad, a known push: F_p as statics splits it, α = 90°.
+
+    Wheels without rolling resistance take force only across their skate, so the push
+    P splits as f_L·n_L + f_R·n_R = −P, n at the commanded angles; F_p must read the
+    pushing skate's |f| within 5% and α 90° within 5°, 1.2-1.5 s into the push.
+    """
+    w = free_wheel_world
+    s = 0.3
+    w.reset()
+    w.set_joint_targets({'left_hip_yaw': s, 'right_hip_yaw': -s})
+    w.step(500)
+    push = np.array([share[0], share[1], 0.0]) * w.robot.mu_f * weight(w)
+    normals = np.array([[-math.sin(s), math.cos(s)], [math.sin(s), math.cos(s)]]).T
+    f_left, f_right = np.linalg.solve(normals, -push[:2])
+    phase = phase_of(w.robot, step)
+    expected = abs(f_right if phase.pushing == 'right' else f_left)
+    assert expected > 1.0
+    w.push_torso(push, 1.8)
+    r = watch(w, [(new_monitor(w), phase)], 1.5)
+    win = r['t'] - r['t'][0] >= 1.2 - 1e-9
+    total = r['force']['left'][win, :2] + r['force']['right'][win, :2]
+    np.testing.assert_allclose(np.mean(total, axis=0), -push[:2],
+                               atol=0.05 * np.linalg.norm(push))
+    assert float(np.mean(series(r, 'F_p')[win])) == pytest.approx(expected, rel=0.05)
+    np.testing.assert_allclose(np.degrees(series(r, 'alpha')[win]), 90.0, atol=5.0)
+
+
+# -- β: a skate turned by a known splay ------------------------------------------------------
+
+@pytest.mark.parametrize('side, yaw', [('right', -0.3), ('right', -0.6), ('left', 0.3),
+                                       ('left', 0.1)])
+def test_splayed_skate_at_rest_reads_beta_as_its_hip_yaw(world, side, yaw):
+    """
+    One hip yawed by a known angle, the rest of the standing pose held: β = |yaw| ± 2°.
+
+    At rest (below 0.05 m/s) the travel direction is the torso's heading.
+    """
+    world.reset()
+    world.set_joint_targets({f'{side}_hip_yaw': yaw})
+    world.step(500)
+    step = 1 if side == 'right' else 4
+    r = watch(world, [(new_monitor(world), phase_of(world.robot, step))], 0.1)
+    assert max(np.hypot(*t.linear_velocity[:2]) for t in r['torso']) < 0.05
+    np.testing.assert_allclose(np.degrees(series(r, 'beta')), math.degrees(abs(yaw)),
+                               atol=2.0)
+
+
+def test_rolling_beta_follows_the_travel_not_the_torso_heading(world):
+    """
+    Rolling at 0.5 m/s, both hip yaws turned to −0.2 rad: β = 0 ± 2° for both skates.
+
+    The wheels hold the skates on their line, so the torso turns instead (by ~0.15 rad):
+    the skates then point 0.2 rad off the torso's heading but along the travel, which is
+    the torso's velocity above 0.05 m/s.
+    """
+    yaw = -0.2
+    world.reset(forward_speed=0.5)
+    monitors = [(new_monitor(world), phase_of(world.robot, 1)),
+                (new_monitor(world), phase_of(world.robot, 4))]
+
+    def turn(k):
+        return {'left_hip_yaw': yaw * min(1.0, k / 100), 'right_hip_yaw': yaw * min(1.0, k / 100)}
+    r = watch(world, monitors, 1.0, turn)
+    late = r['t'] >= 0.8
+    torso = r['torso'][-1]
+    feet = world.foot_states()
+    for side in SIDES:
+        assert abs(feet[side].yaw_rad - torso.yaw_rad) == pytest.approx(abs(yaw), abs=0.035)
+    assert abs(torso.yaw_rad) > 0.1, 'the torso turned away from the travel'
+    assert np.hypot(*torso.linear_velocity[:2]) > 0.3
+    for i in range(2):
+        np.testing.assert_allclose(np.degrees(series(r, 'beta', i)[late]), 0.0, atol=2.0)
+
+
+# -- θ̈ and the measured ÿ: wheels at a known rate ------------------------------------------
+
+@pytest.fixture(scope='module')
+def free_roll(world):
+    """
+    Return a 1.5 s free roll from 0.5 m/s holding the standing pose, watched in step 1 and 4.
+
+    0.5 m/s, not 1 m/s: from about 1 m/s up, each wheel's contact manifold holds 4 points
+    instead of 1 and after ~1.4 s the roll's deceleration drifts off C_rr·g (to 80% by
+    2.4 s); at 0.5 m/s the roll decelerates at the rolling-resistance figure throughout.
+    """
+    world.reset(forward_speed=0.5)
+    monitors = [(new_monitor(world), phase_of(world.robot, 1)),
+                (new_monitor(world), phase_of(world.robot, 4))]
+    record = watch(world, monitors, 1.5)
+    record['monitors'] = [m for m, _ in monitors]
+    return record
+
+
+def test_free_roll_theta_ddot_is_minus_c_rr_g_over_r(world, free_roll):
+    """
+    Left (step 1) and right (step 4) stationary wheels: θ̈ = −C_rr·g/r within 5%.
+
+    Exactly, −C_rr·M_t·g / ((M_t + 4·I/r²)·r); C_rr·g/r is 1.4% more.
+    """
+    rb = world.robot
+    exact = -rb.c_rr * rb.total_mass_kg * rb.gravity_mps2 / (
+        effective_mass(rb) * rb.wheel_radius_m)
+    paper = -rb.c_rr * rb.gravity_mps2 / rb.wheel_radius_m
+    settled = free_roll['t'] >= SETTLE_S
+    for i in range(2):
+        theta_ddot = series(free_roll, 'theta_ddot', i)[settled]
+        np.testing.assert_allclose(theta_ddot, exact, rtol=0.05)
+        assert float(np.mean(theta_ddot)) == pytest.approx(paper, rel=0.05)
+
+
+def test_free_roll_measured_y_ddot_is_minus_c_rr_g_and_the_contact_force_agrees(
+        world, free_roll):
+    """
+    In the free roll the measured ÿ is −C_rr·g within 10%, and so is the contact force / M_t.
+
+    The net contact force along travel over M_t and the torso's acceleration agree within
+    5% of C_rr·g at every sample (no external force acts).
+    """
+    rb = world.robot
+    expected = -rb.c_rr * rb.gravity_mps2
+    settled = free_roll['t'] >= SETTLE_S
+    measured = series(free_roll, 'y_ddot_measured')[settled]
+    contact = series(free_roll, 'y_ddot_contact')[settled]
+    np.testing.assert_allclose(measured, expected, rtol=0.10)
+    np.testing.assert_allclose(contact, expected, rtol=0.10)
+    np.testing.assert_allclose(contact, measured, atol=0.05 * abs(expected))
+
+
+@pytest.mark.parametrize('share', [0.07, 0.14])
+def test_push_along_travel_spins_the_wheels_up_at_the_known_rate(world, share):
+    """
+    A forward push F from rest: θ̈ = (F − C_rr·M_t·g) / ((M_t + 4·I/r²)·r) within 5%.
+
+    The measured ÿ is then r·θ̈ within 5%; the floor's force takes no part of the push,
+    so the contact force / M_t reads ÿ − F/M_t.
+    """
+    rb = world.robot
+    world.reset()
+    world.step(500)
+    f = share * rb.mu_f * weight(world)
+    y_ddot = (f - rb.c_rr * rb.total_mass_kg * rb.gravity_mps2) / effective_mass(rb)
+    theta_ddot = y_ddot / rb.wheel_radius_m
+    world.push_torso([f, 0.0, 0.0], 1.5)
+    r = watch(world, [(new_monitor(world), phase_of(world.robot, 1))], 1.2)
+    settled = r['t'] - r['t'][0] >= SETTLE_S
+    np.testing.assert_allclose(series(r, 'theta_ddot')[settled], theta_ddot, rtol=0.05)
+    measured = series(r, 'y_ddot_measured')[settled]
+    np.testing.assert_allclose(measured, y_ddot, rtol=0.05)
+    np.testing.assert_allclose(series(r, 'y_ddot_contact')[settled] + f / rb.total_mass_kg,
+                               measured, atol=0.05 * y_ddot)
+
+
+# -- which skate's wheels: the stationary one, whatever came before -------------------------
+
+def wheel_ramp(monitor: Eq17Monitor, step: int, n: int, rates: dict) -> list:
+    """Feed ``n`` samples at rest in ``step``; wheel rates [rad/s] grow by ``rates`` a sample."""
+    out = []
+    for k in range(n):
+        wheels = {s: (rates[s] * k, rates[s] * k) for s in SIDES}
+        forces = {s: (0.0, 0.0, 20.0) for s in SIDES}
+        axes = {s: (1.0, 0.0, 0.0) for s in SIDES}
+        out.append(monitor.estimate(step, forces, axes, wheels, (0.0, 0.0, 0.0), 0.0))
+    return out
+
+
+@pytest.mark.parametrize('step, stationary', [(3, 'left'), (6, 'right')])
+def test_between_strokes_theta_ddot_reads_the_skate_the_gait_calls_stationary(
+        world, step, stationary):
+    """
+    In steps 3 and 6, θ̈ is the skate still on the floor (phase_at's ``stationary``).
+
+    Also for a monitor that starts there (the monitor node joining a run mid-stroke)
+    or was reset after a stroke of the other leg.
+    """
+    assert phase_of(world.robot, step).stationary == stationary
+    dt = control_period(world.robot)[0]
+    rates = {'left': 0.0, 'right': 0.0}
+    rates[stationary] = 5.0 * dt  # 5 rad/s² on the stationary skate, 0 on the other
+    fresh = new_monitor(world)
+    assert wheel_ramp(fresh, step, 60, rates)[-1]['theta_ddot'] == pytest.approx(5.0)
+    used = new_monitor(world)
+    other = 1 if stationary == 'right' else 4  # the other leg's stroke: other stationary
+    wheel_ramp(used, other, 20, {'left': 0.1, 'right': -0.1})
+    used.reset()
+    assert wheel_ramp(used, step, 60, rates)[-1]['theta_ddot'] == pytest.approx(5.0)
+
+
+def test_stroke_change_does_not_difference_one_skates_wheels_against_the_others(world):
+    """
+    Steps 1-6 with the skates' wheels at different rates: θ̈ jumps by no rate difference.
+
+    Left wheels at 10 rad/s falling at 2 rad/s², right at 20 rad/s falling at 3 rad/s²:
+    θ̈ reads −2 in steps 1-3 and −3 in steps 4-6, and between the two only a blend of
+    them (the low-pass), never the (20 − 10) rad/s / dt a cross-skate difference makes.
+    """
+    dt = control_period(world.robot)[0]
+    monitor = new_monitor(world)
+    per_step = 40
+    out = []
+    for k in range(6 * per_step):
+        step = k // per_step + 1
+        t = k * dt
+        wheels = {'left': (10.0 - 2.0 * t,) * 2, 'right': (20.0 - 3.0 * t,) * 2}
+        forces = {s: (0.0, 0.0, 20.0) for s in SIDES}
+        axes = {s: (1.0, 0.0, 0.0) for s in SIDES}
+        out.append(monitor.estimate(step, forces, axes, wheels, (0.0, 0.0, 0.0), 0.0))
+    theta_ddot = np.array([o['theta_ddot'] for o in out])[per_step:]
+    assert np.all((theta_ddot >= -3.0 - 1e-3) & (theta_ddot <= -2.0 + 1e-3))
+    assert theta_ddot[2 * per_step - 1] == pytest.approx(-2.0)
+    assert theta_ddot[-1] == pytest.approx(-3.0)
+
+
+# -- summary ---------------------------------------------------------------------------------
+
+def test_summary_is_the_agreement_of_its_history(world):
+    """
+    Over 2.5 s of the real gait: summary() is model.agreement of the recorded ÿ series.
+
+    RMSE and correlation are also checked against numpy directly, and ``samples``
+    against the number of updates.
+    """
+    gait = DShapeGait(world.robot)
+    dt, steps = control_period(world.robot)
+    world.reset()
+    gait.reset()
+    monitor = new_monitor(world)
+    steps_fed = []
+    n = int(round(2.5 / dt))
+    for _ in range(n):
+        imu, joints, feet = world.imu(), world.joint_state(), world.foot_states()
+        cmd = gait.command(world.time_s, imu, joints,
+                           {s: f.normal_force for s, f in feet.items()},
+                           world.odometry().speed)
+        world.set_joint_targets(cmd.positions, cmd.velocities)
+        monitor.update(cmd.phase, world.torso_state(), joints, feet, imu)
+        steps_fed.append(cmd.phase.step)
+        world.step(steps)
+    assert set(steps_fed) == {1, 2, 3, 4, 5, 6}
+    h = monitor.history
+    assert all(len(v) == n for v in h.values())
+    s = monitor.summary()
+    paper = agreement(np.array(h['y_ddot_model']), np.array(h['y_ddot_measured']))
+    consistent = agreement(np.array(h['y_ddot_consistent']), np.array(h['y_ddot_measured']))
+    assert s['samples'] == paper['samples'] == n
+    for key in ('rmse_mps2', 'correlation', 'bias_mps2'):
+        assert s[key] == pytest.approx(paper[key], rel=1e-12)
+    assert s['consistent'] == pytest.approx(consistent, rel=1e-12)
+    model, measured = np.array(h['y_ddot_model']), np.array(h['y_ddot_measured'])
+    assert s['rmse_mps2'] == pytest.approx(float(np.sqrt(np.mean((model - measured) ** 2))))
+    assert s['correlation'] == pytest.approx(float(np.corrcoef(model, measured)[0, 1]))
+    between = np.isin(steps_fed, (3, 6))
+    assert np.all(np.array(h['F_p'])[between] == 0.0), 'steps 3 and 6: nothing pushes'
+    assert np.all(np.isnan(np.array(h['alpha'])[between]))
