@@ -129,9 +129,11 @@ class GaitNode(Node):
         msg = JointTrajectory()
         msg.header.stamp = now.to_msg()
         msg.joint_names = list(self.robot.leg_joint_names)
+        # The first point is the command for now (time_from_start 0), as the in-process run
+        # applies it; the next ones extrapolate it with its joint rates.
         dt = self.gait.dt
-        for k in range(1, POINTS_AHEAD + 1):
-            pos = cmd.positions + cmd.velocities * dt * (k - 1)
+        for k in range(POINTS_AHEAD):
+            pos = cmd.positions + cmd.velocities * dt * k
             sec, nanosec = cv.stamp(k * dt)
             msg.points.append(JointTrajectoryPoint(
                 positions=pos.tolist(), velocities=cmd.velocities.tolist(),
@@ -149,6 +151,11 @@ def main(args=None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # A callback caught by Ctrl-C mid-publish fails on the shut-down context; that is
+        # the end of the run, not an error. Anything else is.
+        if rclpy.ok():
+            raise
     finally:
         if node is not None:
             node.destroy_node()

@@ -135,6 +135,11 @@ def main(args=None) -> None:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # A callback caught by Ctrl-C mid-publish fails on the shut-down context; that is
+        # the end of the run, not an error. Anything else is.
+        if rclpy.ok():
+            raise
     finally:
         if node is not None:
             node.destroy_node()
