@@ -58,7 +58,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         files = [write_run_csv(record, out / 'run.csv')]
-        files += plot_run(record, out)
+        bal = robot.config.raw.get('balance', {})
+        band = (bal.get('capture_min_m'), bal.get('capture_max_m'))
+        files += plot_run(record, out, band if None not in band else None)
         files += [fig7_fig8_run(record, out / 'fig7_fig8_run.png'),
                   overlay_model_vs_sim(record, out / 'eq17_overlay.png')]
         (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')

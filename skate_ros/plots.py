@@ -9,7 +9,7 @@ the paper's Y.
 """
 
 from pathlib import Path
-from typing import Dict, List, Sequence, Union
+from typing import Dict, List, Optional, Sequence, Tuple, Union
 
 import matplotlib
 matplotlib.use('Agg')
@@ -25,6 +25,7 @@ D_PATH_PNG = 'd_path.png'
 SPEED_PNG = 'speed.png'
 GAIT_STEP_PNG = 'gait_step.png'
 EQ17_PNG = 'eq17.png'
+BALANCE_PNG = 'balance.png'
 
 #: The six steps (MODEL.md, issue 3): the right skate pushes in 1-3, the left in 4-6.
 STEP_NAMES = {1: 'R pushed out', 2: 'R pushing', 3: 'R air return',
@@ -293,16 +294,62 @@ def plot_eq17(record: Columns, path: Union[str, Path]) -> Path:
     return _save(fig, path)
 
 
-def plot_run(record: Columns, out_dir: Union[str, Path]) -> List[Path]:
+def plot_balance(record: Columns, path: Union[str, Path],
+                 band_m: Optional[Tuple[float, float]] = None) -> Path:
+    """
+    Draw how the balance loop works over a run: capture point, roll, loads, lift-offs.
+
+    Top: the centre of mass's capture point inside the stationary skate's line (positive
+    toward the pushing skate), with the band ``band_m`` [m] (balance.capture_min_m and
+    capture_max_m) in which a lift-off may start; spans where
+    the gait holds a lift-off for balance are marked, air returns shaded. Middle: the
+    IMU's roll. Bottom: the two skates' normal forces (the wheels share the load).
+    """
+    cols = _run_columns(record, 'time_s', 'capture_inside_m', 'holding', 'roll_deg',
+                        'left_fz_n', 'right_fz_n', 'foot_in_air')
+    t = cols['time_s']
+    fig, axes = plt.subplots(3, 1, figsize=(10, 7), sharex=True)
+    ax = axes[0]
+    ax.plot(t, cols['capture_inside_m'] * _MM, color='#253494', lw=1.2,
+            label='capture point inside the stance line')
+    if band_m is not None:
+        ax.axhspan(band_m[0] * _MM, band_m[1] * _MM, color='#a1d99b', alpha=0.3,
+                   label='lift-off allowed')
+    hold = cols['holding'] > 0.5
+    if hold.any():
+        ax.plot(t[hold], cols['capture_inside_m'][hold] * _MM, 'o', ms=3, color='#de2d26',
+                label='lift-off held')
+    ax.axhline(0, color='k', lw=0.6)
+    ax.set_ylabel('capture point [mm]')
+    ax.set_ylim(-100, 150)
+    ax.legend(loc='upper right', fontsize=8)
+    ax.set_title('Balance: lift-off waits for the capture point to be inside the stance line')
+    axes[1].plot(t, cols['roll_deg'], color='#636363', lw=1.0)
+    axes[1].set_ylabel('torso roll [deg]')
+    axes[2].plot(t, cols['left_fz_n'], color='#a50f15', lw=0.8, label='left skate')
+    axes[2].plot(t, cols['right_fz_n'], color='#08519c', lw=0.8, label='right skate')
+    axes[2].set_ylabel('normal force [N]')
+    axes[2].set_xlabel('time [s]')
+    axes[2].legend(loc='upper right', fontsize=8)
+    for a in axes:
+        _shade_air(a, t, cols['foot_in_air'])
+        a.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def plot_run(record: Columns, out_dir: Union[str, Path],
+             band_m: Optional[Tuple[float, float]] = None) -> List[Path]:
     """
     Write a run's PNG plots into ``out_dir`` (created) and return their paths.
 
     ``d_path.png`` (the pushing foot's D, top and side view), ``speed.png`` (forward
     speed), ``gait_step.png`` (step 1-6 and the air phases) and ``eq17.png`` (the
-    equation-(17) monitor); see :func:`plot_d_path`, :func:`plot_speed`,
-    :func:`plot_gait_step` and :func:`plot_eq17`.
+    equation-(17) monitor) and ``balance.png`` (the balance loop, with the lift-off band
+    ``band_m``); see :func:`plot_d_path`, :func:`plot_speed`, :func:`plot_gait_step`,
+    :func:`plot_eq17` and :func:`plot_balance`.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     return [plot_d_path(record, out / D_PATH_PNG), plot_speed(record, out / SPEED_PNG),
-            plot_gait_step(record, out / GAIT_STEP_PNG), plot_eq17(record, out / EQ17_PNG)]
+            plot_gait_step(record, out / GAIT_STEP_PNG), plot_eq17(record, out / EQ17_PNG),
+            plot_balance(record, out / BALANCE_PNG, band_m)]

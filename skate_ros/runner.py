@@ -149,6 +149,8 @@ class SkateRun:
                'odom_speed_mps': odom.speed, 'pushing_right': int(push == 'right'),
                'push_ankle_x_m': ankle[0], 'push_ankle_y_m': ankle[1],
                'push_ankle_z_m': ankle[2], 'splay_rad': cmd.splay_rad,
+               'capture_inside_m': cmd.capture_inside_m, 'holding': int(cmd.holding),
+               'roll_deg': math.degrees(cmd.roll_rad),
                'left_fz_n': feet['left'].normal_force,
                'right_fz_n': feet['right'].normal_force, 'foot_in_air': int(in_air)}
         for name, pos, vel in zip(joints.names, joints.positions, joints.velocities):

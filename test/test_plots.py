@@ -13,6 +13,7 @@ import pytest
 from skate_ros.csvio import read_run_csv, write_run_csv
 from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
 from skate_ros.plots import (
+    plot_balance,
     plot_d_path,
     plot_eq17,
     plot_gait_step,
@@ -97,17 +98,17 @@ def test_stroke_starts():
     assert stroke_starts(step, right).tolist() == [0, 4, 7]
 
 
-def test_plot_run_writes_four_pngs(record, tmp_path):
-    """plot_run writes d_path, speed, gait_step and eq17 PNGs."""
-    paths = plot_run(record, tmp_path / 'plots')
+def test_plot_run_writes_five_pngs(record, tmp_path):
+    """plot_run writes d_path, speed, gait_step, eq17 and balance PNGs."""
+    paths = plot_run(record, tmp_path / 'plots', band_m=(0.015, 0.08))
     assert [p.name for p in paths] == ['d_path.png', 'speed.png', 'gait_step.png',
-                                       'eq17.png']
+                                       'eq17.png', 'balance.png']
     for p in paths:
         _assert_png(p)
 
 
-@pytest.mark.parametrize('plot', [plot_speed, plot_gait_step, plot_eq17, fig7_fig8_run,
-                                  overlay_model_vs_sim])
+@pytest.mark.parametrize('plot', [plot_speed, plot_gait_step, plot_eq17, plot_balance,
+                                  fig7_fig8_run, overlay_model_vs_sim])
 def test_plots_from_csv_columns(plot, csv_columns, tmp_path):
     """Every plot also draws from the CSV's columns."""
     _assert_png(plot(csv_columns, tmp_path / f'{plot.__name__}.png'))

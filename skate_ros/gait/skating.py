@@ -39,6 +39,9 @@ class GaitCommand:
     splay_rad: float
     feet_level: Dict[str, np.ndarray]
     load_delta_m: float
+    capture_inside_m: float = float('nan')   # capture point inside the stance line [m]
+    holding: bool = False                    # the lift-off is held for balance
+    roll_rad: float = 0.0                    # the IMU's torso roll [rad]
 
 
 class DShapeGait:
@@ -76,6 +79,7 @@ class DShapeGait:
         self._clock = 0.0
         self._last_time = None
         self._waited = 0.0
+        self._holding = False
         self._stroke = 0
         self._splay = 0.0
         self._landing = 0.0
@@ -125,7 +129,8 @@ class DShapeGait:
         lifting = ahead.in_air and not now.in_air and ahead.stroke == now.stroke
         xi = self._capture_inside
         ready = xi is None or b.capture_min_m <= xi <= b.capture_max_m
-        if lifting and not ready and self._waited < b.max_wait_s:
+        self._holding = lifting and not ready and self._waited < b.max_wait_s
+        if self._holding:
             self._waited += dt
             return now
         if not ahead.in_air and ahead.ground_phase < 0.5:
@@ -249,4 +254,6 @@ class DShapeGait:
         self._q_prev = positions
         return GaitCommand(positions=positions, velocities=velocities, phase=ph,
                            splay_rad=yaw_push if not ph.in_air else self._splay,
-                           feet_level=feet, load_delta_m=delta)
+                           feet_level=feet, load_delta_m=delta,
+                           capture_inside_m=self._capture_inside, holding=self._holding,
+                           roll_rad=roll)
