@@ -63,6 +63,8 @@ class SkateWorld:
         self._foot_links = {s: {self._index[f'{s}_ankle_roll']}
                             | {self._index[f'{s}_{w}'] for w in WHEELS} for s in SIDES}
         self._link_side = {lk: s for s, links in self._foot_links.items() for lk in links}
+        self._foot_state_links = [self._index[f'{s}_{j}'] for s in SIDES
+                                  for j in ('ankle_roll',) + WHEELS]
         self._configure_dynamics()
         self._lower = np.array([self.robot.joints[n].lower for n in self.robot.leg_joint_names])
         self._upper = np.array([self.robot.joints[n].upper for n in self.robot.leg_joint_names])
@@ -305,43 +307,35 @@ class SkateWorld:
     def foot_states(self) -> Dict[str, FootState]:
         """Return both skates' contact wrenches, poses, clearances and wheel rates."""
         c = self._cid
-        force = {s: np.zeros(3) for s in SIDES}
-        moment_pts = {s: [] for s in SIDES}
-        count = dict.fromkeys(SIDES, 0)
+        rows = {s: [] for s in SIDES}
         for pt in pb.getContactPoints(self.body, self.floor, physicsClientId=c):
             side = self._link_side.get(pt[3])
-            if side is None:
-                continue
-            f = (pt[9] * np.array(pt[7]) + pt[10] * np.array(pt[11])
-                 + pt[12] * np.array(pt[13]))
-            force[side] += f
-            moment_pts[side].append((np.array(pt[6]), f))
-            count[side] += 1
-        out = {}
+            if side is not None:
+                rows[side].append(pt[6] + pt[7] + pt[11] + pt[13] + (pt[9], pt[10], pt[12]))
+        links = pb.getLinkStates(self.body, self._foot_state_links,
+                                 computeForwardKinematics=True, physicsClientId=c)
         wheel_rates = pb.getJointStates(self.body, self._wheels, physicsClientId=c)
+        out = {}
         for k, s in enumerate(SIDES):
-            foot = pb.getLinkState(self.body, self._index[f'{s}_ankle_roll'],
-                                   computeForwardKinematics=True,
-                                   physicsClientId=c)
+            foot, front, rear = links[3 * k:3 * k + 3]
             ankle = np.array(foot[4])
-            rot = quat_to_matrix(np.array(foot[5]))
-            axis = rot[:, 0]
-            wheels = pb.getLinkStates(self.body, [self._index[f'{s}_{w}'] for w in WHEELS],
-                                      computeForwardKinematics=True,
-                                      physicsClientId=c)
-            clearance = min(w[0][2] for w in wheels) - self.robot.wheel_radius_m
-            torque = np.zeros(3)
-            for p, f in moment_pts[s]:
-                torque += np.cross(p - ankle, f)
-            fz = force[s][2]
-            if count[s] and fz > 1e-6:
-                cop = np.array([sum(p[0] * f[2] for p, f in moment_pts[s]) / fz,
-                                sum(p[1] * f[2] for p, f in moment_pts[s]) / fz, 0.0])
+            q = np.array(foot[5])
+            axis = quat_to_matrix(q)[:, 0]
+            if rows[s]:
+                r = np.array(rows[s])
+                # force on the skate = N n + f1 d1 + f2 d2 (pybullet's contact frame)
+                f = r[:, 12:13] * r[:, 3:6] + r[:, 13:14] * r[:, 6:9] + r[:, 14:15] * r[:, 9:12]
+                p = r[:, 0:3]
+                force = f.sum(axis=0)
+                torque = np.cross(p - ankle, f).sum(axis=0)
+                fz = force[2]
+                cop = (np.array([p[:, 0] @ f[:, 2] / fz, p[:, 1] @ f[:, 2] / fz, 0.0])
+                       if fz > 1e-6 else np.full(3, np.nan))
             else:
-                cop = np.full(3, np.nan)
-            out[s] = FootState(side=s, force=force[s], torque=torque, cop=cop,
-                               contacts=count[s], ankle_position=ankle,
-                               orientation=np.array(foot[5]),
+                force, torque, cop = np.zeros(3), np.zeros(3), np.full(3, np.nan)
+            clearance = min(front[0][2], rear[0][2]) - self.robot.wheel_radius_m
+            out[s] = FootState(side=s, force=force, torque=torque, cop=cop,
+                               contacts=len(rows[s]), ankle_position=ankle, orientation=q,
                                yaw_rad=float(math.atan2(axis[1], axis[0])), axis=axis,
                                clearance_m=float(clearance),
                                wheel_rates=(wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
