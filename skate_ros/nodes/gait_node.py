@@ -14,8 +14,6 @@ from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from sensor_msgs.msg import Imu, JointState
@@ -27,6 +25,7 @@ from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES, with_changes
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.params import declare, descriptor, range_spec
+from skate_ros.nodes.spin import run
 from skate_ros.readouts import ImuSample, JointReadout
 from skate_ros.robot import load_robot, SIDES
 
@@ -144,22 +143,7 @@ class GaitNode(Node):
 
 def main(args=None) -> None:
     """Run gait_node until Ctrl-C."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = GaitNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception:
-        # A callback caught by Ctrl-C mid-publish fails on the shut-down context; that is
-        # the end of the run, not an error. Anything else is.
-        if rclpy.ok():
-            raise
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    run(GaitNode, args)
 
 
 if __name__ == '__main__':

@@ -12,8 +12,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 import numpy as np
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from sensor_msgs.msg import Imu, JointState
@@ -23,6 +21,7 @@ from skate_ros.config import ConfigError
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.params import declare, descriptor
+from skate_ros.nodes.spin import run
 from skate_ros.readouts import quat_to_matrix
 from skate_ros.robot import load_robot, SIDES
 
@@ -128,22 +127,7 @@ class MonitorNode(Node):
 
 def main(args=None) -> None:
     """Run monitor_node until Ctrl-C."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = MonitorNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception:
-        # A callback caught by Ctrl-C mid-publish fails on the shut-down context; that is
-        # the end of the run, not an error. Anything else is.
-        if rclpy.ok():
-            raise
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    run(MonitorNode, args)
 
 
 if __name__ == '__main__':

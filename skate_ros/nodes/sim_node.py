@@ -13,8 +13,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TransformStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from rosgraph_msgs.msg import Clock
@@ -26,6 +24,7 @@ from trajectory_msgs.msg import JointTrajectory
 from skate_ros.config import ConfigError
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.params import declare, descriptor
+from skate_ros.nodes.spin import run
 from skate_ros.robot import load_robot, SIDES
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.world import SkateWorld
@@ -248,22 +247,7 @@ class SimNode(Node):
 
 def main(args=None) -> None:
     """Run sim_node until Ctrl-C."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = SimNode()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except Exception:
-        # A callback caught by Ctrl-C mid-publish fails on the shut-down context; that is
-        # the end of the run, not an error. Anything else is.
-        if rclpy.ok():
-            raise
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    run(SimNode, args)
 
 
 if __name__ == '__main__':

@@ -1,0 +1,35 @@
+"""Running a node until Ctrl-C, the Jazzy way, with exit code 0."""
+
+import signal
+from typing import Callable, List, Optional
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+
+
+def run(make_node: Callable[[], Node], args: Optional[List[str]] = None) -> None:
+    """
+    Create a node with ``make_node``, spin it until shutdown, and clean up.
+
+    ``ros2 launch`` forwards Ctrl-C to each node, and a terminal sends it to the whole
+    process group too, so a node may get two: once shutting down, further SIGINTs are
+    ignored so that the clean-up completes and the node exits with code 0.
+    """
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = make_node()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception:
+        # A callback caught by Ctrl-C mid-publish fails on the shut-down context; that is
+        # the end of the run, not an error. Anything else is.
+        if rclpy.ok():
+            raise
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
