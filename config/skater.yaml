@@ -39,7 +39,7 @@ gait:
   control_rate_hz: 200.0       # gait and balance loop rate; physics_rate_hz / this is whole
   stroke_period_s: 0.7         # one stroke = three steps of one leg; a cycle is two strokes
   ground_fraction: 0.8         # share of a stroke the pushing skate is on the floor, (0, 1)
-  push_width_m: 0.05           # how far the pushing skate is pushed out sideways
+  push_width_m: 0.04           # how far the pushing skate is pushed out sideways
   push_length_m: 0.02          # how far back (relative to the hip) it travels in the push
   lift_height_m: 0.02          # wheel clearance at the top of the air return
   hip_height_m: 0.22           # hip joints above the floor (leg length 0.25 m)
@@ -53,9 +53,9 @@ gait:
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).
   tilt_gain: 0.5               # see balance.py
-  single_support_roll_gain: -0.5  # roll feedback in single support (foot under the lean)
+  single_support_roll_gain: 0.5   # roll feedback in single support (foot under the lean)
   tilt_filter_hz: 20.0         # low-pass on the measured tilt [Hz]
-  load_share_gain: 0.0
+  load_share_gain: 0.0          # off: the compliant wheels share the load by themselves
   load_share_limit_m: 0.008    # largest leg-length difference the loop may use
   capture_gain: 1.0            # landing offset per capture-point offset [-]
   heading_gain: 0.0            # rate the torso is turned back over its skate [1/s]; a
@@ -64,6 +64,6 @@ balance:
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
   capture_min_m: 0.015         # lift off only with the CoM's capture point this far inside
   capture_max_m: 0.08          #   the stationary skate's line, and at most this far [m]
-  max_wait_s: 0.3              # longest a lift-off waits for that [s]
+  max_wait_s: 0.5              # longest a lift-off waits for that [s]
   fallen_tilt_rad: 0.6         # a run counts as fallen beyond this torso tilt
   fallen_height_m: 0.25        # ... or with the torso origin below this height

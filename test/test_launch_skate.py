@@ -104,16 +104,25 @@ class TestSkateLaunch(unittest.TestCase):
                                                  RELIABLE)
         cls.executor = SingleThreadedExecutor()
         cls.executor.add_node(cls.node)
-        cls.spinner = threading.Thread(target=cls.executor.spin, daemon=True)
+        cls.stop = threading.Event()
+        cls.spinner = threading.Thread(target=cls._spin, daemon=True)
         cls.spinner.start()
 
     @classmethod
     def tearDownClass(cls):
         """Stop spinning, destroy the node, shut rclpy down."""
-        cls.executor.shutdown()
+        cls.stop.set()
         cls.spinner.join(timeout=10.0)
+        cls.executor.shutdown()
         cls.node.destroy_node()
         rclpy.shutdown()
+
+    @classmethod
+    def _spin(cls):
+        # spin_once in a loop, so that teardown stops the thread before it shuts down
+        # the executor (shutting it down under a spinning thread races its wait set).
+        while not cls.stop.is_set():
+            cls.executor.spin_once(timeout_sec=0.05)
 
     @classmethod
     def _on_message(cls, topic, msg):
@@ -196,7 +205,7 @@ class TestSkateLaunch(unittest.TestCase):
             self.assertEqual(len(m.effort), 16)
 
     def test_odom_x_grows_by_a_metre_in_ten_seconds_of_sim_time(self):
-        """The robot skates: /odom x grows by at least 1 m over 10 s of /clock time."""
+        """The robot skates: /odom x (and the true torso) gain 1 m in 10 s of /clock time."""
         self.wait_for('/clock')
         self.wait_for('/odom')
         self.wait_for('/joint_trajectory')      # the gait is running
@@ -207,10 +216,12 @@ class TestSkateLaunch(unittest.TestCase):
         x1 = self.latest('/odom').pose.pose.position.x
         truth1 = self.latest('/ground_truth/odom').pose.pose.position.x
         self.assertTrue(math.isfinite(x1))
-        self.assertGreaterEqual(
-            x1 - x0, 1.0,
-            f'/odom x went {x0:.3f} -> {x1:.3f} m in 10 s of sim time '
-            f'(ground truth {truth0:.3f} -> {truth1:.3f} m)')
+        moved = (f'/odom x went {x0:.3f} -> {x1:.3f} m in 10 s of sim time '
+                 f'(ground truth {truth0:.3f} -> {truth1:.3f} m)')
+        self.assertGreaterEqual(x1 - x0, 1.0, moved)
+        # Wheels spinning on a fallen robot also turn the odometry: the torso must have
+        # gone the metre too.
+        self.assertGreaterEqual(truth1 - truth0, 1.0, moved)
 
     def test_eq17_names_each_entry(self):
         """/skate/eq17's layout labels name the nine terms, one entry each."""
@@ -240,9 +251,16 @@ class TestSkateLaunch(unittest.TestCase):
                         and words in d['last_error'])
             self.wait_until(refused, 20.0, f'sim_node to report refusing a trajectory ({words})')
         self.assertGreaterEqual(int(self.sim_diagnostics['rejected_trajectories']), 2)
+        # The sim runs on: /joint_states keeps coming, stamped later and later (its rate
+        # is checked by test_joint_states_arrive_at_the_publish_rate_stamped).
+        stamp = self.latest('/joint_states').header.stamp
+        before = stamp.sec + stamp.nanosec * 1e-9
         times = self.joint_states_in(1.0)
-        self.assertGreater(len(times), 0.5 * self.publish_rate_hz,
+        self.assertGreater(len(times), 10,
                            '/joint_states must keep arriving after a refused trajectory')
+        stamp = self.latest('/joint_states').header.stamp
+        self.assertGreater(stamp.sec + stamp.nanosec * 1e-9, before,
+                           'sim time must advance after a refused trajectory')
 
 
 @launch_testing.post_shutdown_test()

@@ -104,16 +104,25 @@ class TestSimNode(unittest.TestCase):
         }
         cls.executor = SingleThreadedExecutor()
         cls.executor.add_node(cls.node)
-        cls.spinner = threading.Thread(target=cls.executor.spin, daemon=True)
+        cls.stop = threading.Event()
+        cls.spinner = threading.Thread(target=cls._spin, daemon=True)
         cls.spinner.start()
 
     @classmethod
     def tearDownClass(cls):
         """Stop spinning, destroy the node, shut rclpy down."""
-        cls.executor.shutdown()
+        cls.stop.set()
         cls.spinner.join(timeout=10.0)
+        cls.executor.shutdown()
         cls.node.destroy_node()
         rclpy.shutdown()
+
+    @classmethod
+    def _spin(cls):
+        # spin_once in a loop, so that teardown stops the thread before it shuts down
+        # the executor (shutting it down under a spinning thread races its wait set).
+        while not cls.stop.is_set():
+            cls.executor.spin_once(timeout_sec=0.05)
 
     @classmethod
     def _on_message(cls, topic, msg):

@@ -56,6 +56,7 @@ class GaitNode(Node):
         given = {f'gait.{k}': v.value for k, v in self.get_parameters_by_prefix('gait').items()}
         given.update({f'balance.{k}': v.value
                       for k, v in self.get_parameters_by_prefix('balance').items()})
+        given['enabled'] = p['enabled']
         try:
             self._apply(given)
         except (ConfigError, ValueError) as err:
@@ -129,10 +130,11 @@ class GaitNode(Node):
         msg.header.stamp = now.to_msg()
         msg.joint_names = list(self.robot.leg_joint_names)
         # The first point is the command for now (time_from_start 0), as the in-process run
-        # applies it; the next ones extrapolate it with its joint rates.
+        # applies it; the next ones hold it (extrapolating with the joint rates made the
+        # robot fall when a trajectory arrived a tick late, as it does on a loaded machine).
         dt = self.gait.dt
         for k in range(POINTS_AHEAD):
-            pos = cmd.positions + cmd.velocities * dt * k
+            pos = cmd.positions
             sec, nanosec = cv.stamp(k * dt)
             msg.points.append(JointTrajectoryPoint(
                 positions=pos.tolist(), velocities=cmd.velocities.tolist(),

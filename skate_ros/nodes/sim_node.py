@@ -65,6 +65,9 @@ class SimNode(Node):
                                                          physics_rate_hz=p['physics_rate_hz']))
             robot = replace(robot, config=config)
         self.world = SkateWorld(robot, gui=p['gui'])
+        # Sim time keeps running across ~/reset (the world restarts at 0): /clock never
+        # jumps back, which would confuse every node on use_sim_time and the TF buffers.
+        self.time_offset = 0.0
         self.follower = TrajectoryFollower(self.world.joint_targets)
         self.paused = False
         self.rejected = 0
@@ -112,7 +115,7 @@ class SimNode(Node):
 
     # -- commands -------------------------------------------------------------------------
     def _on_trajectory(self, msg: JointTrajectory) -> None:
-        now = self.world.time_s
+        now = self.now()
         start = cv.seconds(msg.header.stamp.sec, msg.header.stamp.nanosec) or now
         try:
             points = [(pt.positions, pt.velocities,
@@ -127,7 +130,12 @@ class SimNode(Node):
             return
         self.follower.replace(plan, now)
 
+    def now(self) -> float:
+        """Return the simulation time [s] (monotonic across resets)."""
+        return self.time_offset + self.world.time_s
+
     def _on_reset(self, request, response):
+        self.time_offset += self.world.time_s
         self.world.reset()
         self.follower = TrajectoryFollower(self.world.joint_targets)
         response.success, response.message = True, 'world reset to the standing pose'
@@ -151,7 +159,7 @@ class SimNode(Node):
 
     # -- stepping and publishing ----------------------------------------------------------
     def _advance(self, steps: int) -> None:
-        pos, vel = self.follower.sample(self.world.time_s)
+        pos, vel = self.follower.sample(self.now())
         self.world.set_joint_targets(pos, vel)
         self.world.step(steps)
 
@@ -162,7 +170,7 @@ class SimNode(Node):
 
     def _publish(self) -> None:
         w = self.world
-        stamp = _time(w.time_s)
+        stamp = _time(self.now())
         if self.get_parameter('publish_clock').value:
             self.pub_clock.publish(Clock(clock=stamp))
         js = w.joint_state()
@@ -231,12 +239,12 @@ class SimNode(Node):
         status.level = DiagnosticStatus.WARN if self.rejected else DiagnosticStatus.OK
         status.message = (f'{self.rejected} trajectories refused' if self.rejected
                           else 'running')
-        status.values = [KeyValue(key='sim_time_s', value=f'{self.world.time_s:.3f}'),
+        status.values = [KeyValue(key='sim_time_s', value=f'{self.now():.3f}'),
                          KeyValue(key='rejected_trajectories', value=str(self.rejected)),
                          KeyValue(key='last_error', value=self.last_error),
                          KeyValue(key='paused', value=str(self.paused))]
         arr = DiagnosticArray(status=[status])
-        arr.header.stamp = _time(self.world.time_s)
+        arr.header.stamp = _time(self.now())
         self.pub_diag.publish(arr)
 
     def destroy_node(self) -> None:
