@@ -12,7 +12,6 @@ Skipped with the reason where rclpy, launch_testing or launch_ros is not install
 
 import math
 import os
-import threading
 import time
 import unittest
 
@@ -38,7 +37,6 @@ import launch_testing  # noqa: E402
 import launch_testing.actions  # noqa: E402
 import launch_testing.asserts  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import qos_profile_sensor_data, QoSProfile  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import Imu, JointState  # noqa: E402
@@ -46,9 +44,10 @@ from std_msgs.msg import Float64MultiArray, UInt8  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
 import yaml  # noqa: E402
 
+from ros_listener import TopicListener  # noqa: E402, I100
+
 EQ17_LABELS = ['F_p', 'alpha', 'beta', 'theta_ddot', 'A', 'B_theta_ddot', 'C',
                'y_ddot_model', 'y_ddot_measured']
-SIM_DIAGNOSTICS = 'skate_ros: sim_node'
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {    # topic: (type, QoS of its publisher)
     '/joint_states': (JointState, RELIABLE),
@@ -82,7 +81,7 @@ def generate_test_description():
     ]), {}
 
 
-class TestSkateLaunch(unittest.TestCase):
+class TestSkateLaunch(TopicListener, unittest.TestCase):
     """Runs beside the launched nodes; one subscriber node spun on a thread of its own."""
 
     @classmethod
@@ -91,84 +90,24 @@ class TestSkateLaunch(unittest.TestCase):
         with open(share_path('config', 'skate_ros.yaml')) as f:
             params = yaml.safe_load(f)
         cls.publish_rate_hz = float(params['sim_node']['ros__parameters']['publish_rate_hz'])
-        rclpy.init()
-        cls.node = rclpy.create_node('skate_launch_test')
-        cls.lock = threading.Lock()
-        cls.received = {topic: [] for topic in TOPICS}     # (wall time, message)
-        cls.counts = dict.fromkeys(TOPICS, 0)
-        cls.sim_diagnostics = None
-        for topic, (kind, qos) in TOPICS.items():
-            cls.node.create_subscription(kind, topic,
-                                         lambda m, t=topic: cls._on_message(t, m), qos)
+        cls.start_listening('skate_launch_test', TOPICS)
         cls.pub_traj = cls.node.create_publisher(JointTrajectory, '/joint_trajectory',
                                                  RELIABLE)
-        cls.executor = SingleThreadedExecutor()
-        cls.executor.add_node(cls.node)
-        cls.stop = threading.Event()
-        cls.spinner = threading.Thread(target=cls._spin, daemon=True)
-        cls.spinner.start()
 
     @classmethod
     def tearDownClass(cls):
-        """Stop spinning, destroy the node, shut rclpy down."""
-        cls.stop.set()
-        cls.spinner.join(timeout=10.0)
-        cls.executor.shutdown()
-        cls.node.destroy_node()
-        rclpy.shutdown()
-
-    @classmethod
-    def _spin(cls):
-        # spin_once in a loop, so that teardown stops the thread before it shuts down
-        # the executor (shutting it down under a spinning thread races its wait set).
-        while not cls.stop.is_set():
-            cls.executor.spin_once(timeout_sec=0.05)
-
-    @classmethod
-    def _on_message(cls, topic, msg):
-        with cls.lock:
-            cls.counts[topic] += 1
-            kept = cls.received[topic]
-            kept.append((time.monotonic(), msg))
-            if len(kept) > 4000:
-                del kept[:2000]
-            if topic == '/diagnostics':
-                for status in msg.status:
-                    if status.name == SIM_DIAGNOSTICS:
-                        cls.sim_diagnostics = {kv.key: kv.value for kv in status.values}
+        """Stop listening."""
+        cls.stop_listening()
 
     # -- helpers ---------------------------------------------------------------------------
-    def latest(self, topic):
-        """Return the last message received on ``topic``, or None."""
-        with self.lock:
-            kept = self.received[topic]
-            return kept[-1][1] if kept else None
-
-    def wait_until(self, predicate, timeout_s, what):
-        """Poll ``predicate`` every 50 ms until it is true; fail naming ``what`` otherwise."""
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            value = predicate()
-            if value:
-                return value
-            time.sleep(0.05)
-        self.fail(f'timed out after {timeout_s:g} s waiting for {what}')
-
-    def wait_for(self, topic, timeout_s=STARTUP_TIMEOUT_S):
-        """Return the first message on ``topic`` (waiting for it to arrive)."""
-        return self.wait_until(lambda: self.latest(topic), timeout_s, f'a message on {topic}')
-
     def sim_time(self):
         """Return the latest /clock time [s], or None."""
         clock = self.latest('/clock')
         return None if clock is None else clock.clock.sec + clock.clock.nanosec * 1e-9
 
     def joint_states_in(self, seconds):
-        """Return the wall receipt times of /joint_states over the next ``seconds``."""
-        start = time.monotonic()
-        time.sleep(seconds)
-        with self.lock:
-            return [t for t, _ in self.received['/joint_states'] if t >= start]
+        """Return the /joint_states messages received over the next ``seconds``."""
+        return self.received_in('/joint_states', seconds)
 
     # -- tests -----------------------------------------------------------------------------
     def test_every_topic_arrives(self):
@@ -186,12 +125,19 @@ class TestSkateLaunch(unittest.TestCase):
         self.assertIn(step, range(1, 7), 'gait step must be 1..6')
 
     def test_joint_states_arrive_at_the_publish_rate_stamped(self):
-        """/joint_states at publish_rate_hz within 10% over 3 s of wall time; stamps set."""
+        """
+        /joint_states at publish_rate_hz (of sim time) within 10%; stamps set.
+
+        The rate is counted against the stamps (sim time), so a loaded machine, which slows
+        the whole simulation, does not change it; the wall-clock rate is a benchmark
+        (bench/bench_ros.py).
+        """
         self.wait_for('/joint_states')
         time.sleep(1.0)     # past start-up and any queued burst
-        times = self.joint_states_in(3.0)
-        self.assertGreater(len(times), 10, '/joint_states stopped arriving')
-        rate = (len(times) - 1) / (times[-1] - times[0])
+        received = self.joint_states_in(3.0)
+        self.assertGreater(len(received), 10, '/joint_states stopped arriving')
+        stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in received]
+        rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
         self.assertAlmostEqual(rate, self.publish_rate_hz, delta=0.1 * self.publish_rate_hz,
                                msg=f'/joint_states at {rate:.1f} Hz')
         with self.lock:

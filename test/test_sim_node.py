@@ -12,7 +12,6 @@ Skipped with the reason where rclpy, launch_testing or launch_ros is not install
 
 import math
 import os
-import threading
 import time
 import unittest
 
@@ -38,7 +37,6 @@ import launch_testing.actions  # noqa: E402
 import launch_testing.asserts  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos import qos_profile_sensor_data, QoSProfile  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
@@ -47,6 +45,8 @@ from std_srvs.srv import SetBool, Trigger  # noqa: E402
 from tf2_msgs.msg import TFMessage  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
 import yaml  # noqa: E402
+
+from ros_listener import TopicListener  # noqa: E402, I100
 
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {
@@ -60,7 +60,6 @@ TOPICS = {
     '/tf': (TFMessage, QoSProfile(depth=100)),
     '/diagnostics': (DiagnosticArray, RELIABLE),
 }
-SIM_DIAGNOSTICS = 'skate_ros: sim_node'
 TIMEOUT_S = 60.0
 
 
@@ -77,7 +76,7 @@ def generate_test_description():
     return launch.LaunchDescription([sim, launch_testing.actions.ReadyToTest()]), {'sim': sim}
 
 
-class TestSimNode(unittest.TestCase):
+class TestSimNode(TopicListener, unittest.TestCase):
     """Talks to sim_node over topics, services and parameters, as any ROS user would."""
 
     @classmethod
@@ -85,14 +84,7 @@ class TestSimNode(unittest.TestCase):
         """Start rclpy, subscribe, make the service clients, and spin on a thread."""
         with open(params_file()) as f:
             cls.params = yaml.safe_load(f)['sim_node']['ros__parameters']
-        rclpy.init()
-        cls.node = rclpy.create_node('sim_node_test')
-        cls.lock = threading.Lock()
-        cls.received = {topic: [] for topic in TOPICS}
-        cls.sim_diagnostics = None
-        for topic, (kind, qos) in TOPICS.items():
-            cls.node.create_subscription(kind, topic,
-                                         lambda m, t=topic: cls._on_message(t, m), qos)
+        cls.start_listening('sim_node_test', TOPICS)
         cls.pub_traj = cls.node.create_publisher(JointTrajectory, '/joint_trajectory',
                                                  RELIABLE)
         cls.clients = {
@@ -102,61 +94,13 @@ class TestSimNode(unittest.TestCase):
             'set': cls.node.create_client(SetParameters, '/sim_node/set_parameters'),
             'get': cls.node.create_client(GetParameters, '/sim_node/get_parameters'),
         }
-        cls.executor = SingleThreadedExecutor()
-        cls.executor.add_node(cls.node)
-        cls.stop = threading.Event()
-        cls.spinner = threading.Thread(target=cls._spin, daemon=True)
-        cls.spinner.start()
 
     @classmethod
     def tearDownClass(cls):
-        """Stop spinning, destroy the node, shut rclpy down."""
-        cls.stop.set()
-        cls.spinner.join(timeout=10.0)
-        cls.executor.shutdown()
-        cls.node.destroy_node()
-        rclpy.shutdown()
-
-    @classmethod
-    def _spin(cls):
-        # spin_once in a loop, so that teardown stops the thread before it shuts down
-        # the executor (shutting it down under a spinning thread races its wait set).
-        while not cls.stop.is_set():
-            cls.executor.spin_once(timeout_sec=0.05)
-
-    @classmethod
-    def _on_message(cls, topic, msg):
-        with cls.lock:
-            kept = cls.received[topic]
-            kept.append((time.monotonic(), msg))
-            if len(kept) > 4000:
-                del kept[:2000]
-            if topic == '/diagnostics':
-                for status in msg.status:
-                    if status.name == SIM_DIAGNOSTICS:
-                        cls.sim_diagnostics = {kv.key: kv.value for kv in status.values}
+        """Stop listening."""
+        cls.stop_listening()
 
     # -- helpers ---------------------------------------------------------------------------
-    def latest(self, topic):
-        """Return the last message received on ``topic``, or None."""
-        with self.lock:
-            kept = self.received[topic]
-            return kept[-1][1] if kept else None
-
-    def wait_until(self, predicate, timeout_s, what):
-        """Poll ``predicate`` every 20 ms until it is true; fail naming ``what`` otherwise."""
-        end = time.monotonic() + timeout_s
-        while time.monotonic() < end:
-            value = predicate()
-            if value:
-                return value
-            time.sleep(0.02)
-        self.fail(f'timed out after {timeout_s:g} s waiting for {what}')
-
-    def wait_for(self, topic, timeout_s=TIMEOUT_S):
-        """Return the latest message on ``topic``, waiting for a first one."""
-        return self.wait_until(lambda: self.latest(topic), timeout_s, f'a message on {topic}')
-
     def sim_time(self):
         """Return the latest /clock time [s] (waiting for /clock)."""
         clock = self.wait_for('/clock').clock
@@ -182,13 +126,17 @@ class TestSimNode(unittest.TestCase):
         return self.call('get', GetParameters.Request(names=[name])).values[0]
 
     def joint_states_rate(self, seconds):
-        """Return the /joint_states rate [Hz] over ``seconds`` of wall time."""
-        start = time.monotonic()
-        time.sleep(seconds)
-        with self.lock:
-            times = [t for t, _ in self.received['/joint_states'] if t >= start]
-        self.assertGreater(len(times), 2, '/joint_states stopped arriving')
-        return (len(times) - 1) / (times[-1] - times[0])
+        """
+        Return the /joint_states rate [Hz] of sim time, from ``seconds`` of wall time.
+
+        Counted against the messages' stamps (sim time), not the wall clock, so that a
+        loaded machine, which slows the whole simulation, does not change the answer; the
+        wall-clock rate is a benchmark (bench/bench_ros.py).
+        """
+        stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+                  for m in self.received_in('/joint_states', seconds)]
+        self.assertGreater(len(stamps), 2, '/joint_states stopped arriving')
+        return (len(stamps) - 1) / (stamps[-1] - stamps[0])
 
     def leg_positions(self):
         """Return {joint: position} of the latest /joint_states."""

@@ -24,10 +24,11 @@ from skate_ros.config import ConfigError
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES, with_changes
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.nodes import conversions as cv
-from skate_ros.nodes.params import declare, descriptor, range_spec
+from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
+                                    load_robot_for, range_spec)
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import ImuSample, JointReadout
-from skate_ros.robot import load_robot, SIDES
+from skate_ros.robot import SIDES
 
 POINTS_AHEAD = 3
 
@@ -39,12 +40,11 @@ class GaitNode(Node):
         """Declare parameters (the YAML's gait and balance sections), subscribe, publish."""
         super().__init__('gait_node')
         p = declare(self, {
-            'config_file': ('', descriptor('robot configuration YAML ("" = the package\'s '
-                                           'config/skater.yaml)', read_only=True)),
+            'config_file': config_file_parameter(),
             'enabled': (True, descriptor('skate (true) or hold the standing pose (false)')),
         })
+        robot = load_robot_for(self, p['config_file'])
         try:
-            robot = load_robot(p['config_file'] or None)
             self.gait = DShapeGait(robot)
         except ConfigError as err:
             raise SystemExit(f'gait_node: {err}') from err

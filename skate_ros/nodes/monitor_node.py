@@ -17,13 +17,13 @@ from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, UInt8
 
-from skate_ros.config import ConfigError
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
-from skate_ros.nodes.params import declare, descriptor
+from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
+                                    load_robot_for)
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import quat_to_matrix
-from skate_ros.robot import load_robot, SIDES
+from skate_ros.robot import SIDES
 
 
 class MonitorNode(Node):
@@ -33,15 +33,11 @@ class MonitorNode(Node):
         """Declare parameters, subscribe, and start the sampling timer (sim time)."""
         super().__init__('monitor_node')
         p = declare(self, {
-            'config_file': ('', descriptor('robot configuration YAML ("" = the package\'s '
-                                           'config/skater.yaml)', read_only=True)),
+            'config_file': config_file_parameter(),
             'rate_hz': (200.0, descriptor('sampling rate of the estimators [Hz]', 1.0, 2000.0,
                                           read_only=True)),
         })
-        try:
-            robot = load_robot(p['config_file'] or None)
-        except ConfigError as err:
-            raise SystemExit(f'monitor_node: {err}') from err
+        robot = load_robot_for(self, p['config_file'])
         self.robot = robot
         self.monitor = Eq17Monitor(robot, 1.0 / p['rate_hz'])
         self.step = 1

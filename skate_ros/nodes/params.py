@@ -5,6 +5,9 @@ from typing import Any, Dict, Optional, Tuple
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.node import Node
 
+from skate_ros.config import ConfigError
+from skate_ros.robot import load_robot, Robot
+
 
 def descriptor(text: str, low: Optional[float] = None, high: Optional[float] = None,
                read_only: bool = False) -> ParameterDescriptor:
@@ -39,3 +42,17 @@ def range_spec(ranges: Dict[str, tuple], values: Dict[str, float],
     for name, (low, high, _, _, text) in ranges.items():
         spec[f'{prefix}.{name}'] = (float(values[name]), descriptor(text, low, high))
     return spec
+
+
+def config_file_parameter() -> Tuple[str, ParameterDescriptor]:
+    """Return the spec of the read-only ``config_file`` parameter every node declares."""
+    return ('', descriptor('robot configuration YAML ("" = the package\'s '
+                           'config/skater.yaml)', read_only=True))
+
+
+def load_robot_for(node: Node, config_file: str) -> Robot:
+    """Load the robot named by ``config_file``; a bad file ends the node with its reason."""
+    try:
+        return load_robot(config_file or None)
+    except ConfigError as err:
+        raise SystemExit(f'{node.get_name()}: {err}') from err

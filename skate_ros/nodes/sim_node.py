@@ -21,11 +21,11 @@ from std_srvs.srv import SetBool, Trigger
 from tf2_msgs.msg import TFMessage
 from trajectory_msgs.msg import JointTrajectory
 
-from skate_ros.config import ConfigError
 from skate_ros.nodes import conversions as cv
-from skate_ros.nodes.params import declare, descriptor
+from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
+                                    load_robot_for)
 from skate_ros.nodes.spin import run
-from skate_ros.robot import load_robot, SIDES
+from skate_ros.robot import SIDES
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.world import SkateWorld
 
@@ -42,8 +42,7 @@ class SimNode(Node):
         """Declare parameters, load the robot, and start the publishers and the timer."""
         super().__init__('sim_node')
         p = declare(self, {
-            'config_file': ('', descriptor('robot configuration YAML ("" = the package\'s '
-                                           'config/skater.yaml)', read_only=True)),
+            'config_file': config_file_parameter(),
             'physics_rate_hz': (1000.0, descriptor("physics rate [Hz]; the YAML's if 0",
                                                    0.0, 20000.0, read_only=True)),
             'publish_rate_hz': (200.0, descriptor('sensor publish rate [Hz]', 1.0, 2000.0)),
@@ -53,10 +52,7 @@ class SimNode(Node):
             'publish_clock': (True, descriptor('publish sim time on /clock')),
             'step_count': (10, descriptor('physics steps that ~/step advances', 1, 100000)),
         })
-        try:
-            robot = load_robot(p['config_file'] or None)
-        except ConfigError as err:
-            raise SystemExit(f'sim_node: {err}') from err
+        robot = load_robot_for(self, p['config_file'])
         rate = p['physics_rate_hz']
         if rate > 0 and rate != robot.config.world.physics_rate_hz:
             self.get_logger().warn('physics_rate_hz overrides the YAML: '
