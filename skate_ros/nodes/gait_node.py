@@ -17,9 +17,6 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import UInt8
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
-
 from skate_ros.config import ConfigError
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES, with_changes
 from skate_ros.gait.skating import DShapeGait
@@ -29,6 +26,8 @@ from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import ImuSample, JointReadout
 from skate_ros.robot import SIDES
+from std_msgs.msg import UInt8
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 POINTS_AHEAD = 3
 

@@ -15,8 +15,6 @@ import numpy as np
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension, UInt8
-
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
@@ -24,6 +22,7 @@ from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import quat_to_matrix
 from skate_ros.robot import SIDES
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, UInt8
 
 
 class MonitorNode(Node):

@@ -17,10 +17,6 @@ from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
-from std_srvs.srv import SetBool, Trigger
-from tf2_msgs.msg import TFMessage
-from trajectory_msgs.msg import JointTrajectory
-
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
                                     load_robot_for)
@@ -28,6 +24,9 @@ from skate_ros.nodes.spin import run
 from skate_ros.robot import SIDES
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.world import SkateWorld
+from std_srvs.srv import SetBool, Trigger
+from tf2_msgs.msg import TFMessage
+from trajectory_msgs.msg import JointTrajectory
 
 
 def _time(t: float) -> Time:
