@@ -48,7 +48,7 @@ gait:
   splay_min_rad: 0.15          # toe-out at speed
   speed_margin_mps: 0.3        # splay is set so the push can reach measured speed + this
   com_inside_m: 0.035          # CoM inside the stance skate's line when the other lifts
-  start_ramp_s: 1.0            # the gait grows from standing to full strokes over this
+  start_ramp_s: 2.0            # the gait grows from standing to full strokes over this
 
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).
