@@ -1,22 +1,28 @@
 """
 Balance from what a real robot senses: IMU attitude, joint encoders, foot contact forces.
 
-Four loops, each small (see the README's "How the skater keeps its balance"):
+The loops, each small (see the README's "The gait and how it keeps its balance"):
 
 * **Tilt** (IMU): the feet's targets are planned in a level frame (z up, x along the
   torso's heading) and mapped into the torso frame through a share ``tilt_gain`` of the
   measured, low-passed roll and pitch; with the skates on the floor, the stiff legs then
-  turn the torso back upright. Feedback is on the tilt angle, not its rate (rate feedback
-  through Bullet's stiff position servos oscillates).
-* **Load sharing** (foot forces): with both skates down and stiff legs, Bullet puts the
-  whole weight on one skate and flips it to the other; a slow integrator changes the
-  difference of the two leg lengths (a few mm) until the measured split matches what the
-  centre of mass's place between the skates calls for (the lever rule).
+  turn the torso back upright. In single support the roll is fed back the other way
+  (``single_support_roll_gain``: the stance foot moves under the lean). Feedback is on
+  the tilt angle, not its rate (rate feedback through Bullet's stiff position servos
+  oscillates).
+* **Load sharing** (foot forces): a slow integrator that changes the difference of the two
+  leg lengths (a few mm) until the measured split matches what the centre of mass's place
+  between the skates calls for (the lever rule). Off by default (``load_share_gain`` 0):
+  the compliant wheel contact already shares the load, where rigid contact put the whole
+  weight on one skate and flipped it to the other.
+* **Lift-off gate** (encoders + IMU, in skate_ros.gait.skating): a lift-off waits until the
+  centre of mass's capture point is inside the stationary skate's line.
 * **Landing** (encoders + IMU): the returning skate lands where the centre of mass's
   lateral motion is heading, offset by ``capture_gain`` times its capture-point offset.
 * **Steering** (IMU): the stationary skate is turned into a lateral fall (like a bicycle),
-  by ``lean_steer_gain`` times the lateral speed of the centre of mass over it, and back
-  toward the start heading by ``heading_gain`` times the heading error.
+  by ``lean_steer_gain`` times the lateral speed of the centre of mass over it; a skate in
+  the air is set down along the start heading, and ``heading_gain`` [1/s] turns the torso
+  back over its skate.
 """
 
 import math
