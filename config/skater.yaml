@@ -37,7 +37,7 @@ initial_pose:
 gait:
   # The six-step D-shape skating gait (skate_ros/gait). Lengths [m], times [s], angles [rad].
   control_rate_hz: 200.0       # gait and balance loop rate; physics_rate_hz / this is whole
-  stroke_period_s: 0.6         # one stroke = three steps of one leg; a cycle is two strokes
+  stroke_period_s: 0.7         # one stroke = three steps of one leg; a cycle is two strokes
   ground_fraction: 0.8         # share of a stroke the pushing skate is on the floor, (0, 1)
   push_width_m: 0.04           # how far the pushing skate is pushed out sideways
   push_length_m: 0.02          # how far back (relative to the hip) it travels in the push
