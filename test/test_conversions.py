@@ -85,14 +85,6 @@ def test_yaw_quaternion_is_unit_and_turns_by_yaw_about_z(yaw):
 # -- the foot wrench path, on a real world -----------------------------------------------
 
 @pytest.fixture(scope='module')
-def world():
-    """Yield one SkateWorld (pybullet DIRECT) for the module."""
-    w = SkateWorld()
-    yield w
-    w.close()
-
-
-@pytest.fixture(scope='module')
 def kin(world):
     """Return the leg kinematics the nodes use, from the same robot."""
     return LegKinematics(world.robot)

@@ -44,14 +44,6 @@ SETTLE_S = 0.5
 # -- fixtures and helpers -------------------------------------------------------------------
 
 @pytest.fixture(scope='module')
-def world():
-    """Yield one SkateWorld with the default robot for the module."""
-    w = SkateWorld()
-    yield w
-    w.close()
-
-
-@pytest.fixture(scope='module')
 def free_wheel_world(tmp_path_factory):
     """Yield a world whose configuration differs from the default only in C_rr = 0."""
     text = default_config_path().read_text()

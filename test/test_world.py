@@ -23,14 +23,6 @@ from skate_ros.world import SkateWorld
 LOW_MU = 0.05
 
 
-@pytest.fixture(scope='module')
-def world():
-    """Yield one SkateWorld for the module (reset before each test by ``fresh``)."""
-    w = SkateWorld()
-    yield w
-    w.close()
-
-
 @pytest.fixture(autouse=True)
 def fresh(request):
     """Reset the module's world before each test that uses it."""

@@ -10,7 +10,6 @@ exactly as ``skate run`` uses it.
 from dataclasses import fields
 
 from builtin_interfaces.msg import Duration
-from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
@@ -21,11 +20,11 @@ from skate_ros.config import ConfigError
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES, with_changes
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.nodes import conversions as cv
+from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
                                     load_robot_for, range_spec)
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import ImuSample, JointReadout
-from skate_ros.robot import SIDES
 from std_msgs.msg import UInt8
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -64,16 +63,13 @@ class GaitNode(Node):
         self.robot = robot
         self.imu = None
         self.joints = None
-        self.wrench = {}
         self.speed = 0.0
         self.start = None
         reliable = QoSProfile(depth=10)
         self.create_subscription(Imu, 'imu/data', self._on_imu, qos_profile_sensor_data)
         self.create_subscription(JointState, 'joint_states', self._on_joints, reliable)
         self.create_subscription(Odometry, 'odom', self._on_odom, reliable)
-        for side in SIDES:
-            self.create_subscription(WrenchStamped, f'{side}_foot/wrench',
-                                     lambda m, s=side: self._on_wrench(s, m), reliable)
+        self.wrench = subscribe_foot_forces(self, reliable)
         self.pub_traj = self.create_publisher(JointTrajectory, 'joint_trajectory', reliable)
         self.pub_step = self.create_publisher(UInt8, 'skate/gait_step', reliable)
         self.create_timer(1.0 / self.gait.params.control_rate_hz, self._tick)
@@ -109,10 +105,6 @@ class GaitNode(Node):
 
     def _on_odom(self, m: Odometry) -> None:
         self.speed = m.twist.twist.linear.x
-
-    def _on_wrench(self, side: str, m: WrenchStamped) -> None:
-        f = m.wrench.force
-        self.wrench[side] = np.array([f.x, f.y, f.z])
 
     def _tick(self) -> None:
         if self.imu is None or self.joints is None or len(self.wrench) < 2:

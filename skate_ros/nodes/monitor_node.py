@@ -9,7 +9,6 @@ skate_ros.monitor.Eq17Monitor, exactly as ``skate run`` uses them.
 import math
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.node import Node
@@ -17,6 +16,7 @@ from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from sensor_msgs.msg import Imu, JointState
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
+from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
                                     load_robot_for)
 from skate_ros.nodes.spin import run
@@ -44,15 +44,12 @@ class MonitorNode(Node):
         self.wheels = None
         self.orientation = None
         self.truth = None
-        self.wrench = {}
         reliable = QoSProfile(depth=10)
         self.create_subscription(JointState, 'joint_states', self._on_joints, reliable)
         self.create_subscription(Imu, 'imu/data', self._on_imu, qos_profile_sensor_data)
         self.create_subscription(Odometry, 'ground_truth/odom', self._on_truth, reliable)
         self.create_subscription(UInt8, 'skate/gait_step', self._on_step, reliable)
-        for side in SIDES:
-            self.create_subscription(WrenchStamped, f'{side}_foot/wrench',
-                                     lambda m, s=side: self._on_wrench(s, m), reliable)
+        self.wrench = subscribe_foot_forces(self, reliable)
         self.pub_terms = self.create_publisher(Float64MultiArray, 'skate/eq17', reliable)
         self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', reliable)
         self.create_timer(1.0 / p['rate_hz'], self._tick)
@@ -77,10 +74,6 @@ class MonitorNode(Node):
 
     def _on_step(self, m: UInt8) -> None:
         self.step = int(m.data)
-
-    def _on_wrench(self, side: str, m: WrenchStamped) -> None:
-        f = m.wrench.force
-        self.wrench[side] = np.array([f.x, f.y, f.z])
 
     def _tick(self) -> None:
         if self.legs is None or self.orientation is None or self.truth is None or \

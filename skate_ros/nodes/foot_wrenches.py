@@ -1,0 +1,29 @@
+"""Subscribing to both skates' contact wrenches (/left_foot/wrench, /right_foot/wrench)."""
+
+from typing import Dict
+
+from geometry_msgs.msg import WrenchStamped
+import numpy as np
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+
+from skate_ros.robot import SIDES
+
+
+def subscribe_foot_forces(node: Node, qos: QoSProfile) -> Dict[str, np.ndarray]:
+    """
+    Subscribe ``node`` to both skates' wrenches; return the dict they keep up to date.
+
+    The dict maps 'left' and 'right' to the latest contact force [N] in that skate's
+    ``<side>_foot_link`` frame; a side is missing until its first message.
+    """
+    latest: Dict[str, np.ndarray] = {}
+
+    def keep(side: str, msg: WrenchStamped) -> None:
+        f = msg.wrench.force
+        latest[side] = np.array([f.x, f.y, f.z])
+
+    for side in SIDES:
+        node.create_subscription(WrenchStamped, f'{side}_foot/wrench',
+                                 lambda m, s=side: keep(s, m), qos)
+    return latest
