@@ -149,6 +149,8 @@ class SkateWorld:
         self._v_prev = np.array([forward_speed + extra[0], extra[1], 0.0])
         self._accel = np.zeros(3)
         self._accel_window = 0.0
+        self._contact_sums = {side: [0.0] * 8 for side in SIDES}
+        self._contact_window = 0.0
         self._odom = OdometryIntegrator(self.robot.wheel_radius_m)
 
     def set_joint_targets(self, positions: Targets,
@@ -255,14 +257,40 @@ class SkateWorld:
             self._odom.update(self.dt, [w[1] for w in wheels], loads, ang[2])
 
     def _normal_loads(self) -> Tuple[float, float]:
-        left = right = 0.0
+        """
+        Return each skate's normal load [N] this step, and add its wrench to the window.
+
+        Per skate the window sums the contact force (x, y, z), its moment about the odom
+        origin and the moments of the normal force that place the centre of pressure, so
+        that foot_states reports the mean over the steps since it was last called (a
+        force sensor's anti-alias averaging), not a sample of the last step.
+        """
+        sums = self._contact_sums
+        loads = {'left': 0.0, 'right': 0.0}
+        counts = {'left': 0, 'right': 0}
         for pt in pb.getContactPoints(self.body, self.floor, physicsClientId=self._cid):
             side = self._link_side.get(pt[3])
-            if side == 'left':
-                left += pt[9]
-            elif side == 'right':
-                right += pt[9]
-        return left, right
+            if side is None:
+                continue
+            (px, py, pz), n, d1, d2 = pt[6], pt[7], pt[11], pt[13]
+            fn, f1, f2 = pt[9], pt[10], pt[12]
+            loads[side] += fn
+            counts[side] += 1
+            fx = fn * n[0] + f1 * d1[0] + f2 * d2[0]
+            fy = fn * n[1] + f1 * d1[1] + f2 * d2[1]
+            fz = fn * n[2] + f1 * d1[2] + f2 * d2[2]
+            a = sums[side]
+            a[0] += fx
+            a[1] += fy
+            a[2] += fz
+            a[3] += py * fz - pz * fy
+            a[4] += pz * fx - px * fz
+            a[5] += px * fy - py * fx
+            a[6] += px * fz
+            a[7] += py * fz
+        self._contact_window += 1.0
+        self._contact_counts = counts
+        return loads['left'], loads['right']
 
     # -- readouts -----------------------------------------------------------------------
     def joint_state(self) -> JointReadout:
@@ -305,13 +333,22 @@ class SkateWorld:
                          accel_window_s=window)
 
     def foot_states(self) -> Dict[str, FootState]:
-        """Return both skates' contact wrenches, poses, clearances and wheel rates."""
+        """
+        Return both skates' contact wrenches, poses, clearances and wheel rates.
+
+        ``force``, ``torque`` and ``cop`` are the means over the physics steps since the
+        previous call (the contact of one step, read alone, is a biased sample: the first
+        step after a new servo target carries most of its correction); ``contacts`` is the
+        last step's count of contact points.
+        """
         c = self._cid
-        rows = {s: [] for s in SIDES}
-        for pt in pb.getContactPoints(self.body, self.floor, physicsClientId=c):
-            side = self._link_side.get(pt[3])
-            if side is not None:
-                rows[side].append(pt[6] + pt[7] + pt[11] + pt[13] + (pt[9], pt[10], pt[12]))
+        if self._contact_window == 0:
+            self._normal_loads()        # no step since the last read: this instant's contact
+        window = self._contact_window
+        sums = {side: np.array(a) / window for side, a in self._contact_sums.items()}
+        counts = self._contact_counts
+        self._contact_sums = {side: [0.0] * 8 for side in SIDES}
+        self._contact_window = 0.0
         links = pb.getLinkStates(self.body, self._foot_state_links,
                                  computeForwardKinematics=True, physicsClientId=c)
         wheel_rates = pb.getJointStates(self.body, self._wheels, physicsClientId=c)
@@ -321,21 +358,16 @@ class SkateWorld:
             ankle = np.array(foot[4])
             q = np.array(foot[5])
             axis = quat_to_matrix(q)[:, 0]
-            if rows[s]:
-                r = np.array(rows[s])
-                # force on the skate = N n + f1 d1 + f2 d2 (pybullet's contact frame)
-                f = r[:, 12:13] * r[:, 3:6] + r[:, 13:14] * r[:, 6:9] + r[:, 14:15] * r[:, 9:12]
-                p = r[:, 0:3]
-                force = f.sum(axis=0)
-                torque = np.cross(p - ankle, f).sum(axis=0)
-                fz = force[2]
-                cop = (np.array([p[:, 0] @ f[:, 2] / fz, p[:, 1] @ f[:, 2] / fz, 0.0])
-                       if fz > 1e-6 else np.full(3, np.nan))
-            else:
-                force, torque, cop = np.zeros(3), np.zeros(3), np.full(3, np.nan)
+            a = sums[s]
+            force = a[0:3]
+            # moment about the ankle = moment about the origin − ankle × force
+            torque = a[3:6] - np.cross(ankle, force)
+            fz = force[2]
+            cop = (np.array([a[6] / fz, a[7] / fz, 0.0]) if fz > 1e-6
+                   else np.full(3, np.nan))
             clearance = min(front[0][2], rear[0][2]) - self.robot.wheel_radius_m
             out[s] = FootState(side=s, force=force, torque=torque, cop=cop,
-                               contacts=len(rows[s]), ankle_position=ankle, orientation=q,
+                               contacts=counts[s], ankle_position=ankle, orientation=q,
                                yaw_rad=float(math.atan2(axis[1], axis[0])), axis=axis,
                                clearance_m=float(clearance),
                                wheel_rates=(wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))

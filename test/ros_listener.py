@@ -6,6 +6,7 @@ node on a thread of its own, keeps what arrives with its wall receipt time, and 
 sim_node's /diagnostics status.
 """
 
+import statistics
 import threading
 import time
 
@@ -13,6 +14,20 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
 SIM_DIAGNOSTICS = 'skate_ros: sim_node'
+
+
+def stamp_rate_hz(messages):
+    """
+    Return the publish rate [Hz] of sim time from the messages' header stamps.
+
+    The rate is one over the median spacing of the distinct stamps: a subscriber that falls
+    behind on a loaded machine drops messages from its KEEP_LAST queue, which leaves gaps
+    (that a count over the time span would turn into a lower rate) but does not change the
+    spacing of the messages it did receive.
+    """
+    stamps = sorted({m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in messages})
+    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+    return 1.0 / statistics.median(gaps) if gaps else float('nan')
 
 
 class TopicListener:

@@ -44,7 +44,7 @@ from std_msgs.msg import Float64MultiArray, UInt8  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
 import yaml  # noqa: E402
 
-from ros_listener import TopicListener  # noqa: E402, I100
+from ros_listener import stamp_rate_hz, TopicListener  # noqa: E402, I100
 
 EQ17_LABELS = ['F_p', 'alpha', 'beta', 'theta_ddot', 'A', 'B_theta_ddot', 'C',
                'y_ddot_model', 'y_ddot_measured']
@@ -128,16 +128,15 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         """
         /joint_states at publish_rate_hz (of sim time) within 10%; stamps set.
 
-        The rate is counted against the stamps (sim time), so a loaded machine, which slows
-        the whole simulation, does not change it; the wall-clock rate is a benchmark
-        (bench/bench_ros.py).
+        The rate is the stamps' median spacing (sim time), so a loaded machine, which slows
+        the whole simulation and may make this subscriber drop messages, does not change
+        it; the wall-clock rate is a benchmark (bench/bench_ros.py).
         """
         self.wait_for('/joint_states')
         time.sleep(1.0)     # past start-up and any queued burst
         received = self.joint_states_in(3.0)
         self.assertGreater(len(received), 10, '/joint_states stopped arriving')
-        stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in received]
-        rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
+        rate = stamp_rate_hz(received)
         self.assertAlmostEqual(rate, self.publish_rate_hz, delta=0.1 * self.publish_rate_hz,
                                msg=f'/joint_states at {rate:.1f} Hz')
         with self.lock:

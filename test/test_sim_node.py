@@ -46,7 +46,7 @@ from tf2_msgs.msg import TFMessage  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
 import yaml  # noqa: E402
 
-from ros_listener import TopicListener  # noqa: E402, I100
+from ros_listener import stamp_rate_hz, TopicListener  # noqa: E402, I100
 
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {
@@ -129,14 +129,14 @@ class TestSimNode(TopicListener, unittest.TestCase):
         """
         Return the /joint_states rate [Hz] of sim time, from ``seconds`` of wall time.
 
-        Counted against the messages' stamps (sim time), not the wall clock, so that a
-        loaded machine, which slows the whole simulation, does not change the answer; the
-        wall-clock rate is a benchmark (bench/bench_ros.py).
+        The stamps' median spacing (sim time), not a count over the wall clock, so that a
+        loaded machine, which slows the whole simulation and may make this subscriber drop
+        messages, does not change the answer; the wall-clock rate is a benchmark
+        (bench/bench_ros.py).
         """
-        stamps = [m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-                  for m in self.received_in('/joint_states', seconds)]
-        self.assertGreater(len(stamps), 2, '/joint_states stopped arriving')
-        return (len(stamps) - 1) / (stamps[-1] - stamps[0])
+        received = self.received_in('/joint_states', seconds)
+        self.assertGreater(len(received), 2, '/joint_states stopped arriving')
+        return stamp_rate_hz(received)
 
     def leg_positions(self):
         """Return {joint: position} of the latest /joint_states."""

@@ -86,6 +86,51 @@ def test_contact_forces_at_rest_carry_the_weight(world):
     assert world.other_contacts() == 0, 'only the wheels may touch the floor'
 
 
+def linear_momentum(w: SkateWorld) -> np.ndarray:
+    """Return the whole robot's linear momentum [kg·m/s], odom frame, from pybullet's links."""
+    import pybullet as pb
+    c, body = w._cid, w.body
+    p = pb.getDynamicsInfo(body, -1, physicsClientId=c)[0] * np.array(
+        pb.getBaseVelocity(body, physicsClientId=c)[0])
+    links = range(pb.getNumJoints(body, physicsClientId=c))
+    for j, state in zip(links, pb.getLinkStates(body, list(links), computeLinkVelocity=1,
+                                                 physicsClientId=c)):
+        p = p + pb.getDynamicsInfo(body, j, physicsClientId=c)[0] * np.array(state[6])
+    return p
+
+
+def test_foot_forces_are_the_mean_over_the_control_period(world):
+    """
+    Skating, the skates' forces read once per 5 physics steps account for the momentum.
+
+    The floor's forces and gravity are the only forces on the robot, so the reported
+    forces, each the mean over its 5 steps, times 5 dt, plus M·g·t, must add up to the
+    change of the robot's linear momentum. The last step's contact alone, sampled like
+    this, missed it by about 0.7 N along x.
+    """
+    from skate_ros.gait.skating import DShapeGait
+    gait = DShapeGait(world.robot)
+    world.reset()
+    gait.reset()
+    feet = world.foot_states()
+    mass = world.robot.total_mass_kg
+    start = linear_momentum(world)
+    impulse = np.zeros(3)
+    ticks = 600
+    for _ in range(ticks):
+        cmd = gait.command(world.time_s, world.imu(), world.joint_state(),
+                           {s: f.normal_force for s, f in feet.items()},
+                           world.odometry().speed)
+        world.set_joint_targets(cmd.positions, cmd.velocities)
+        world.step(5)
+        feet = world.foot_states()
+        impulse += sum(f.force for f in feet.values()) * 5 * world.dt
+    impulse[2] -= mass * world.robot.gravity_mps2 * ticks * 5 * world.dt
+    change = linear_momentum(world) - start
+    assert change[0] > 0.2, 'the gait must have got the robot going'
+    assert np.all(np.abs(impulse - change) < 0.01), (impulse, change)
+
+
 def test_imu_reads_plus_g_up_at_rest(world):
     """At rest the IMU's specific force is +g along z within 1% and ~0 along x and y."""
     settle(world)
