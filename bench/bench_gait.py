@@ -9,6 +9,7 @@ import json
 
 import numpy as np
 
+from skate_ros.robot import load_robot
 from skate_ros.runner import perturbation, run_skating, RunOptions, SkateRun
 
 
@@ -51,16 +52,23 @@ def main() -> None:
         s, _ = run_skating(RunOptions(duration_s=a.duration, seed=seed))
         runs.append(s)
         print(f'seed {seed:2d}: {s["distance_m"]:6.2f} m, mean {s["mean_speed_mps"]:.3f} m/s, '
-              f'Froude {s["froude"]:.4f}, air {s["air_fraction"]:.2f}, '
+              f'Froude {s["froude"]:.4f}, last 5 s {s["sustained_speed_mps"]:.3f} m/s, '
+              f'air {s["air_fraction"]:.2f}, F_p/N {s["push_friction_use"]:.2f}, '
               f'fell {s["fell_at_s"] if s["fell"] else "no"}, rtf {s["real_time_factor"]:.2f}',
               flush=True)
     falls = sum(r['fell'] for r in runs)
     ok = [r for r in runs if not r['fell']]
     print(f'falls: {falls} of {len(runs)} runs of {a.duration:g} s')
     if ok:
+        robot = load_robot()
+        g, leg = robot.gravity_mps2, robot.leg_length_m
+        last = np.mean([r['sustained_speed_mps'] for r in ok])
         print(f'no-fall runs: mean speed {np.mean([r["mean_speed_mps"] for r in ok]):.3f} m/s, '
-              f'Froude {np.mean([r["froude"] for r in ok]):.4f}, air fraction '
-              f'{np.mean([r["air_fraction"] for r in ok]):.3f}')
+              f'Froude {np.mean([r["froude"] for r in ok]):.4f}; last 5 s {last:.3f} m/s, '
+              f'Froude {last * last / (g * leg):.4f}; air fraction '
+              f'{np.mean([r["air_fraction"] for r in ok]):.3f}; pushing skate F_p/N '
+              f'{np.mean([r["push_friction_use"] for r in ok]):.2f} (median; mu_f '
+              f'{robot.mu_f:g})')
     survived = [j for j in a.impulses if push_survived(j)]
     print(json.dumps({'largest_sideways_impulse_survived_Ns': max(survived) if survived
                       else 0.0, 'tried_Ns': a.impulses}))

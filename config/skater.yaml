@@ -39,16 +39,19 @@ gait:
   control_rate_hz: 200.0       # gait and balance loop rate; physics_rate_hz / this is whole
   stroke_period_s: 0.7         # one stroke = three steps of one leg; a cycle is two strokes
   ground_fraction: 0.8         # share of a stroke the pushing skate is on the floor, (0, 1)
-  push_width_m: 0.04           # how far the pushing skate is pushed out sideways
+  push_width_m: 0.07           # how far the pushing skate is pushed out sideways
   push_length_m: 0.02          # how far back (relative to the hip) it travels in the push
   lift_height_m: 0.02          # wheel clearance at the top of the air return
-  hip_height_m: 0.22           # hip joints above the floor (leg length 0.25 m)
+  hip_height_m: 0.19           # hip joints above the floor (leg length 0.25 m): a crouch
   stance_width_m: 0.085        # distance between the two skates' lines when together
   splay_max_rad: 0.7           # toe-out of the pushing skate from rest
   splay_min_rad: 0.15          # toe-out at speed
   speed_margin_mps: 0.3        # splay is set so the push can reach measured speed + this
-  com_inside_m: 0.035          # CoM inside the stance skate's line when the other lifts
-  start_ramp_s: 2.0            # the gait grows from standing to full strokes over this
+  com_inside_m: 0.03           # CoM inside the stance skate's line when the other lifts
+  com_shift_fraction: 1.0      # share of the push over which the CoM crosses from the pushing
+                               # skate's side to com_inside_m inside the stance skate's, (0, 1]
+  start_ramp_s: 4.0            # the gait grows from standing to full strokes over this
+  crouch_time_s: 1.0           # ... and crouches from the standing pose to hip_height_m
 
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).
@@ -62,6 +65,7 @@ balance:
                                # returning skate lands along the start heading
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
+  lean_steer_speed_gain: 0.5   # ... plus this much per m/s of forward speed [rad s²/m²]
   capture_min_m: 0.015         # lift off only with the CoM's capture point this far inside
   capture_max_m: 0.08          #   the stationary skate's line, and at most this far [m]
   max_wait_s: 0.5              # longest a lift-off waits for that [s]

@@ -82,7 +82,10 @@ def format_summary(s: dict) -> str:
         f'skate run ({s["scenario"]}, seed {s["seed"]}): {s["sim_time_s"]:.2f} s simulated',
         f'  distance        {s["distance_m"]:.3f} m along the start heading '
         f'(lateral {s["lateral_m"]:+.3f} m)',
-        f'  mean speed      {s["mean_speed_mps"]:.3f} m/s   Froude {s["froude"]:.4f}',
+        f'  mean speed      {s["mean_speed_mps"]:.3f} m/s   Froude {s["froude"]:.4f}   '
+        f'last 5 s {s["sustained_speed_mps"]:.3f} m/s',
+        f'  pushes          F_p / N of the pushing skate {s["push_friction_use"]:.2f} '
+        f'(median; the grip caps it at μ_f)',
         f'  cycles          {s["cycles"]}   air fraction {s["air_fraction"]:.3f}',
         f'  fell            {"yes, at %.2f s" % s["fell_at_s"] if s["fell"] else "no"}'
         f'   max tilt {s["max_tilt_deg"]:.1f} deg',

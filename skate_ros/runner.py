@@ -36,6 +36,9 @@ class RunOptions:
     stop_on_fall: bool = True
 
 
+SUSTAINED_WINDOW_S = 5.0   # sustained_speed_mps: the mean speed over the run's last 5 s
+
+
 @dataclass
 class RunRecord:
     """Per-tick samples of a run (numpy arrays after :meth:`SkateRun.run`)."""
@@ -177,6 +180,8 @@ class SkateRun:
             'mean_speed_mps': speed,
             'final_speed_mps': float(torso.linear_velocity[0]),
             'froude': speed * speed / (g * self.robot.leg_length_m),
+            'sustained_speed_mps': self._sustained_speed(SUSTAINED_WINDOW_S),
+            'push_friction_use': self._push_friction_use(),
             'cycles': int(sim // self.gait.params.cycle_period_s),
             'fell': fell_at is not None,
             'fell_at_s': fell_at,
@@ -187,6 +192,30 @@ class SkateRun:
             'real_time_factor': sim / wall if wall > 0 else None,
             'eq17': self.monitor.summary(),
         }
+
+    def _sustained_speed(self, window_s: float) -> float:
+        """Return the torso's mean speed along x [m/s] over the run's last ``window_s``."""
+        t, x = self.record.array('time_s'), self.record.array('x_m')
+        if len(t) < 2:
+            return 0.0
+        k = int(np.searchsorted(t, t[-1] - window_s))
+        k = min(k, len(t) - 2)
+        return float((x[-1] - x[k]) / (t[-1] - t[k]))
+
+    def _push_friction_use(self) -> float:
+        """
+        Return the median of F_p / N of the pushing skate while it pushes (steps 1-2, 4-5).
+
+        F_p is its horizontal contact force, N its normal force (samples with N > 2 N).
+        Near μ_f, the pushes are as hard as the skate's grip allows: its wheels begin to
+        slide sideways.
+        """
+        step = self.record.array('step')
+        right = self.record.array('pushing_right') > 0
+        normal = np.where(right, self.record.array('right_fz_n'), self.record.array('left_fz_n'))
+        f_p = self.record.array('eq17_F_p')
+        pushing = np.isin(step, (1, 2, 4, 5)) & (normal > 2.0)
+        return float(np.median(f_p[pushing] / normal[pushing])) if pushing.any() else 0.0
 
     def close(self) -> None:
         """Close the world."""

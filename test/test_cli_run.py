@@ -12,7 +12,8 @@ def test_skate_run_json_summary_and_files(tmp_path, capsys):
     assert main(['run', '--duration', '2', '--json', '--out', str(tmp_path)]) == 0
     summary = json.loads(capsys.readouterr().out)
     for key in ('sim_time_s', 'distance_m', 'mean_speed_mps', 'froude', 'cycles', 'fell',
-                'max_tilt_deg', 'physics_steps_per_s', 'real_time_factor', 'air_fraction'):
+                'max_tilt_deg', 'physics_steps_per_s', 'real_time_factor', 'air_fraction',
+                'sustained_speed_mps', 'push_friction_use'):
         assert key in summary, key
     assert summary['sim_time_s'] == 2.0
     assert {'rmse_mps2', 'correlation', 'samples'} <= set(summary['eq17'])

@@ -142,8 +142,9 @@ def test_wrench_in_foot_rotated_back_with_the_foot_orientation_is_the_world_wren
     for side, foot in world.foot_states().items():
         force, torque = cv.wrench_in_foot(foot)
         rot = quat_to_matrix(foot.orientation)
-        np.testing.assert_allclose(cv.wrench_in_world(force, rot), foot.force, atol=1e-9)
-        np.testing.assert_allclose(rot @ torque, foot.torque, atol=1e-9)
+        # 1e-7 N: a float quaternion's rotation, applied and undone, on forces of ~40 N.
+        np.testing.assert_allclose(cv.wrench_in_world(force, rot), foot.force, atol=1e-7)
+        np.testing.assert_allclose(rot @ torque, foot.torque, atol=1e-7)
 
 
 def test_foot_forces_world_recovers_the_world_forces_at_rest(world, kin):

@@ -56,6 +56,30 @@ def test_d_path_continuous_at_step_boundaries(params):
             assert getattr(a, rate) == pytest.approx(getattr(b, rate), abs=1e-3)
 
 
+def test_planned_feet_do_not_jump_when_the_skates_swap_roles(robot):
+    """
+    Where the skates are planned relative to the CoM is continuous across strokes.
+
+    At a stroke's end the returning skate comes to rest beside the stationary one and the
+    next push starts from rest, so, fed one standing readout (nothing but the plan
+    changes), neither skate's level-frame target may move 1 mm in the tick the roles swap.
+    """
+    with SkateWorld(robot) as w:
+        imu, joints = w.imu(), w.joint_state()
+    gait = DShapeGait(robot)
+    forces = {'left': 20.0, 'right': 20.0}
+    p = gait.params
+    t, prev, jumps = p.start_ramp_s + p.stroke_period_s, None, []
+    while len(jumps) < 3:
+        cmd = gait.command(t, imu, joints, forces, 0.5)
+        if prev is not None and cmd.phase.stroke != prev.phase.stroke:
+            jumps.append(max(float(np.linalg.norm(cmd.feet_level[s] - prev.feet_level[s]))
+                             for s in ('left', 'right')))
+        prev = cmd
+        t += gait.dt
+    assert max(jumps) < 1e-3, jumps
+
+
 def test_d_is_pushed_out_on_the_floor_and_returned_in_the_air(params):
     mid_push = d_offset(params, 0.5, 0.0, False)
     mid_air = d_offset(params, 1.0, 0.5, True)
@@ -92,7 +116,8 @@ def test_steps_4_to_6_mirror_steps_1_to_3(robot):
     q[6:12] = _mirror(q[0:6])
     joints = replace(joints, positions=q)
     base = DShapeGait(robot)
-    params = with_changes(base.params, start_ramp_s=0.0)
+    # No start-up transient (strokes growing, the crouch) to tell the strokes apart.
+    params = with_changes(base.params, start_ramp_s=0.0, crouch_time_s=0.0)
     period = params.stroke_period_s
     for frac in (0.1, 0.3, 0.5, 0.7, 0.9):
         first = DShapeGait(robot, params)
@@ -122,7 +147,8 @@ def test_ik_round_trip_across_the_path(robot):
 
 @pytest.mark.parametrize('field, value', [
     ('stroke_period_s', -0.7), ('ground_fraction', 0.0), ('ground_fraction', 1.0),
-    ('ground_fraction', 1.5), ('push_width_m', float('nan'))])
+    ('ground_fraction', 1.5), ('push_width_m', float('nan')), ('com_shift_fraction', 0.0),
+    ('com_shift_fraction', 1.2)])
 def test_bad_gait_parameters_are_refused_by_name(robot, field, value):
     raw = dict(robot.config.raw)
     raw['gait'] = dict(raw['gait'], **{field: value})
@@ -142,6 +168,11 @@ def test_ten_second_run_skates_forward_with_a_lifted_return():
     assert summary['distance_m'] > 1.0
     assert summary['air_fraction'] >= 0.1
     assert summary['max_tilt_deg'] < 20.0
+    # From rest the skater speeds up: its last 5 s are faster than the run's mean.
+    assert summary['sustained_speed_mps'] > summary['mean_speed_mps']
+    # The pushes use the grip and stay inside the friction cone (mean force per window).
+    mu_f = load_robot().mu_f
+    assert 0.05 < summary['push_friction_use'] <= 1.02 * mu_f
     steps = set(np.asarray(record.columns['step']).astype(int).tolist())
     assert steps == {1, 2, 3, 4, 5, 6}
 

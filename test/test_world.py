@@ -93,8 +93,8 @@ def linear_momentum(w: SkateWorld) -> np.ndarray:
     p = pb.getDynamicsInfo(body, -1, physicsClientId=c)[0] * np.array(
         pb.getBaseVelocity(body, physicsClientId=c)[0])
     links = range(pb.getNumJoints(body, physicsClientId=c))
-    for j, state in zip(links, pb.getLinkStates(body, list(links), computeLinkVelocity=1,
-                                                 physicsClientId=c)):
+    states = pb.getLinkStates(body, list(links), computeLinkVelocity=1, physicsClientId=c)
+    for j, state in zip(links, states):
         p = p + pb.getDynamicsInfo(body, j, physicsClientId=c)[0] * np.array(state[6])
     return p
 

@@ -20,9 +20,10 @@ The loops, each small (see the README's "The gait and how it keeps its balance")
 * **Landing** (encoders + IMU): the returning skate lands where the centre of mass's
   lateral motion is heading, offset by ``capture_gain`` times its capture-point offset.
 * **Steering** (IMU): the stationary skate is turned into a lateral fall (like a bicycle),
-  by ``lean_steer_gain`` times the lateral speed of the centre of mass over it; a skate in
-  the air is set down along the start heading, and ``heading_gain`` [1/s] turns the torso
-  back over its skate.
+  by ``lean_steer_gain`` (plus ``lean_steer_speed_gain`` per m/s of forward speed: the
+  faster runs fell without it) times the lateral speed of the centre of mass over it; a
+  skate in the air is set down along the start heading, and ``heading_gain`` [1/s] turns
+  the torso back over its skate.
 """
 
 import math

@@ -26,7 +26,10 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'splay_min_rad': (0.0, 1.2, False, False, 'toe-out of the pushing skate at speed'),
     'speed_margin_mps': (0.0, 5.0, False, False, 'speed the push aims above the measured'),
     'com_inside_m': (-0.1, 0.1, False, False, 'CoM inside the stance line at lift-off'),
+    'com_shift_fraction': (0.0, 1.0, True, False,
+                           'share of the push over which the CoM crosses to the stance skate'),
     'start_ramp_s': (0.0, 30.0, False, False, 'time to grow from standing to full strokes'),
+    'crouch_time_s': (0.0, 30.0, False, False, 'time to crouch from standing to hip_height_m'),
 }
 BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
@@ -39,6 +42,8 @@ BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'heading_gain': (0.0, 20.0, False, False, 'rate the torso turns back over a skate'),
     'steer_limit_rad': (0.0, 0.8, False, False, 'largest steering of the stance skate'),
     'lean_steer_gain': (0.0, 5.0, False, False, 'stance steering per lateral CoM speed'),
+    'lean_steer_speed_gain': (0.0, 5.0, False, False,
+                              'added stance steering gain per m/s of forward speed'),
     'capture_min_m': (-0.2, 0.2, False, False, 'lift off once the capture point is this far '
                       'inside the stance line [m]'),
     'capture_max_m': (-0.2, 0.3, False, False, '... and at most this far inside [m]'),
@@ -64,7 +69,9 @@ class GaitParams:
     splay_min_rad: float
     speed_margin_mps: float
     com_inside_m: float
+    com_shift_fraction: float
     start_ramp_s: float
+    crouch_time_s: float
 
     @property
     def cycle_period_s(self) -> float:
@@ -85,6 +92,7 @@ class BalanceParams:
     heading_gain: float
     steer_limit_rad: float
     lean_steer_gain: float
+    lean_steer_speed_gain: float
     capture_min_m: float
     capture_max_m: float
     max_wait_s: float

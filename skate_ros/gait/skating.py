@@ -62,6 +62,9 @@ class DShapeGait:
         self.dt = 1.0 / self.params.control_rate_hz
         self.names = robot.leg_joint_names
         self._check_reachable()
+        pose = robot.config.initial_pose
+        ankle = self.kin.forward('left', [pose.get(n, 0.0) for n in robot.leg_joints('left')])
+        self._stand_height = self._hip_z() - float(ankle[0][2]) + self._ankle_z()
         self.reset()
 
     def reset(self) -> None:
@@ -193,7 +196,12 @@ class DShapeGait:
         if ph.in_air:
             c_target = c_lift
         else:
-            c_target = c_lift * smoothstep(ph.ground_phase / 0.6)
+            # The CoM starts the push where the last stroke left it, com_inside_m inside the
+            # skate that now pushes (continuous across the stroke boundary), and crosses to
+            # com_inside_m inside the stationary skate's line over com_shift_fraction of the
+            # push: the pushing skate carries weight while it pushes.
+            c_target = c_lift * (2.0 * smoothstep(ph.ground_phase / p.com_shift_fraction)
+                                 - 1.0)
         # Lateral places [m] of the skates relative to the CoM, level frame.
         y_stat = s_sign * (half - c_target)
         y_push_home = y_stat - s_sign * p.stance_width_m
@@ -210,9 +218,11 @@ class DShapeGait:
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
-        # Steering: the stationary skate turns into a lateral fall (bicycle rule).
         lat = float(com_vel[1])
-        steer = min(max(b.lean_steer_gain * lat, -b.steer_limit_rad), b.steer_limit_rad)
+        # Steering: the stationary skate turns into a lateral fall (bicycle rule), harder
+        # at speed (lean_steer_speed_gain per m/s of forward speed).
+        k_steer = b.lean_steer_gain + b.lean_steer_speed_gain * max(speed_mps, 0.0)
+        steer = min(max(k_steer * lat, -b.steer_limit_rad), b.steer_limit_rad)
         world_yaw = {stat: steer * scale, push: SIGN[push] * yaw_push}
         # Vertical: hips at hip_height; the load-sharing loop lengthens one leg.
         share_wanted = lever_share(0.0, y_stat, y_push)
@@ -220,7 +230,11 @@ class DShapeGait:
         total = sum(forces)
         share = forces[0] / total if total > 1e-3 else share_wanted
         delta = self.load.update(share_wanted, share, not ph.in_air and total > 1.0)
-        z_foot = self._hip_z() - (p.hip_height_m - self._ankle_z())
+        # The skater crouches from its standing pose to hip_height_m over crouch_time_s
+        # (at once it jolted the start); it stays crouched while the gait is disabled.
+        crouch = smoothstep(time_s / p.crouch_time_s) if p.crouch_time_s > 0 else 1.0
+        hip_height = self._stand_height + (p.hip_height_m - self._stand_height) * crouch
+        z_foot = self._hip_z() - (hip_height - self._ankle_z())
         feet = {
             stat: np.array([com[0], com[1] + y_stat, z_foot - delta / 2.0]),
             push: np.array([com[0] - offset.back, com[1] + y_push,
