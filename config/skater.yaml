@@ -52,6 +52,8 @@ gait:
                                # skate's side to com_inside_m inside the stance skate's, (0, 1]
   start_ramp_s: 4.0            # the gait grows from standing to full strokes over this
   crouch_time_s: 1.0           # ... and crouches from the standing pose to hip_height_m
+  push_scale_at_rest: 0.7      # each stroke's D is sized at its start: this share of full
+  push_full_speed_mps: 0.3     #   size at rest, growing to full size at this speed [m/s]
 
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).

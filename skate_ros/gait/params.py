@@ -30,6 +30,8 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                            'share of the push over which the CoM crosses to the stance skate'),
     'start_ramp_s': (0.0, 30.0, False, False, 'time to grow from standing to full strokes'),
     'crouch_time_s': (0.0, 30.0, False, False, 'time to crouch from standing to hip_height_m'),
+    'push_scale_at_rest': (0.0, 1.0, True, False, "a stroke's D at rest, share of full size"),
+    'push_full_speed_mps': (0.0, 5.0, False, False, 'speed from which a stroke is full size'),
 }
 BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
@@ -72,6 +74,8 @@ class GaitParams:
     com_shift_fraction: float
     start_ramp_s: float
     crouch_time_s: float
+    push_scale_at_rest: float
+    push_full_speed_mps: float
 
     @property
     def cycle_period_s(self) -> float:

@@ -84,6 +84,8 @@ class DShapeGait:
         self._waited = 0.0
         self._holding = False
         self._stroke = 0
+        self._sized_stroke = -1
+        self._speed_scale = 1.0
         self._splay = 0.0
         self._landing = 0.0
         self._q_prev = None
@@ -155,6 +157,14 @@ class DShapeGait:
         p, b = self.params, self.balance
         ph = self._advance_clock(time_s)
         scale = smoothstep(time_s / p.start_ramp_s) if p.start_ramp_s > 0 else 1.0
+        if ph.stroke != self._sized_stroke:
+            # Each stroke's D is sized at its start from the measured speed: full-size
+            # pushes from rest bounced the skater off its skates.
+            self._sized_stroke = ph.stroke
+            grow = smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps) \
+                if p.push_full_speed_mps > 0 else 1.0
+            self._speed_scale = p.push_scale_at_rest + (1.0 - p.push_scale_at_rest) * grow
+        scale *= self._speed_scale
         if not self.enabled:
             scale = 0.0
         if ph.stroke != self._stroke:
