@@ -155,6 +155,10 @@ class DShapeGait:
         :param speed_mps: forward speed from the wheel odometry [m/s].
         """
         p, b = self.params, self.balance
+        # Rates are differenced over the time since the last tick: the control period,
+        # unless the ticks came irregularly (over ROS, on a loaded machine).
+        gap = self.dt if self._last_time is None else time_s - self._last_time
+        dt = self.dt if abs(gap - self.dt) <= 0.25 * self.dt else max(gap, 0.25 * self.dt)
         ph = self._advance_clock(time_s)
         scale = smoothstep(time_s / p.start_ramp_s) if p.start_ramp_s > 0 else 1.0
         if ph.stroke != self._sized_stroke:
@@ -189,13 +193,13 @@ class DShapeGait:
         # CoM velocity over the stationary skate (plan frame), for landing and steering.
         rel_plan = com - r_plan @ ankles[stat]
         prev = self._com_prev.get(stat, rel_plan)
-        com_vel = self.com_vel_filter((rel_plan - prev) / self.dt)
+        com_vel = self.com_vel_filter((rel_plan - prev) / dt)
         self._com_prev = {stat: rel_plan}
         # Capture point inside the stationary skate's line (toward the pushing skate), from
         # the measured attitude [m]: it gates the lift-off (_advance_clock).
         rel = r_tilt @ (com_torso - ankles[stat])
         prev_est = self._est_prev.get(stat, rel)
-        vel_est = self.est_vel_filter((rel - prev_est) / self.dt)
+        vel_est = self.est_vel_filter((rel - prev_est) / dt)
         self._est_prev = {stat: rel}
         tau = math.sqrt(max(float(-rel[2]), 0.05) / self.robot.gravity_mps2)
         self._capture_inside = -s_sign * float(rel[1] + tau * vel_est[1])
@@ -274,7 +278,7 @@ class DShapeGait:
                 positions[6 * k:6 * k + 6] = self.kin.inverse(s, p_t, rot_t, strict=True)
             except UnreachableError:
                 positions[6 * k:6 * k + 6] = self.kin.inverse(s, p_t, rot_t, strict=False)
-        velocities = np.zeros(12) if self._q_prev is None else (positions - self._q_prev) / self.dt
+        velocities = np.zeros(12) if self._q_prev is None else (positions - self._q_prev) / dt
         self._q_prev = positions
         return GaitCommand(positions=positions, velocities=velocities, phase=ph,
                            splay_rad=yaw_push if not ph.in_air else self._splay,

@@ -65,6 +65,7 @@ class GaitNode(Node):
         self.joints = None
         self.speed = 0.0
         self.start = None
+        self.last_t = 0.0
         reliable = QoSProfile(depth=10)
         self.create_subscription(Imu, 'imu/data', self._on_imu, qos_profile_sensor_data)
         self.create_subscription(JointState, 'joint_states', self._on_joints, reliable)
@@ -113,6 +114,9 @@ class GaitNode(Node):
         t = now.nanoseconds * 1e-9
         if self.start is None:
             self.start = t
+        elif t - self.start - self.last_t < 0.5 * self.gait.dt:
+            return      # a timer burst after a stall: sim time has not moved a control period
+        self.last_t = t - self.start
         legs = dict(zip(self.joints.names, self.joints.positions.tolist()))
         world = cv.foot_forces_world(self.gait.kin, legs, self.imu.orientation, self.wrench)
         cmd = self.gait.command(t - self.start, self.imu, self.joints,
