@@ -14,8 +14,18 @@ def run(make_node: Callable[[], Node], args: Optional[List[str]] = None) -> None
 
     ``ros2 launch`` forwards Ctrl-C to each node, and a terminal sends it to the whole
     process group too, so a node may get two: once shutting down, further SIGINTs are
-    ignored so that the clean-up completes and the node exits with code 0.
+    ignored so that the clean-up completes and the node exits with code 0. A second one
+    that lands inside the clean-up, before it is ignored, ends the clean-up early, still
+    with code 0: the node was stopping anyway.
     """
+    try:
+        _spin(make_node, args)
+    except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        rclpy.try_shutdown()
+
+
+def _spin(make_node: Callable[[], Node], args: Optional[List[str]]) -> None:
     rclpy.init(args=args)
     node = None
     try:
