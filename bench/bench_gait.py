@@ -2,10 +2,15 @@
 Benchmark the skating gait: sustained speed, falls over seeded runs, push recovery.
 
 Prints its figures; run from the repository: ``python3 bench/bench_gait.py --seeds 20``.
+Push recovery: a sideways impulse on the torso (over 0.1 s) at each of ``--push-times``
+(spread over one stroke, so the push lands in every part of it: the glide, the push, the
+air return) in both directions; an impulse counts as survived where every one of those
+pushes is.
 """
 
 import argparse
 import json
+from multiprocessing import Pool
 
 import numpy as np
 
@@ -13,8 +18,8 @@ from skate_ros.robot import load_robot
 from skate_ros.runner import perturbation, run_skating, RunOptions, SkateRun
 
 
-def push_survived(impulse_ns: float, duration_s: float = 20.0, at_s: float = 6.0) -> bool:
-    """Run seed 0, push the torso sideways mid-glide with ``impulse_ns`` over 0.1 s."""
+def push_survived(impulse_ns: float, at_s: float = 6.0, duration_s: float = 20.0) -> bool:
+    """Run seed 0, push the torso sideways at ``at_s`` [s] with ``impulse_ns`` over 0.1 s."""
     run = SkateRun(RunOptions(duration_s=duration_s, seed=0))
     w, g = run.world, run.gait
     w.reset(perturbation=perturbation(0))
@@ -29,7 +34,7 @@ def push_survived(impulse_ns: float, duration_s: float = 20.0, at_s: float = 6.0
             w.set_joint_targets(cmd.positions, cmd.velocities)
             if abs(w.time_s - at_s) < 0.5 * n * w.dt:
                 # Deliberate disturbance through the world's API.
-                w.push_torso([0.0, impulse_ns / 0.1, 0.0], 0.1)
+                w.push_torso([0.0, impulse_ns / 0.1, 0.0], 0.1)    # +y: to the left
             w.step(n)
             t = w.torso_state()
             if t.tilt_rad > g.balance.fallen_tilt_rad or t.position[2] < g.balance.fallen_height_m:
@@ -40,16 +45,29 @@ def push_survived(impulse_ns: float, duration_s: float = 20.0, at_s: float = 6.0
     return not fell
 
 
+def _seeded(args: tuple) -> dict:
+    seed, duration = args
+    return run_skating(RunOptions(duration_s=duration, seed=seed))[0]
+
+
+def _push(args: tuple) -> bool:
+    return push_survived(*args)
+
+
 def main() -> None:
     """Parse arguments, run, print the figures."""
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument('--seeds', type=int, default=20)
     ap.add_argument('--duration', type=float, default=20.0)
-    ap.add_argument('--impulses', type=float, nargs='*', default=[0.1, 0.2, 0.4, 0.8])
+    ap.add_argument('--impulses', type=float, nargs='*', default=[0.25, 0.5, 0.75, 1.0])
+    ap.add_argument('--push-times', type=float, nargs='*',
+                    default=[6.0, 6.1, 6.2, 6.3, 6.4, 6.5, 6.6],
+                    help='when to push [s] (default: 0.1 s apart over one 0.7 s stroke)')
+    ap.add_argument('--jobs', type=int, default=1, help='runs at once (processes)')
     a = ap.parse_args()
+    pool = Pool(a.jobs)
     runs = []
-    for seed in range(a.seeds):
-        s, _ = run_skating(RunOptions(duration_s=a.duration, seed=seed))
+    for seed, s in enumerate(pool.imap(_seeded, [(k, a.duration) for k in range(a.seeds)])):
         runs.append(s)
         print(f'seed {seed:2d}: {s["distance_m"]:6.2f} m, mean {s["mean_speed_mps"]:.3f} m/s, '
               f'Froude {s["froude"]:.4f}, last 5 s {s["sustained_speed_mps"]:.3f} m/s, '
@@ -69,9 +87,22 @@ def main() -> None:
               f'{np.mean([r["air_fraction"] for r in ok]):.3f}; pushing skate F_p/N '
               f'{np.mean([r["push_friction_use"] for r in ok]):.2f} (median; mu_f '
               f'{robot.mu_f:g})')
-    survived = [j for j in a.impulses if push_survived(j)]
-    print(json.dumps({'largest_sideways_impulse_survived_Ns': max(survived) if survived
-                      else 0.0, 'tried_Ns': a.impulses}))
+    pushes = [(j, t, d) for j in a.impulses for t in a.push_times for d in (1.0, -1.0)]
+    kept = pool.map(_push, [(d * j, t) for j, t, d in pushes])
+    pool.close()
+    rates = {}
+    for (j, _, _), survived in zip(pushes, kept):
+        rates.setdefault(j, []).append(survived)
+    for j, oks in rates.items():
+        print(f'sideways impulse {j:g} N s: survived {sum(oks)} of {len(oks)} pushes '
+              f'({len(a.push_times)} times over a stroke, both directions)')
+    every = 0.0     # the largest impulse that, with every smaller one, was always survived
+    for j in sorted(rates):
+        if not all(rates[j]):
+            break
+        every = j
+    print(json.dumps({'largest_sideways_impulse_survived_everywhere_Ns': every,
+                      'survived_share': {str(j): sum(o) / len(o) for j, o in rates.items()}}))
 
 
 if __name__ == '__main__':

@@ -11,6 +11,8 @@ sim_node:
     gui: false
     publish_clock: true
     step_count: 10
+    lockstep: true              # wait for gait_node's answer to each sample (see README)
+    lockstep_timeout_s: 0.25    # wall time [s] to wait for it before stepping on without
 
 gait_node:
   ros__parameters:

@@ -4,9 +4,10 @@ launch_testing integration test of launch/skate.launch.py under ROS 2 Jazzy (col
 Launches the installed skate.launch.py with its default parameters file, subscribes to
 every topic the nodes promise (with the publishers' QoS: /imu/data best effort, the rest
 reliable) and checks what arrives: all topics, /joint_states at publish_rate_hz within 10%,
-stamped; /odom x growing by at least 1 m in 10 s of sim time; /skate/eq17's labels; a bad
-/joint_trajectory refused (sim_node's /diagnostics counts it) while the sim keeps
-publishing; and exit code 0 for every process after launch shuts them down.
+stamped; /odom x growing by at least 1 m in 10 s of sim time; sim_node and gait_node in
+lockstep; /skate/eq17's labels; a bad /joint_trajectory refused (sim_node's /diagnostics
+counts it) while the sim keeps publishing; and exit code 0 for every process after launch
+shuts them down.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
 """
 
@@ -167,6 +168,26 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         # Wheels spinning on a fallen robot also turn the odometry: the torso must have
         # gone the metre too.
         self.assertGreaterEqual(truth1 - truth0, 1.0, moved)
+
+    def test_sim_and_gait_run_in_lockstep(self):
+        """
+        sim_node waits for gait_node's answer to each sample (lockstep engaged), on time.
+
+        A timeout is a sample gait_node did not answer within lockstep_timeout_s of wall
+        time; a few may happen on a loaded machine, not one in every few samples.
+        """
+        self.wait_for('/joint_trajectory')
+        self.wait_until(lambda: self.sim_diagnostics
+                        and self.sim_diagnostics['lockstep_engaged'] == 'True', 30.0,
+                        "sim_node's /diagnostics to report lockstep engaged")
+        t0 = self.sim_time()
+        timeouts0 = int(self.sim_diagnostics['lockstep_timeouts'])
+        self.wait_until(lambda: self.sim_time() >= t0 + 5.0, 60.0, '5 s of sim time')
+        time.sleep(1.5)     # the next /diagnostics (1 Hz)
+        timeouts = int(self.sim_diagnostics['lockstep_timeouts']) - timeouts0
+        samples = 5.0 * self.publish_rate_hz
+        self.assertLess(timeouts, 0.01 * samples,
+                        f'{timeouts} lockstep timeouts in {samples:.0f} samples')
 
     def test_eq17_names_each_entry(self):
         """/skate/eq17's layout labels name the nine terms, one entry each."""

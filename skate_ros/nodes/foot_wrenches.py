@@ -1,6 +1,6 @@
 """Subscribing to both skates' contact wrenches (/left_foot/wrench, /right_foot/wrench)."""
 
-from typing import Dict
+from typing import Callable, Dict, Optional
 
 from geometry_msgs.msg import WrenchStamped
 import numpy as np
@@ -10,18 +10,23 @@ from rclpy.qos import QoSProfile
 from skate_ros.robot import SIDES
 
 
-def subscribe_foot_forces(node: Node, qos: QoSProfile) -> Dict[str, np.ndarray]:
+def subscribe_foot_forces(
+        node: Node, qos: QoSProfile,
+        on_stamp: Optional[Callable[[str, float], None]] = None) -> Dict[str, np.ndarray]:
     """
     Subscribe ``node`` to both skates' wrenches; return the dict they keep up to date.
 
     The dict maps 'left' and 'right' to the latest contact force [N] in that skate's
-    ``<side>_foot_link`` frame; a side is missing until its first message.
+    ``<side>_foot_link`` frame; a side is missing until its first message. ``on_stamp``,
+    if given, is called with the side and the message's stamp [s] after each update.
     """
     latest: Dict[str, np.ndarray] = {}
 
     def keep(side: str, msg: WrenchStamped) -> None:
         f = msg.wrench.force
         latest[side] = np.array([f.x, f.y, f.z])
+        if on_stamp is not None:
+            on_stamp(side, msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
 
     for side in SIDES:
         node.create_subscription(WrenchStamped, f'{side}_foot/wrench',

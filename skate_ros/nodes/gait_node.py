@@ -2,9 +2,14 @@
 gait_node: the six-step D-shape gait on /joint_trajectory, its balance loop closed over ROS.
 
 Subscribes /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom;
-publishes /joint_trajectory (a few points ahead, at the control rate, on sim time) and the
-current step on /skate/gait_step. The gait itself is skate_ros.gait.skating.DShapeGait,
-exactly as ``skate run`` uses it.
+publishes /joint_trajectory and the current step on /skate/gait_step. The gait itself is
+skate_ros.gait.skating.DShapeGait, exactly as ``skate run`` uses it.
+
+It runs on the sensor samples, as a robot's controller runs on its sensors' cycle: once
+every topic has brought the same stamp T, it computes a command (at most once per control
+period of sim time) and publishes it stamped T; a sample that comes sooner is answered
+with the last command, restamped. sim_node in lockstep waits for that answer before it
+steps on (skate_ros.lockstep), so over ROS the loop has the in-process run's timing.
 """
 
 from dataclasses import fields
@@ -19,12 +24,14 @@ from sensor_msgs.msg import Imu, JointState
 from skate_ros.config import ConfigError
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES, with_changes
 from skate_ros.gait.skating import DShapeGait
+from skate_ros.lockstep import SampleSync
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
                                     load_robot_for, range_spec)
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import ImuSample, JointReadout
+from skate_ros.robot import SIDES
 from std_msgs.msg import UInt8
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -32,7 +39,7 @@ POINTS_AHEAD = 3
 
 
 class GaitNode(Node):
-    """Runs DShapeGait on the latest sensor messages at the gait's control rate."""
+    """Runs DShapeGait on each complete sensor sample, at most at the gait's control rate."""
 
     def __init__(self) -> None:
         """Declare parameters (the YAML's gait and balance sections), subscribe, publish."""
@@ -65,15 +72,16 @@ class GaitNode(Node):
         self.joints = None
         self.speed = 0.0
         self.start = None
-        self.last_t = 0.0
+        self.last_msg = None
+        self.last_step = None
+        self.sync = SampleSync(('imu', 'joints', 'odom') + SIDES, self.gait.dt)
         reliable = QoSProfile(depth=10)
         self.create_subscription(Imu, 'imu/data', self._on_imu, qos_profile_sensor_data)
         self.create_subscription(JointState, 'joint_states', self._on_joints, reliable)
         self.create_subscription(Odometry, 'odom', self._on_odom, reliable)
-        self.wrench = subscribe_foot_forces(self, reliable)
+        self.wrench = subscribe_foot_forces(self, reliable, self._on_sample)
         self.pub_traj = self.create_publisher(JointTrajectory, 'joint_trajectory', reliable)
         self.pub_step = self.create_publisher(UInt8, 'skate/gait_step', reliable)
-        self.create_timer(1.0 / self.gait.params.control_rate_hz, self._tick)
 
     def _apply(self, values: dict) -> None:
         g = {k[5:]: v for k, v in values.items() if k.startswith('gait.')}
@@ -97,32 +105,40 @@ class GaitNode(Node):
                              orientation=np.array([o.x, o.y, o.z, o.w]),
                              angular_velocity=np.array([w.x, w.y, w.z]),
                              linear_acceleration=np.array([a.x, a.y, a.z]), accel_window_s=0.0)
+        self._on_sample('imu', self.imu.stamp_s)
 
     def _on_joints(self, m: JointState) -> None:
         n = len(m.name)
         self.joints = JointReadout(names=tuple(m.name), positions=np.array(m.position),
                                    velocities=np.array(m.velocity or [0.0] * n),
                                    efforts=np.array(m.effort or [0.0] * n))
+        self._on_sample('joints', cv.seconds(m.header.stamp.sec, m.header.stamp.nanosec))
 
     def _on_odom(self, m: Odometry) -> None:
         self.speed = m.twist.twist.linear.x
+        self._on_sample('odom', cv.seconds(m.header.stamp.sec, m.header.stamp.nanosec))
 
-    def _tick(self) -> None:
-        if self.imu is None or self.joints is None or len(self.wrench) < 2:
+    def _on_sample(self, source: str, stamp_s: float) -> None:
+        what = self.sync.update(source, stamp_s)
+        if what is None:
             return
-        now = self.get_clock().now()
-        t = now.nanoseconds * 1e-9
+        sec, nanosec = cv.stamp(stamp_s)
+        if what or self.last_msg is None:
+            self._compute(stamp_s)
+        else:       # sooner than a control period: answer with the last command
+            self.last_msg.header.stamp.sec, self.last_msg.header.stamp.nanosec = sec, nanosec
+        self.pub_traj.publish(self.last_msg)
+        self.pub_step.publish(UInt8(data=self.last_step))
+
+    def _compute(self, t: float) -> None:
         if self.start is None:
             self.start = t
-        elif t - self.start - self.last_t < 0.5 * self.gait.dt:
-            return      # a timer burst after a stall: sim time has not moved a control period
-        self.last_t = t - self.start
         legs = dict(zip(self.joints.names, self.joints.positions.tolist()))
         world = cv.foot_forces_world(self.gait.kin, legs, self.imu.orientation, self.wrench)
         cmd = self.gait.command(t - self.start, self.imu, self.joints,
                                 {s: float(f[2]) for s, f in world.items()}, self.speed)
         msg = JointTrajectory()
-        msg.header.stamp = now.to_msg()
+        msg.header.stamp.sec, msg.header.stamp.nanosec = cv.stamp(t)
         msg.joint_names = list(self.robot.leg_joint_names)
         # The first point is the command for now (time_from_start 0), as the in-process run
         # applies it; the next ones hold it (extrapolating with the joint rates made the
@@ -134,8 +150,7 @@ class GaitNode(Node):
             msg.points.append(JointTrajectoryPoint(
                 positions=pos.tolist(), velocities=cmd.velocities.tolist(),
                 time_from_start=Duration(sec=sec, nanosec=nanosec)))
-        self.pub_traj.publish(msg)
-        self.pub_step.publish(UInt8(data=cmd.phase.step))
+        self.last_msg, self.last_step = msg, cmd.phase.step
 
 
 def main(args=None) -> None:

@@ -4,9 +4,14 @@ sim_node: the pybullet world in its own process, with ROS 2 sensors, /clock and 
 Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom, /imu/data,
 /left_foot/wrench, /right_foot/wrench, /clock and /diagnostics; follows /joint_trajectory.
 All physics lives in skate_ros.world; this file only moves numbers in and out.
+
+In lockstep (parameter ``lockstep``, on by default) it waits, once a controller answers
+each sample (gait_node does), for the trajectory stamped with its last sample before it
+steps on; see skate_ros.lockstep.
 """
 
 from dataclasses import replace
+import time
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -17,6 +22,7 @@ from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
+from skate_ros.lockstep import Lockstep
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
                                     load_robot_for)
@@ -50,6 +56,11 @@ class SimNode(Node):
             'gui': (False, descriptor('open the pybullet GUI', read_only=True)),
             'publish_clock': (True, descriptor('publish sim time on /clock')),
             'step_count': (10, descriptor('physics steps that ~/step advances', 1, 100000)),
+            'lockstep': (True, descriptor('wait for the answer to each sample of a controller '
+                                          'that answers every one (gait_node)')),
+            'lockstep_timeout_s': (0.25, descriptor('wall time [s] lockstep waits for an '
+                                                    'answer before it steps on without one',
+                                                    0.001, 10.0)),
         })
         robot = load_robot_for(self, p['config_file'])
         rate = p['physics_rate_hz']
@@ -67,6 +78,8 @@ class SimNode(Node):
         self.paused = False
         self.rejected = 0
         self.last_error = ''
+        self.lockstep = Lockstep(p['lockstep'], p['lockstep_timeout_s'],
+                                 tolerance_s=0.5 * self.world.dt)
         reliable = QoSProfile(depth=10)
         self.pub_joints = self.create_publisher(JointState, 'joint_states', reliable)
         self.pub_odom = self.create_publisher(Odometry, 'odom', reliable)
@@ -84,6 +97,7 @@ class SimNode(Node):
         self.create_service(Trigger, '~/step', self._on_step)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.timer = None
+        self.wake = None
         self._make_timer(p['publish_rate_hz'], p['real_time_factor'])
         self.create_timer(1.0, self._publish_diagnostics)
 
@@ -95,6 +109,13 @@ class SimNode(Node):
         self.steps_per_tick = max(1, int(round(ratio)))
         period = self.steps_per_tick * self.world.dt / rtf if rtf > 0 else 0.0
         self.timer = self.create_timer(period, self._tick)
+        # As fast as possible (rtf 0) the timer fires at once, again and again: while
+        # lockstep waits it is cancelled instead, and the answer (or this wake-up, after
+        # the lockstep timeout) restarts it.
+        self.wake_on_answer = rtf <= 0
+        if self.wake is None:
+            self.wake = self.create_timer(self.lockstep.timeout_s, self._on_wake)
+            self.wake.cancel()
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         values = {q.name: q.value for q in params}
@@ -106,6 +127,14 @@ class SimNode(Node):
                 f'publish_rate_hz {rate:g} exceeds the physics rate {physics:g} Hz'))
         if 'publish_rate_hz' in values or 'real_time_factor' in values:
             self._make_timer(rate, rtf)
+        if 'lockstep' in values:
+            self.lockstep.enabled = bool(values['lockstep'])
+            self.lockstep.disengage()
+        if 'lockstep_timeout_s' in values:
+            self.lockstep.timeout_s = float(values['lockstep_timeout_s'])
+            self.destroy_timer(self.wake)
+            self.wake = self.create_timer(self.lockstep.timeout_s, self._on_wake)
+            self.wake.cancel()
         return SetParametersResult(successful=True)
 
     # -- commands -------------------------------------------------------------------------
@@ -124,6 +153,9 @@ class SimNode(Node):
                                     'good command', throttle_duration_sec=1.0)
             return
         self.follower.replace(plan, now)
+        if self.lockstep.answer(start) and not self.paused:
+            self._step_and_publish()
+            self._restart_timer()
 
     def now(self) -> float:
         """Return the simulation time [s] (monotonic across resets)."""
@@ -133,6 +165,7 @@ class SimNode(Node):
         self.time_offset += self.world.time_s
         self.world.reset()
         self.follower = TrajectoryFollower(self.world.joint_targets)
+        self.lockstep.disengage()
         response.success, response.message = True, 'world reset to the standing pose'
         return response
 
@@ -159,9 +192,27 @@ class SimNode(Node):
         self.world.step(steps)
 
     def _tick(self) -> None:
-        if not self.paused:
-            self._advance(self.steps_per_tick)
+        if self.paused:
+            self._publish()
+            return
+        if not self.lockstep.may_step(time.monotonic()):
+            if self.wake_on_answer:
+                self.timer.cancel()
+                self.wake.reset()
+            return
+        self._step_and_publish()
+
+    def _step_and_publish(self) -> None:
+        self._advance(self.steps_per_tick)
         self._publish()
+
+    def _on_wake(self) -> None:
+        self._restart_timer()
+
+    def _restart_timer(self) -> None:
+        self.wake.cancel()
+        if self.timer.is_canceled():
+            self.timer.reset()
 
     def _publish(self) -> None:
         w = self.world
@@ -196,6 +247,7 @@ class SimNode(Node):
             ws.wrench.force.x, ws.wrench.force.y, ws.wrench.force.z = force.tolist()
             ws.wrench.torque.x, ws.wrench.torque.y, ws.wrench.torque.z = torque.tolist()
             self.pub_wrench[side].publish(ws)
+        self.lockstep.published(self.now(), time.monotonic())
 
     def _publish_odometry(self, stamp: Time) -> None:
         odom = self.world.odometry()
@@ -237,7 +289,9 @@ class SimNode(Node):
         status.values = [KeyValue(key='sim_time_s', value=f'{self.now():.3f}'),
                          KeyValue(key='rejected_trajectories', value=str(self.rejected)),
                          KeyValue(key='last_error', value=self.last_error),
-                         KeyValue(key='paused', value=str(self.paused))]
+                         KeyValue(key='paused', value=str(self.paused)),
+                         KeyValue(key='lockstep_engaged', value=str(self.lockstep.engaged)),
+                         KeyValue(key='lockstep_timeouts', value=str(self.lockstep.timeouts))]
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = _time(self.now())
         self.pub_diag.publish(arr)
