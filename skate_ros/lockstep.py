@@ -13,20 +13,24 @@ Plain Python (no rclpy): sim_node drives a :class:`Lockstep`, gait_node a
 :class:`SampleSync`. Times: ``stamp`` is sim time [s], ``wall`` a monotonic wall clock [s].
 """
 
-from typing import Dict, Iterable, Optional
+from collections import deque
+from typing import Deque, Dict, Iterable, List, Optional
 
-ENGAGE_AFTER = 3    # answers in a row, each before the next sample, that engage lockstep
+ENGAGE_AFTER = 3    # consecutive samples answered that engage lockstep
+RECENT_SAMPLES = 64     # samples kept to match late answers to
 
 
 class Lockstep:
     """
     The simulator's side: may it step on, or does it wait for the controller's answer.
 
-    Lockstep engages once a controller has answered ``ENGAGE_AFTER`` samples in a row, each
-    before the next sample went out: a controller that does not answer every sample (one
-    publishing at its own slower rate) never engages it and never slows the simulation.
-    Engaged, the simulator steps only once its last sample is answered; an answer that
-    comes after the step was due makes the step due at once. No answer within
+    A command answers the sample whose stamp it carries. Lockstep engages once a controller
+    has answered ``ENGAGE_AFTER`` consecutive samples, late or not (a controller slower than
+    the sample period answers each one late while the simulation runs on without it, and
+    that is the controller lockstep is for); a controller that does not answer every sample
+    (one publishing at its own slower rate) never engages it and never slows the
+    simulation. Engaged, the simulator steps only once its last sample is answered; an
+    answer that comes after the step was due makes the step due at once. No answer within
     ``timeout_s`` of wall time disengages it (counted in :attr:`timeouts`) until a
     controller answers in a row again: a controller that stops never stalls the simulation
     for more than one timeout.
@@ -43,39 +47,60 @@ class Lockstep:
         self.timeouts = 0
         self.streak = 0
         self.engaged = False
-        self.sample_stamp: Optional[float] = None
+        # The recent samples, oldest first: [stamp, answered]; the last one is the latest.
+        self.samples: Deque[List] = deque(maxlen=RECENT_SAMPLES)
         self.sample_wall = 0.0
-        self.answered = False
         self.due = False
+
+    @property
+    def sample_stamp(self) -> Optional[float]:
+        """The stamp [s] of the latest sample, None before the first."""
+        return self.samples[-1][0] if self.samples else None
+
+    @property
+    def answered(self) -> bool:
+        """Whether the latest sample has been answered."""
+        return bool(self.samples) and self.samples[-1][1]
 
     def published(self, stamp: float, wall: float) -> None:
         """Record that the sample stamped ``stamp`` went out at ``wall``."""
-        if self.sample_stamp is not None and not self.answered:
-            self.streak = 0
-        self.sample_stamp, self.sample_wall = stamp, wall
-        self.answered = False
+        self.samples.append([stamp, False])
+        self.sample_wall = wall
         self.due = False
 
     def answer(self, stamp: float) -> bool:
         """
         Record a command stamped ``stamp`` [s]; return True if a step is due now.
 
-        A command stamped at or after the last sample answers it; an older one (a late
-        answer to an earlier sample) does not.
+        A command answers the recent sample with its stamp; one stamped after the latest
+        sample answers that. A step is due only when the latest sample is answered after
+        :meth:`may_step` had to wait for it.
         """
-        if self.sample_stamp is None or stamp < self.sample_stamp - self.tolerance_s:
+        tol = self.tolerance_s
+        index = None
+        if self.samples and stamp > self.samples[-1][0] + tol:
+            index = len(self.samples) - 1
+        else:
+            for k, (s, _) in enumerate(self.samples):
+                if abs(s - stamp) <= tol:
+                    index = k
+        if index is None:
             return False
-        if not self.answered:
-            self.answered = True
-            self.streak += 1
+        sample = self.samples[index]
+        if not sample[1]:
+            sample[1] = True
+            in_a_row = index > 0 and self.samples[index - 1][1]
+            self.streak = self.streak + 1 if in_a_row and self.streak else 1
             if self.enabled and self.streak >= ENGAGE_AFTER:
                 self.engaged = True
+        if index != len(self.samples) - 1:
+            return False
         due, self.due = self.due, False
         return due
 
     def may_step(self, wall: float) -> bool:
         """Return True if the simulator may step now; False marks the step due."""
-        if not (self.enabled and self.engaged) or self.answered or self.sample_stamp is None:
+        if not (self.enabled and self.engaged) or self.answered or not self.samples:
             return True
         if wall - self.sample_wall > self.timeout_s:
             self.timeouts += 1

@@ -31,6 +31,24 @@ def test_waits_for_the_answer_once_a_controller_answers_in_a_row():
     assert lock.timeouts == 0
 
 
+def test_a_controller_slower_than_the_samples_engages_it_and_then_keeps_up():
+    """Each answer one sample late at first: that is the controller lockstep is for."""
+    lock = Lockstep(timeout_s=0.25)
+    t = 0.0
+    for k in range(ENGAGE_AFTER):
+        lock.published(t, wall=t)
+        if k:
+            assert lock.answer(t - DT) is False, 'a late answer to the sample before'
+        assert lock.may_step(wall=t + 0.004), 'not engaged yet: the sim steps on'
+        t += DT
+    assert not lock.engaged
+    lock.published(t, wall=t)
+    assert lock.answer(t - DT) is False, 'late, but the samples before are all answered'
+    assert lock.engaged
+    assert not lock.may_step(wall=t + 0.004), 'engaged: wait for the answer to this one'
+    assert lock.answer(t) is True and lock.may_step(wall=t + 0.01)
+
+
 def test_a_controller_that_does_not_answer_every_sample_never_slows_the_sim():
     lock = Lockstep(timeout_s=0.25)
     t = 0.0
