@@ -50,10 +50,6 @@ def _seeded(args: tuple) -> dict:
     return run_skating(RunOptions(duration_s=duration, seed=seed))[0]
 
 
-def _push(args: tuple) -> bool:
-    return push_survived(*args)
-
-
 def main() -> None:
     """Parse arguments, run, print the figures."""
     ap = argparse.ArgumentParser(description=__doc__)
@@ -88,7 +84,7 @@ def main() -> None:
               f'{np.mean([r["push_friction_use"] for r in ok]):.2f} (median; mu_f '
               f'{robot.mu_f:g})')
     pushes = [(j, t, d) for j in a.impulses for t in a.push_times for d in (1.0, -1.0)]
-    kept = pool.map(_push, [(d * j, t) for j, t, d in pushes])
+    kept = pool.starmap(push_survived, [(d * j, t) for j, t, d in pushes])
     pool.close()
     rates = {}
     for (j, _, _), survived in zip(pushes, kept):

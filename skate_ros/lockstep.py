@@ -53,11 +53,6 @@ class Lockstep:
         self.due = False
 
     @property
-    def sample_stamp(self) -> Optional[float]:
-        """The stamp [s] of the latest sample, None before the first."""
-        return self.samples[-1][0] if self.samples else None
-
-    @property
     def answered(self) -> bool:
         """Whether the latest sample has been answered."""
         return bool(self.samples) and self.samples[-1][1]
@@ -81,9 +76,10 @@ class Lockstep:
         if self.samples and stamp > self.samples[-1][0] + tol:
             index = len(self.samples) - 1
         else:
-            for k, (s, _) in enumerate(self.samples):
-                if abs(s - stamp) <= tol:
+            for k in range(len(self.samples) - 1, -1, -1):    # newest first
+                if abs(self.samples[k][0] - stamp) <= tol:
                     index = k
+                    break
         if index is None:
             return False
         sample = self.samples[index]

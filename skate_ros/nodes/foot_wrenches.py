@@ -7,6 +7,7 @@ import numpy as np
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
+from skate_ros.nodes import conversions as cv
 from skate_ros.robot import SIDES
 
 
@@ -26,7 +27,7 @@ def subscribe_foot_forces(
         f = msg.wrench.force
         latest[side] = np.array([f.x, f.y, f.z])
         if on_stamp is not None:
-            on_stamp(side, msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+            on_stamp(side, cv.seconds(msg.header.stamp.sec, msg.header.stamp.nanosec))
 
     for side in SIDES:
         node.create_subscription(WrenchStamped, f'{side}_foot/wrench',

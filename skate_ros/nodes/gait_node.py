@@ -122,11 +122,11 @@ class GaitNode(Node):
         what = self.sync.update(source, stamp_s)
         if what is None:
             return
-        sec, nanosec = cv.stamp(stamp_s)
         if what or self.last_msg is None:
             self._compute(stamp_s)
         else:       # sooner than a control period: answer with the last command
-            self.last_msg.header.stamp.sec, self.last_msg.header.stamp.nanosec = sec, nanosec
+            header = self.last_msg.header
+            header.stamp.sec, header.stamp.nanosec = cv.stamp(stamp_s)
         self.pub_traj.publish(self.last_msg)
         self.pub_step.publish(UInt8(data=self.last_step))
 

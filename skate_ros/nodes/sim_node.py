@@ -114,8 +114,13 @@ class SimNode(Node):
         # the lockstep timeout) restarts it.
         self.wake_on_answer = rtf <= 0
         if self.wake is None:
-            self.wake = self.create_timer(self.lockstep.timeout_s, self._on_wake)
-            self.wake.cancel()
+            self._make_wake_timer()
+
+    def _make_wake_timer(self) -> None:
+        if self.wake is not None:
+            self.destroy_timer(self.wake)
+        self.wake = self.create_timer(self.lockstep.timeout_s, self._on_wake)
+        self.wake.cancel()
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         values = {q.name: q.value for q in params}
@@ -132,9 +137,7 @@ class SimNode(Node):
             self.lockstep.disengage()
         if 'lockstep_timeout_s' in values:
             self.lockstep.timeout_s = float(values['lockstep_timeout_s'])
-            self.destroy_timer(self.wake)
-            self.wake = self.create_timer(self.lockstep.timeout_s, self._on_wake)
-            self.wake.cancel()
+            self._make_wake_timer()
         return SetParametersResult(successful=True)
 
     # -- commands -------------------------------------------------------------------------
@@ -216,7 +219,8 @@ class SimNode(Node):
 
     def _publish(self) -> None:
         w = self.world
-        stamp = _time(self.now())
+        now = self.now()
+        stamp = _time(now)
         if self.get_parameter('publish_clock').value:
             self.pub_clock.publish(Clock(clock=stamp))
         js = w.joint_state()
@@ -247,7 +251,7 @@ class SimNode(Node):
             ws.wrench.force.x, ws.wrench.force.y, ws.wrench.force.z = force.tolist()
             ws.wrench.torque.x, ws.wrench.torque.y, ws.wrench.torque.z = torque.tolist()
             self.pub_wrench[side].publish(ws)
-        self.lockstep.published(self.now(), time.monotonic())
+        self.lockstep.published(now, time.monotonic())
 
     def _publish_odometry(self, stamp: Time) -> None:
         odom = self.world.odometry()
