@@ -96,7 +96,6 @@ setup(
     maintainer_email='skate_ros@example.com',
     description='A 12-DOF humanoid on inline skates, simulated in pybullet, with ROS 2 nodes.',
     license='Apache-2.0',
-    tests_require=['pytest'],
     cmdclass={'develop': _Develop, 'install': _Install},
     entry_points={
         'console_scripts': [

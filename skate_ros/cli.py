@@ -9,6 +9,7 @@ A :class:`~skate_ros.config.ConfigError` raised by a subcommand is printed as
 """
 
 import argparse
+from importlib.metadata import PackageNotFoundError, version
 import json
 import math
 import os
@@ -27,12 +28,8 @@ PROG = 'skate'
 def package_version() -> str:
     """Return the installed package's version, else the one in ``package.xml``."""
     try:
-        from importlib.metadata import PackageNotFoundError, version
-        try:
-            return version(PACKAGE)
-        except PackageNotFoundError:
-            pass
-    except ImportError:  # pragma: no cover - Python < 3.8
+        return version(PACKAGE)
+    except PackageNotFoundError:
         pass
     try:
         node = ET.parse(share_dir() / 'package.xml').getroot().find('version')
