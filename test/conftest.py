@@ -1,8 +1,15 @@
-"""Fixtures shared by the tests that need a real world."""
+"""Fixtures shared by the tests: a real world, and a check that a PNG shows a drawn plot."""
 
+from pathlib import Path
+from typing import Callable
+
+import matplotlib.image
+import numpy as np
 import pytest
 
 from skate_ros.world import SkateWorld
+
+PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
 
 
 @pytest.fixture(scope='module')
@@ -11,3 +18,32 @@ def world():
     w = SkateWorld()
     yield w
     w.close()
+
+
+def assert_drawn_png(path: Path) -> None:
+    """
+    Assert that ``path`` is a PNG that shows a plot with data drawn on it.
+
+    The image is decoded, not just sniffed: it must be at least 300 × 200 pixels, not
+    blank (luminance standard deviation over 0.05) and carry colour: over 0.3 % of its
+    pixels coloured (max − min channel over 0.2). Axes, ticks and text are black or grey;
+    the data lines and fills are in colour. A figure with its axes, labels and legends
+    but no data (every line NaN) has about 0.07 % coloured pixels (its legend swatches);
+    the package's figures have 0.7-2 %.
+    """
+    path = Path(path)
+    assert path.is_file(), path
+    assert path.read_bytes()[:8] == PNG_MAGIC, f'{path} is not a PNG'
+    image = matplotlib.image.imread(str(path))
+    assert image.ndim == 3 and image.shape[0] >= 200 and image.shape[1] >= 300, (
+        path, image.shape)
+    rgb = image[..., :3].astype(float)
+    assert float(np.std(rgb.mean(axis=2))) > 0.05, f'{path} is blank'
+    coloured = float(np.mean(rgb.max(axis=2) - rgb.min(axis=2) > 0.2))
+    assert coloured > 0.003, f'{path}: only {coloured:.2%} of its pixels carry data colours'
+
+
+@pytest.fixture
+def drawn_png() -> Callable[[Path], None]:
+    """Return :func:`assert_drawn_png`: call it with a PNG's path."""
+    return assert_drawn_png

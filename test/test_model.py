@@ -17,8 +17,6 @@ from skate_ros.model import (
     rolling_y_ddot,
 )
 
-PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
-
 
 @pytest.fixture
 def sanity_consts() -> ModelConstants:
@@ -290,23 +288,17 @@ def test_agreement_correlation_undefined_cases():
 
 # (h) Figures.
 
-def _assert_png(path, tmp_path):
-    """Assert that path is a PNG of more than 10 kB inside tmp_path."""
-    assert path.parent == tmp_path
-    data = path.read_bytes()
-    assert data[:8] == PNG_MAGIC
-    assert len(data) > 10_000
-
-
-def test_fig4_writes_png(sanity_consts, tmp_path):
-    """fig4_a_over_alpha writes a real PNG."""
+def test_fig4_writes_png(sanity_consts, tmp_path, drawn_png):
+    """fig4_a_over_alpha writes, where asked, a PNG with its curves drawn."""
     from skate_ros.figures import fig4_a_over_alpha
     path = fig4_a_over_alpha(sanity_consts, tmp_path / 'fig4.png')
-    _assert_png(path, tmp_path)
+    assert path.parent == tmp_path
+    drawn_png(path)
 
 
-def test_fig5_writes_png(sanity_consts, tmp_path):
-    """fig5_y_ddot_over_theta_ddot writes a real PNG."""
+def test_fig5_writes_png(sanity_consts, tmp_path, drawn_png):
+    """fig5_y_ddot_over_theta_ddot writes, where asked, a PNG with its lines drawn."""
     from skate_ros.figures import fig5_y_ddot_over_theta_ddot
     path = fig5_y_ddot_over_theta_ddot(sanity_consts, str(tmp_path / 'fig5.png'))
-    _assert_png(path, tmp_path)
+    assert path.parent == tmp_path
+    drawn_png(path)

@@ -2,11 +2,13 @@
 Tests of a run's CSV and plots (skate_ros.csvio, skate_ros.plots, the run figures).
 
 One real, short simulated run (2 s of the six-step gait in pybullet DIRECT) is shared by
-the module; no mocks. Every plot must write a real PNG (magic bytes, > 10 kB).
+the module; no mocks. Every plot must write a PNG that, decoded, shows data drawn in
+colour on its axes (conftest.assert_drawn_png); a figure of empty axes fails that check.
 """
 
 import math
 
+import matplotlib
 import numpy as np
 import pytest
 
@@ -23,8 +25,6 @@ from skate_ros.plots import (
 )
 from skate_ros.runner import run_skating, RunOptions
 
-PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
-
 
 @pytest.fixture(scope='module')
 def record():
@@ -39,13 +39,6 @@ def csv_columns(record, tmp_path_factory):
     path = write_run_csv(record, tmp_path_factory.mktemp('csv') / 'run.csv')
     assert path.is_file()
     return read_run_csv(path)
-
-
-def _assert_png(path):
-    assert path.is_file(), path
-    data = path.read_bytes()
-    assert data[:8] == PNG_MAGIC, path
-    assert len(data) > 10_000, f'{path} is only {len(data)} bytes'
 
 
 def test_csv_round_trip(record, csv_columns):
@@ -98,32 +91,57 @@ def test_stroke_starts():
     assert stroke_starts(step, right).tolist() == [0, 4, 7]
 
 
-def test_plot_run_writes_five_pngs(record, tmp_path):
-    """plot_run writes d_path, speed, gait_step, eq17 and balance PNGs."""
+def test_the_png_check_fails_on_a_figure_without_data(tmp_path, drawn_png):
+    """The check every plot test uses refuses empty axes with labels and legends."""
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(3, 1, figsize=(10.0, 7.0), sharex=True)
+    for ax in axes:
+        for k in range(3):
+            ax.plot([0.0, 1.0], [math.nan, math.nan], label=f'series {k}')
+        ax.legend()
+        ax.grid(True)
+        ax.set_xlabel('time [s]')
+        ax.set_title('no data')
+    path = tmp_path / 'empty.png'
+    fig.savefig(path)
+    plt.close(fig)
+    with pytest.raises(AssertionError, match='data colours'):
+        drawn_png(path)
+    blank = tmp_path / 'blank.png'
+    fig = plt.figure(figsize=(10.0, 6.0))
+    fig.savefig(blank)
+    plt.close(fig)
+    with pytest.raises(AssertionError, match='blank'):
+        drawn_png(blank)
+
+
+def test_plot_run_writes_five_pngs(record, tmp_path, drawn_png):
+    """plot_run writes d_path, speed, gait_step, eq17 and balance PNGs, each with data."""
     paths = plot_run(record, tmp_path / 'plots', band_m=(0.015, 0.08))
     assert [p.name for p in paths] == ['d_path.png', 'speed.png', 'gait_step.png',
                                        'eq17.png', 'balance.png']
     for p in paths:
-        _assert_png(p)
+        drawn_png(p)
 
 
 @pytest.mark.parametrize('plot', [plot_speed, plot_gait_step, plot_eq17, plot_balance,
                                   fig7_fig8_run, overlay_model_vs_sim])
-def test_plots_from_csv_columns(plot, csv_columns, tmp_path):
+def test_plots_from_csv_columns(plot, csv_columns, tmp_path, drawn_png):
     """Every plot also draws from the CSV's columns."""
-    _assert_png(plot(csv_columns, tmp_path / f'{plot.__name__}.png'))
+    drawn_png(plot(csv_columns, tmp_path / f'{plot.__name__}.png'))
 
 
 @pytest.mark.parametrize('colour_by', ['step', 'air'])
-def test_d_path_colourings(colour_by, csv_columns, tmp_path):
+def test_d_path_colourings(colour_by, csv_columns, tmp_path, drawn_png):
     """The D is drawn coloured by step or by air/ground."""
-    _assert_png(plot_d_path(csv_columns, tmp_path / f'd_{colour_by}.png', colour_by))
+    drawn_png(plot_d_path(csv_columns, tmp_path / f'd_{colour_by}.png', colour_by))
 
 
-def test_run_figures_from_record(record, tmp_path):
+def test_run_figures_from_record(record, tmp_path, drawn_png):
     """fig7_fig8_run and overlay_model_vs_sim draw from a RunRecord."""
-    _assert_png(fig7_fig8_run(record, tmp_path / 'fig7_fig8.png'))
-    _assert_png(overlay_model_vs_sim(record, str(tmp_path / 'overlay.png')))
+    drawn_png(fig7_fig8_run(record, tmp_path / 'fig7_fig8.png'))
+    drawn_png(overlay_model_vs_sim(record, str(tmp_path / 'overlay.png')))
 
 
 def test_plots_refuse_missing_columns(tmp_path):
@@ -134,10 +152,10 @@ def test_plots_refuse_missing_columns(tmp_path):
         plot_d_path({'time_s': [0.0]}, tmp_path / 'x.png', colour_by='rainbow')
 
 
-def test_eq17_plot_tolerates_all_nan_angles(csv_columns, tmp_path):
+def test_eq17_plot_tolerates_all_nan_angles(csv_columns, tmp_path, drawn_png):
     """α and β NaN throughout (nothing ever pushes) still plot."""
     cols = dict(csv_columns)
     cols['eq17_alpha'] = np.full_like(cols['time_s'], math.nan)
     cols['eq17_beta'] = np.full_like(cols['time_s'], math.nan)
     cols['eq17_F_p'] = np.zeros_like(cols['time_s'])
-    _assert_png(plot_eq17(cols, tmp_path / 'nan.png'))
+    drawn_png(plot_eq17(cols, tmp_path / 'nan.png'))
