@@ -78,8 +78,11 @@ setup(
         'pybullet>=3.2.5',
         'PyYAML>=5.4',
         'matplotlib>=3.5',
+        'cma>=4.0',          # skate tune: CMA-ES
     ],
     extras_require={
+        # skate tune --ray-address: evaluate on a Ray cluster
+        'cluster': ['ray>=2.9'],
         'test': [
             'pytest',
             'flake8',

@@ -21,6 +21,7 @@ from skate_ros.commands import add_figures_parser, add_model_parser, add_run_par
 from skate_ros.config import ConfigError
 from skate_ros.resources import PACKAGE, share_dir
 from skate_ros.robot import load_robot, Robot
+from skate_ros.tune.command import add_tune_parser
 
 PROG = 'skate'
 
@@ -108,7 +109,7 @@ def format_info(robot: Robot) -> str:
 # -- the command ----------------------------------------------------------------------------
 #: The subcommands, in the order ``skate --help`` lists them.
 SUBCOMMANDS: List[Callable[[argparse._SubParsersAction], None]] = [
-    _add_info_parser, add_run_parser, add_model_parser, add_figures_parser,
+    _add_info_parser, add_run_parser, add_model_parser, add_figures_parser, add_tune_parser,
 ]
 
 

@@ -1,0 +1,146 @@
+"""
+``skate tune`` for real: a tiny study of pybullet runs, its record and resume, bad input.
+
+The study starts from a deliberately bad configuration, pushes 5 mm wide (one of its two
+seeds falls), and searches the push width alone: 2 generations of 4 candidates, 2 seeds,
+3 s runs (a 1 s start ramp, so a 3 s run skates), on 2 worker processes.
+"""
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+from skate_ros.cli import main
+from skate_ros.config import load_yaml
+from skate_ros.gait.params import GAIT_RANGES
+from skate_ros.resources import default_config_path
+import yaml
+
+PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
+BAD_PUSH_WIDTH_M = 0.005
+BUDGET = ['--param', 'gait.push_width_m', '--population', '4', '--seeds', '2',
+          '--duration', '3', '--workers', '2', '--seed', '1', '--sigma', '0.3']
+
+
+@pytest.fixture(scope='module')
+def bad_start(tmp_path_factory) -> Path:
+    """Return a configuration that pushes 5 mm wide and starts within 1 s."""
+    raw = load_yaml(default_config_path())
+    raw['gait'].update(push_width_m=BAD_PUSH_WIDTH_M, start_ramp_s=1.0, crouch_time_s=0.5)
+    path = tmp_path_factory.mktemp('config') / 'bad_start.yaml'
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    return path
+
+
+@pytest.fixture(scope='module')
+def study(tmp_path_factory, bad_start) -> Path:
+    """Return the folder of the tiny 2-generation study, run once for the module."""
+    out = tmp_path_factory.mktemp('study') / 'a'
+    assert main(['tune', '--config', str(bad_start), *BUDGET, '--generations', '2',
+                 '--out', str(out), '--json']) == 0
+    return out
+
+
+def _rows(path: Path) -> list:
+    """Return the runs of an evaluations.csv, sorted, without their wall time."""
+    with open(path, newline='') as f:
+        rows = [{k: v for k, v in r.items() if k != 'wall_s'} for r in csv.DictReader(f)]
+    return sorted(rows, key=lambda r: (int(r['generation']), int(r['candidate']),
+                                       int(r['seed'])))
+
+
+def test_a_tiny_study_improves_on_a_bad_start(study):
+    """The best candidate pushes wider than 5 mm, skates faster and scores better."""
+    result = json.loads((study / 'result.json').read_text())
+    assert result['runs'] == (1 + 2 * 4) * 2
+    best, start = result['best'], result['start']
+    assert start['values'] == {'gait.push_width_m': BAD_PUSH_WIDTH_M}
+    assert best['objective'] > start['objective']
+    assert best['sustained_speed_mps'] > start['sustained_speed_mps'] + 0.02
+    assert best['values']['gait.push_width_m'] > 2 * BAD_PUSH_WIDTH_M
+    rows = _rows(study / 'evaluations.csv')
+    assert len(rows) == result['runs']
+    assert {'gait.push_width_m', 'sustained_speed_mps', 'fell', 'objective'} <= set(rows[0])
+    assert (study / 'convergence.png').read_bytes()[:8] == PNG_MAGIC
+
+
+def test_best_yaml_is_a_config_skate_run_takes(study, capsys):
+    """``skate run --config best.yaml`` skates the best push width, further than the start."""
+    best = yaml.safe_load((study / 'best.yaml').read_text())
+    result = json.loads((study / 'result.json').read_text())
+    assert best['gait']['push_width_m'] == result['best']['values']['gait.push_width_m']
+    capsys.readouterr()
+    assert main(['run', '--config', str(study / 'best.yaml'), '--duration', '3',
+                 '--seed', '1', '--json']) == 0
+    summary = json.loads(capsys.readouterr().out)
+    start = next(r for r in _rows(study / 'evaluations.csv')
+                 if r['generation'] == '0' and r['seed'] == '1')
+    assert summary['distance_m'] > float(start['distance_m']) + 0.05
+
+
+def test_the_same_seed_gives_the_same_study_and_resume_finishes_it(
+        study, bad_start, tmp_path):
+    """A 1-generation study repeats the 2-generation one's start; resumed, it is the same."""
+    out = tmp_path / 'b'
+    assert main(['tune', '--config', str(bad_start), *BUDGET, '--generations', '1',
+                 '--out', str(out), '--json']) == 0
+    full = _rows(study / 'evaluations.csv')
+    assert _rows(out / 'evaluations.csv') == [r for r in full if int(r['generation']) <= 1]
+    # Cut the record as a stop would: the last run lost, the one before it half written.
+    path = out / 'evaluations.csv'
+    lines = path.read_text().splitlines()
+    path.write_text('\n'.join(lines[:-2] + [lines[-2][:25]]))
+    assert main(['tune', '--out', str(out), '--resume', '--generations', '2',
+                 '--workers', '2', '--json']) == 0
+    assert _rows(path) == full
+    result = json.loads((out / 'result.json').read_text())
+    assert (result['runs_reused'], result['runs_evaluated']) == (8, 10)
+
+
+def test_resume_keeps_the_studys_settings(study, capsys):
+    """A resumed study refuses a changed setting, naming it; a new one refuses the folder."""
+    assert main(['tune', '--out', str(study), '--resume', '--seeds', '3']) == 2
+    assert '--seeds' in capsys.readouterr().err
+    assert main(['tune', '--out', str(study), *BUDGET]) == 2
+    assert '--resume' in capsys.readouterr().err
+
+
+@pytest.mark.parametrize('argv, named', [
+    (['--param', 'gait.no_such_thing'], 'gait.no_such_thing'),
+    (['--param', 'balance.fallen_tilt_rad'], 'balance.fallen_tilt_rad'),
+    (['--param', 'gait.push_width_m=0.05:0.05'], 'gait.push_width_m'),
+    (['--param', 'gait.push_width_m=0.0:0.5'], 'gait.push_width_m'),
+    (['--generations', '0'], '--generations'),
+    (['--population', '0'], '--population'),
+    (['--seeds', '0'], '--seeds'),
+    (['--duration', '0'], '--duration'),
+])
+def test_bad_input_exits_2_naming_it(tmp_path, capsys, argv, named):
+    """An unknown parameter, an empty window or a zero budget: exit 2, named, no study."""
+    assert main(['tune', '--out', str(tmp_path / 'x'), '--generations', '1', *argv]) == 2
+    err = capsys.readouterr().err
+    assert named in err
+    assert not (tmp_path / 'x').exists()
+
+
+def test_a_fixed_range_is_an_empty_range(tmp_path, capsys, monkeypatch):
+    """A parameter whose declared range is one value is refused as an empty range."""
+    monkeypatch.setitem(GAIT_RANGES, 'lift_height_m', (0.02, 0.02, False, False, 'fixed'))
+    assert main(['tune', '--out', str(tmp_path / 'x'), '--generations', '1',
+                 '--param', 'gait.lift_height_m']) == 2
+    err = capsys.readouterr().err
+    assert 'gait.lift_height_m' in err and 'empty range' in err
+
+
+def test_ray_address_without_ray_is_refused(tmp_path, capsys):
+    """Without the 'cluster' extra, --ray-address says how to install it, before any run."""
+    try:
+        import ray  # noqa: F401
+        pytest.skip('ray is installed')
+    except ImportError:
+        pass
+    assert main(['tune', '--out', str(tmp_path / 'x'), '--generations', '1',
+                 '--ray-address', 'auto']) == 2
+    assert "'cluster' extra" in capsys.readouterr().err
+    assert not (tmp_path / 'x').exists()
