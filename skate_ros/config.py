@@ -75,6 +75,10 @@ def number(values: Mapping[str, Any], key: str, where: str,
     return value
 
 
+#: The range [Hz] of ``world.physics_rate_hz``, closed (sim_node's override is held to it).
+PHYSICS_RATE_RANGE_HZ = (50.0, 20000.0)
+
+
 @dataclass(frozen=True)
 class WorldConfig:
     """Physics settings of the world (SI units)."""
@@ -124,7 +128,7 @@ def load_config(path: PathLike) -> SkateConfig:
     w = section(data, 'world', src)
     where = f'{src}: world'
     world = WorldConfig(
-        physics_rate_hz=number(w, 'physics_rate_hz', where, 50.0, 20000.0),
+        physics_rate_hz=number(w, 'physics_rate_hz', where, *PHYSICS_RATE_RANGE_HZ),
         gravity_mps2=number(w, 'gravity_mps2', where, 0.0, 100.0, low_open=True),
         mu_f=number(w, 'mu_f', where, 0.0, 5.0, low_open=True),
         c_rr=number(w, 'c_rr', where, 0.0, 1.0),
