@@ -2,27 +2,54 @@
 
 import json
 
+import numpy as np
+import pytest
+
 from skate_ros.cli import main
+from skate_ros.csvio import read_run_csv
+from skate_ros.gait.params import gait_params
+from skate_ros.robot import load_robot
 
-PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
 
+def test_skate_run_json_summary_and_files(tmp_path, capsys, drawn_png):
+    """
+    A 2 s run prints one JSON summary whose values hold together, and writes CSV and plots.
 
-def test_skate_run_json_summary_and_files(tmp_path, capsys):
-    """A 2 s run prints one JSON object with the issue's keys and writes CSV and plots."""
+    The Froude number is checked against ``skate info``'s gravity and leg length, the
+    distance against the CSV's last torso x, the air fraction against what the gait
+    plans: at most one skate in the air, for the air return's share of each stroke.
+    """
+    assert main(['info', '--json']) == 0
+    info = json.loads(capsys.readouterr().out)
     assert main(['run', '--duration', '2', '--json', '--out', str(tmp_path)]) == 0
     summary = json.loads(capsys.readouterr().out)
-    for key in ('sim_time_s', 'distance_m', 'mean_speed_mps', 'froude', 'cycles', 'fell',
-                'max_tilt_deg', 'physics_steps_per_s', 'real_time_factor', 'air_fraction',
-                'sustained_speed_mps', 'push_friction_use'):
-        assert key in summary, key
     assert summary['sim_time_s'] == 2.0
-    assert {'rmse_mps2', 'correlation', 'samples'} <= set(summary['eq17'])
-    assert summary['eq17']['samples'] == 400
-    header = (tmp_path / 'run.csv').read_text().splitlines()[0].split(',')
+    assert summary['fell'] is False
+    speed = summary['mean_speed_mps']
+    assert speed == pytest.approx(summary['distance_m'] / summary['sim_time_s'], rel=1e-12)
+    gravity = load_robot().gravity_mps2
+    assert summary['froude'] == pytest.approx(speed ** 2 / (gravity * info['leg_length_m']),
+                                              rel=1e-12)
+    # From rest the gait lifts its first skate within 2 s, never for more than it plans.
+    planned_air = 1.0 - gait_params(load_robot().config.raw).ground_fraction
+    assert 0.0 < summary['air_fraction'] <= planned_air
+    assert summary['max_tilt_deg'] < 20.0
+    assert summary['physics_steps_per_s'] > 0 and summary['real_time_factor'] > 0
+    assert 0.0 <= summary['push_friction_use'] <= 1.02 * info['mu_f']
+    assert summary['eq17']['samples'] == 400    # 2 s at the gait's 200 Hz
+    for key in ('rmse_mps2', 'correlation'):
+        assert np.isfinite(summary['eq17'][key]), key
+    columns = read_run_csv(tmp_path / 'run.csv')
     assert {'time_s', 'x_m', 'vx_mps', 'step', 'left_front_wheel_vel',
-            'eq17_y_ddot_model'} <= set(header)
+            'eq17_y_ddot_model'} <= set(columns)
+    assert len(columns['time_s']) == 400
+    # The summary's distance is the torso's x after the last physics step; the CSV's
+    # last row is sampled one control tick (5 ms) before it.
+    tick = columns['time_s'][-1] - columns['time_s'][-2]
+    gap = abs(summary['distance_m'] - columns['x_m'][-1])
+    assert gap <= 2.0 * tick * max(abs(columns['vx_mps'][-1]), 0.01), gap
     for name in ('d_path.png', 'speed.png', 'gait_step.png', 'eq17.png', 'balance.png'):
-        assert (tmp_path / name).read_bytes()[:8] == PNG_MAGIC, name
+        drawn_png(tmp_path / name)
 
 
 def test_skate_run_refuses_a_bad_duration(capsys):
@@ -31,11 +58,11 @@ def test_skate_run_refuses_a_bad_duration(capsys):
     assert '--duration' in capsys.readouterr().err
 
 
-def test_skate_figures_writes_the_papers_figures(tmp_path, capsys):
+def test_skate_figures_writes_the_papers_figures(tmp_path, capsys, drawn_png):
     """Fig. 4, 5 (the model) and 7/8 plus the overlay (a real 5 s paper run) as PNG."""
     assert main(['figures', '--out', str(tmp_path)]) == 0
     names = {'fig4_a_over_alpha.png', 'fig5_y_ddot_over_theta_ddot.png',
              'fig7_fig8_run.png', 'eq17_overlay.png'}
     assert {p.name for p in tmp_path.iterdir()} == names
     for name in names:
-        assert (tmp_path / name).read_bytes()[:8] == PNG_MAGIC, name
+        drawn_png(tmp_path / name)
