@@ -154,9 +154,18 @@ def test_no_subcommand_is_a_usage_error(capsys):
     assert 'usage: skate' in capsys.readouterr().err
 
 
-@pytest.mark.skipif(shutil.which('skate') is None, reason='the skate script is not on PATH '
-                    '(package not installed with pip in this environment)')
 def test_installed_script_on_path():
+    """
+    The ``skate`` console script is on PATH and runs.
+
+    In CI (``CI=true``: ``.ci/run`` installs the package with the README's command) a
+    missing script is the very regression setup.py's script placement prevents, so it
+    fails there; elsewhere (a source tree never installed) the test is skipped.
+    """
+    if shutil.which('skate') is None:
+        if os.environ.get('CI', '').lower() == 'true':
+            pytest.fail('the skate script is not on PATH after the install (CI=true)')
+        pytest.skip('the skate script is not on PATH (package not installed with pip here)')
     proc = subprocess.run(['skate', 'info', '--json'], capture_output=True, text=True,
                           timeout=120, check=False)
     assert proc.returncode == 0, proc.stderr
