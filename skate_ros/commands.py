@@ -5,6 +5,7 @@ import json
 import math
 from pathlib import Path
 import sys
+from typing import List, Optional, Tuple
 
 from skate_ros.config import ConfigError
 from skate_ros.robot import load_robot
@@ -24,6 +25,8 @@ def add_run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument('--gui', action='store_true', help='show the pybullet GUI')
     p.add_argument('--out', metavar='DIR', default=None,
                    help='write run.csv, summary.json and PNG plots here')
+    p.add_argument('--no-plots', action='store_true',
+                   help='with --out, write only run.csv and summary.json')
     p.add_argument('--json', action='store_true', help='print the summary as one JSON object')
     p.add_argument('--scenario', choices=('default', 'paper'), default='default',
                    help="'paper': 5 s, the six steps twice, 100 frames")
@@ -52,24 +55,37 @@ def cmd_run(args: argparse.Namespace) -> int:
                                              stop_on_fall=args.scenario != 'paper'),
                                   robot, progress)
     if args.out:
-        from skate_ros.csvio import write_run_csv
-        from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
-        from skate_ros.plots import plot_run
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        files = [write_run_csv(record, out / 'run.csv')]
         bal = robot.config.raw.get('balance', {})
         band = (bal.get('capture_min_m'), bal.get('capture_max_m'))
-        files += plot_run(record, out, band if None not in band else None)
-        files += [fig7_fig8_run(record, out / 'fig7_fig8_run.png'),
-                  overlay_model_vs_sim(record, out / 'eq17_overlay.png')]
-        (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
-        summary['files'] = [str(f) for f in files] + [str(out / 'summary.json')]
+        files = write_outputs(summary, record, Path(args.out), plots=not args.no_plots,
+                              band=band if None not in band else None)
+        summary['files'] = [str(f) for f in files]
     if args.json:
         print(json.dumps(summary))
     else:
         print(format_summary(summary))
     return 0
+
+
+def write_outputs(summary: dict, record, out: Path, plots: bool = True,
+                  band: Optional[Tuple[float, float]] = None) -> List[Path]:
+    """
+    Write a run's ``run.csv``, ``summary.json`` and (unless ``plots`` is False) its PNGs.
+
+    :param band: the capture-point band [m] for ``balance.png``.
+    :returns: the files written, summary.json last.
+    """
+    from skate_ros.csvio import write_run_csv
+    out.mkdir(parents=True, exist_ok=True)
+    files = [write_run_csv(record, out / 'run.csv')]
+    if plots:
+        from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
+        from skate_ros.plots import plot_run
+        files += plot_run(record, out, band)
+        files += [fig7_fig8_run(record, out / 'fig7_fig8_run.png'),
+                  overlay_model_vs_sim(record, out / 'eq17_overlay.png')]
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+    return files + [out / 'summary.json']
 
 
 def format_summary(s: dict) -> str:
@@ -86,7 +102,8 @@ def format_summary(s: dict) -> str:
         f'last 5 s {s["sustained_speed_mps"]:.3f} m/s',
         f'  pushes          F_p / N of the pushing skate {s["push_friction_use"]:.2f} '
         f'(median; the grip caps it at μ_f)',
-        f'  cycles          {s["cycles"]}   air fraction {s["air_fraction"]:.3f}',
+        f'  cycles          {s["cycles"]}   air fraction {s["air_fraction"]:.3f}   '
+        f'cost of transport {num(s.get("cost_of_transport"))}',
         f'  fell            {"yes, at %.2f s" % s["fell_at_s"] if s["fell"] else "no"}'
         f'   max tilt {s["max_tilt_deg"]:.1f} deg',
         f'  eq. (17)        RMSE {num(e["rmse_mps2"])} m/s², correlation '

@@ -24,9 +24,10 @@ import math
 from typing import Dict, Mapping, Optional, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from skate_ros.gait.balance import LowPass
-from skate_ros.gait.kinematics import LegKinematics
+from skate_ros.gait.kinematics import LegFrames, LegKinematics
 from skate_ros.model import agreement, consistent_y_ddot, ModelConstants, paper_terms
 from skate_ros.readouts import quat_to_matrix
 from skate_ros.robot import Robot, SIDES
@@ -51,25 +52,38 @@ def pushing_side(step: int) -> Optional[str]:
 
 def ground_angle(u: Sequence[float], v: Sequence[float]) -> float:
     """Return the angle [rad] in [0, π/2] between the horizontal parts of two lines u, v."""
-    a = np.asarray(u[:2], dtype=float)
-    b = np.asarray(v[:2], dtype=float)
-    na, nb = np.linalg.norm(a), np.linalg.norm(b)
+    ax, ay, bx, by = float(u[0]), float(u[1]), float(v[0]), float(v[1])
+    na, nb = math.hypot(ax, ay), math.hypot(bx, by)
     if na < 1e-9 or nb < 1e-9:
         return math.nan
-    return float(math.acos(min(1.0, abs(float(a @ b)) / (na * nb))))
+    return math.acos(min(1.0, abs(ax * bx + ay * by) / (na * nb)))
 
 
 class Eq17Monitor:
-    """Estimates equation (17)'s inputs and terms per sample, and their agreement over a run."""
+    """
+    Estimates equation (17)'s inputs and terms per sample, and their agreement over a run.
 
-    def __init__(self, robot: Robot, dt: float) -> None:
-        """Monitor ``robot`` sampled every ``dt`` seconds."""
+    Two ways in: :meth:`estimate` (or :meth:`update`) returns one sample's terms at once,
+    as the ROS monitor node publishes them; :meth:`observe` only records the sample's
+    inputs, and :meth:`terms` evaluates the model over all of them in one vectorised pass
+    (the in-process run, which needs the terms only for its record and summary). Both
+    keep the same estimator state and give the same numbers.
+    """
+
+    def __init__(self, robot: Robot, dt: float, kin: Optional[LegKinematics] = None) -> None:
+        """
+        Monitor ``robot`` sampled every ``dt`` seconds.
+
+        :param kin: the leg kinematics to use (the gait's, to share one FK per tick);
+            default: a new one for ``robot``.
+        """
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f'dt must be > 0 s, got {dt!r}')
         self.robot = robot
         self.consts = model_constants(robot)
-        self.kin = LegKinematics(robot)
+        self.kin = kin or LegKinematics(robot)
         self.dt = dt
+        self._leg_names = (robot.leg_joints('left'), robot.leg_joints('right'))
         self.reset()
 
     def reset(self) -> None:
@@ -79,25 +93,26 @@ class Eq17Monitor:
         self._theta_filter = LowPass(THETA_DDOT_CUTOFF_HZ, self.dt)
         self._acc_filter = LowPass(THETA_DDOT_CUTOFF_HZ, self.dt)
         self._force_filter = LowPass(THETA_DDOT_CUTOFF_HZ, self.dt)
-        self.history: Dict[str, list] = {k: [] for k in LABELS + (
-            'y_ddot_consistent', 'y_ddot_contact')}
+        self._inputs: Dict[str, list] = {k: [] for k in INPUTS}
+        self._terms_cache: Optional[Dict[str, np.ndarray]] = None
 
     def skate_axes(self, leg_positions: Mapping[str, float],
                    orientation: Sequence[float]) -> Dict[str, np.ndarray]:
         """Return each skate's long axis in odom from the encoders and the IMU attitude."""
-        rot = quat_to_matrix(np.asarray(orientation, dtype=float))
-        axes = {}
-        for side in SIDES:
-            q = [leg_positions[n] for n in self.robot.leg_joints(side)]
-            axes[side] = rot @ self.kin.forward(side, q)[1][:, 0]
-        return axes
+        left, right = ([leg_positions[n] for n in names] for names in self._leg_names)
+        return self._axes(self.kin.frames(left, right), orientation)
 
-    def estimate(self, step: int, foot_forces: Mapping[str, Sequence[float]],
-                 skate_axes: Mapping[str, Sequence[float]],
-                 wheel_rates: Mapping[str, Sequence[float]],
-                 torso_velocity: Sequence[float], torso_yaw: float) -> Dict[str, float]:
+    @staticmethod
+    def _axes(legs: LegFrames, orientation: Sequence[float]) -> Dict[str, np.ndarray]:
+        rot = quat_to_matrix(orientation)
+        return {side: rot @ legs.foot(side)[:, 0] for side in SIDES}
+
+    def observe(self, step: int, foot_forces: Mapping[str, Sequence[float]],
+                skate_axes: Mapping[str, Sequence[float]],
+                wheel_rates: Mapping[str, Sequence[float]],
+                torso_velocity: Sequence[float], torso_yaw: float) -> None:
         """
-        Return one sample's terms (the keys of ``LABELS`` and two more).
+        Record one sample's inputs (F_p, α, β, θ̈, measured ÿ); see :meth:`estimate`.
 
         :param step: the gait step, 1-6.
         :param foot_forces: each skate's contact force in odom [N].
@@ -107,60 +122,116 @@ class Eq17Monitor:
         :param torso_yaw: the torso's heading [rad], for travel below 0.05 m/s.
         """
         push = pushing_side(step)
-        v = np.asarray(torso_velocity, dtype=float)
-        travel = v[:2] if np.hypot(v[0], v[1]) > 0.05 else np.array(
-            [math.cos(torso_yaw), math.sin(torso_yaw)])
-        travel = travel / np.linalg.norm(travel)
+        vx, vy = float(torso_velocity[0]), float(torso_velocity[1])
+        speed = math.hypot(vx, vy)
+        if speed > 0.05:
+            tx, ty = vx / speed, vy / speed
+        else:
+            tx, ty = math.cos(torso_yaw), math.sin(torso_yaw)
         if push:
-            f = np.asarray(foot_forces[push], dtype=float)
-            f_p = float(np.hypot(f[0], f[1]))
+            f = foot_forces[push]
+            f_p = math.hypot(float(f[0]), float(f[1]))
             alpha = ground_angle(f, skate_axes[push]) if f_p > 1e-3 else math.nan
-            beta = ground_angle(skate_axes[push], travel)
+            beta = ground_angle(skate_axes[push], (tx, ty))
         else:
             f_p, alpha, beta = 0.0, math.nan, math.nan
         # θ̈ of the stationary skate (between strokes: the one the gait calls stationary,
         # the left in steps 1-3 and the right in 4-6; no memory of earlier samples).
         ref = 'left' if int(step) in (1, 2, 3) else 'right'
         # Each skate's rate is differenced against its own last rate, never the other's.
-        rates = {s: float(np.mean(wheel_rates[s])) for s in SIDES}
+        rates = {s: 0.5 * (float(wheel_rates[s][0]) + float(wheel_rates[s][1])) for s in SIDES}
         prev = self._rate_prev.get(ref)
         raw = 0.0 if prev is None else (rates[ref] - prev) / self.dt
         self._rate_prev = rates
         theta_ddot = float(self._theta_filter(raw))
-        v_travel = float(v[:2] @ travel)
+        v_travel = vx * tx + vy * ty
         acc = 0.0 if self._vel_prev is None else (v_travel - self._vel_prev) / self.dt
         self._vel_prev = v_travel
         measured = float(self._acc_filter(acc))
-        net = sum(np.asarray(foot_forces[s], dtype=float)[:2] for s in SIDES)
-        contact = float(self._force_filter(float(net @ travel) / self.consts.mass_kg))
-        a_ = 0.0 if math.isnan(alpha) else alpha
-        b_ = math.pi / 2 if math.isnan(beta) else beta
-        terms = paper_terms(self.consts, f_p, a_, b_, theta_ddot)
-        sample = {
-            'F_p': f_p, 'alpha': alpha, 'beta': beta, 'theta_ddot': theta_ddot,
-            'A': float(terms.A), 'B_theta_ddot': float(terms.B_theta_ddot),
-            'C': float(terms.C), 'y_ddot_model': float(terms.y_ddot),
-            'y_ddot_measured': measured,
-            'y_ddot_consistent': float(consistent_y_ddot(self.consts, f_p, a_, b_)),
-            'y_ddot_contact': contact,
-        }
-        for k, val in sample.items():
-            self.history[k].append(val)
-        return sample
+        fl, fr = foot_forces['left'], foot_forces['right']
+        net = (float(fl[0]) + float(fr[0])) * tx + (float(fl[1]) + float(fr[1])) * ty
+        contact = float(self._force_filter(net / self.consts.mass_kg))
+        for k, v in zip(INPUTS, (f_p, alpha, beta, theta_ddot, measured, contact)):
+            self._inputs[k].append(v)
+        self._terms_cache = None
 
-    def update(self, phase, torso, joints, feet, imu) -> Dict[str, float]:
-        """Estimate from the world's readouts (in-process runs): see :meth:`estimate`."""
-        legs = dict(zip(joints.names, joints.positions.tolist()))
-        axes = self.skate_axes(legs, imu.orientation)
-        return self.estimate(phase.step, {s: feet[s].force for s in SIDES}, axes,
-                             {s: feet[s].wheel_rates for s in SIDES},
-                             torso.linear_velocity, torso.yaw_rad)
+    def estimate(self, step: int, foot_forces: Mapping[str, Sequence[float]],
+                 skate_axes: Mapping[str, Sequence[float]],
+                 wheel_rates: Mapping[str, Sequence[float]],
+                 torso_velocity: Sequence[float], torso_yaw: float) -> Dict[str, float]:
+        """
+        Return one sample's terms (the keys of ``LABELS`` and two more).
+
+        The arguments are :meth:`observe`'s; this records the sample and evaluates the
+        model on it.
+        """
+        self.observe(step, foot_forces, skate_axes, wheel_rates, torso_velocity, torso_yaw)
+        inputs = {k: v[-1] for k, v in self._inputs.items()}
+        return {k: float(v) for k, v in _model_terms(self.consts, inputs).items()}
+
+    def update(self, phase, torso, joints, feet, imu,
+               legs: Optional[LegFrames] = None) -> Dict[str, float]:
+        """
+        Estimate from the world's readouts (in-process runs): see :meth:`estimate`.
+
+        :param legs: the leg frames of this tick's encoders, if already computed.
+        """
+        return self.estimate(*self._readout_args(phase, torso, joints, feet, imu, legs))
+
+    def observe_readouts(self, phase, torso, joints, feet, imu,
+                         legs: Optional[LegFrames] = None) -> None:
+        """Record a sample from the world's readouts without evaluating the model yet."""
+        self.observe(*self._readout_args(phase, torso, joints, feet, imu, legs))
+
+    def _readout_args(self, phase, torso, joints, feet, imu, legs) -> tuple:
+        if legs is None:
+            axes = self.skate_axes(dict(zip(joints.names, joints.positions.tolist())),
+                                   imu.orientation)
+        else:
+            axes = self._axes(legs, imu.orientation)
+        return (phase.step, {s: feet[s].force for s in SIDES}, axes,
+                {s: feet[s].wheel_rates for s in SIDES}, torso.linear_velocity,
+                torso.yaw_rad)
+
+    @property
+    def history(self) -> Dict[str, np.ndarray]:
+        """Return every sample's inputs and terms so far, by label (see ``LABELS``)."""
+        return self.terms()
+
+    def terms(self) -> Dict[str, np.ndarray]:
+        """Return every sample's inputs and terms so far as arrays, by label."""
+        if self._terms_cache is None:
+            inputs = {k: np.asarray(v, dtype=float) for k, v in self._inputs.items()}
+            self._terms_cache = _model_terms(self.consts, inputs)
+        return self._terms_cache
 
     def summary(self) -> dict:
         """Return the run's agreement: the paper's and the consistent model's ÿ vs measured."""
-        measured = np.asarray(self.history['y_ddot_measured'])
-        paper = agreement(np.asarray(self.history['y_ddot_model']), measured)
-        consistent = agreement(np.asarray(self.history['y_ddot_consistent']), measured)
+        h = self.terms()
+        measured = h['y_ddot_measured']
+        paper = agreement(h['y_ddot_model'], measured)
+        consistent = agreement(h['y_ddot_consistent'], measured)
         return {'rmse_mps2': paper['rmse_mps2'], 'correlation': paper['correlation'],
                 'bias_mps2': paper['bias_mps2'], 'samples': paper['samples'],
                 'consistent': consistent}
+
+
+INPUTS = ('F_p', 'alpha', 'beta', 'theta_ddot', 'y_ddot_measured', 'y_ddot_contact')
+
+
+def _model_terms(consts: ModelConstants, inputs: Mapping[str, ArrayLike]) -> dict:
+    """Return the inputs and the models' terms (floats or arrays, as the inputs are)."""
+    alpha = np.asarray(inputs['alpha'], dtype=float)
+    beta = np.asarray(inputs['beta'], dtype=float)
+    a_ = np.where(np.isnan(alpha), 0.0, alpha)
+    b_ = np.where(np.isnan(beta), math.pi / 2, beta)
+    f_p = inputs['F_p']
+    terms = paper_terms(consts, f_p, a_, b_, inputs['theta_ddot'])
+    return {
+        'F_p': f_p, 'alpha': inputs['alpha'], 'beta': inputs['beta'],
+        'theta_ddot': inputs['theta_ddot'],
+        'A': terms.A, 'B_theta_ddot': terms.B_theta_ddot, 'C': terms.C,
+        'y_ddot_model': terms.y_ddot, 'y_ddot_measured': inputs['y_ddot_measured'],
+        'y_ddot_consistent': consistent_y_ddot(consts, f_p, a_, b_),
+        'y_ddot_contact': inputs['y_ddot_contact'],
+    }

@@ -7,6 +7,7 @@ Quaternions are (x, y, z, w), as in ROS messages and pybullet.
 """
 
 from dataclasses import dataclass
+import math
 from typing import Tuple
 
 import numpy as np
@@ -50,13 +51,14 @@ class TorsoState:
     @property
     def tilt_rad(self) -> float:
         """Angle between the torso's z axis and the world's up [rad]."""
-        return float(np.arccos(np.clip(self.rotation[2, 2], -1.0, 1.0)))
+        x, y, _, _ = self.orientation
+        return math.acos(min(max(1.0 - 2.0 * (x * x + y * y), -1.0), 1.0))
 
     @property
     def yaw_rad(self) -> float:
         """Heading of the torso's x axis in the ground plane [rad]."""
-        r = self.rotation
-        return float(np.arctan2(r[1, 0], r[0, 0]))
+        x, y, z, w = self.orientation
+        return math.atan2(2.0 * (x * y + z * w), 1.0 - 2.0 * (y * y + z * z))
 
 
 @dataclass(frozen=True)

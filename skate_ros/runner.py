@@ -7,16 +7,15 @@ control_rate_hz`` physics steps per gait tick. The gait sees only what a real ro
 for the summary, the CSV and the plots.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import math
 import time
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
-from skate_ros.gait.kinematics import LegKinematics
 from skate_ros.gait.params import with_changes
-from skate_ros.gait.skating import DShapeGait
+from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.monitor import Eq17Monitor
 from skate_ros.robot import load_robot, Robot
 from skate_ros.world import SkateWorld
@@ -39,20 +38,61 @@ class RunOptions:
 SUSTAINED_WINDOW_S = 5.0   # sustained_speed_mps: the mean speed over the run's last 5 s
 
 
-@dataclass
 class RunRecord:
-    """Per-tick samples of a run (numpy arrays after :meth:`SkateRun.run`)."""
+    """
+    Per-tick samples of a run: one row per sample, one column per quantity.
 
-    columns: Dict[str, list] = field(default_factory=dict)
+    Rows go into a preallocated array (no per-tick dicts or lists); ``columns`` gives the
+    filled part by name, integer columns (the gait step, flags) as integers.
+    """
 
-    def add(self, **values) -> None:
-        """Append one sample."""
-        for k, v in values.items():
-            self.columns.setdefault(k, []).append(v)
+    def __init__(self, names: Sequence[str] = (), capacity: int = 0,
+                 integer: Sequence[str] = ()) -> None:
+        """Make room for ``capacity`` rows of the columns ``names``."""
+        self.names = list(names)
+        self.integer = frozenset(integer)
+        self._data = np.empty((max(int(capacity), 0), len(self.names)))
+        self._rows = 0
+        self._extra: Dict[str, np.ndarray] = {}
+
+    def __len__(self) -> int:
+        """Return the number of rows recorded."""
+        return self._rows
+
+    def row(self) -> np.ndarray:
+        """Return the next row to fill (grows the array when full) and count it."""
+        if self._rows == len(self._data):
+            self._data = np.concatenate((self._data, np.empty_like(self._data)
+                                         if len(self._data) else np.empty((64, len(self.names)))))
+        r = self._data[self._rows]
+        self._rows += 1
+        return r
+
+    def set_column(self, name: str, values: np.ndarray) -> None:
+        """Add (or replace) a whole column computed after the run, one value per row."""
+        values = np.asarray(values, dtype=float)
+        if values.shape != (self._rows,):
+            raise ValueError(f'column {name!r}: expected {self._rows} values, '
+                             f'got shape {values.shape}')
+        self._extra[name] = values
+
+    @property
+    def columns(self) -> Dict[str, np.ndarray]:
+        """Return the columns by name, in order (integer columns as integers)."""
+        out = {}
+        for k, name in enumerate(self.names):
+            col = self._data[:self._rows, k]
+            out[name] = col.astype(np.int64) if name in self.integer else col.copy()
+        out.update(self._extra)
+        return out
 
     def array(self, key: str) -> np.ndarray:
-        """Return one column as an array."""
-        return np.asarray(self.columns.get(key, []), dtype=float)
+        """Return the column ``key`` as floats (empty for an unknown column)."""
+        if key in self._extra:
+            return self._extra[key]
+        if key in self.names:
+            return self._data[:self._rows, self.names.index(key)].copy()
+        return np.zeros(0)
 
 
 def perturbation(seed: int) -> np.ndarray:
@@ -63,8 +103,22 @@ def perturbation(seed: int) -> np.ndarray:
     return rng.uniform([-0.05, -0.05, -0.1], [0.05, 0.05, 0.1])
 
 
+#: Ground-truth, gait and readout columns of the record, in order (joints follow).
+BASE_COLUMNS = (
+    'time_s', 'step', 'x_m', 'y_m', 'z_m', 'qx', 'qy', 'qz', 'qw', 'vx_mps', 'vy_mps',
+    'vz_mps', 'wz_radps', 'tilt_deg', 'odom_x_m', 'odom_speed_mps', 'pushing_right',
+    'push_ankle_x_m', 'push_ankle_y_m', 'push_ankle_z_m', 'splay_rad', 'capture_inside_m',
+    'holding', 'roll_deg', 'left_fz_n', 'right_fz_n', 'foot_in_air')
+INTEGER_COLUMNS = ('step', 'pushing_right', 'holding', 'foot_in_air')
+
+
 class SkateRun:
-    """A world, a gait and the equation-(17) monitor, run together in one process."""
+    """
+    A world, a gait and the equation-(17) monitor, run together in one process.
+
+    :meth:`run` runs it whole; :meth:`start`, :meth:`tick` and :meth:`finish` run it one
+    control tick at a time (benchmarks and tests that disturb it between ticks).
+    """
 
     def __init__(self, options: RunOptions, robot: Optional[Robot] = None) -> None:
         """Build the world and the gait for ``options`` (scenario 'paper': 5 s, 2 cycles)."""
@@ -91,86 +145,136 @@ class SkateRun:
             raise ValueError('world.physics_rate_hz must be a whole multiple of '
                              f'gait.control_rate_hz, got {ratio:g}')
         self.steps_per_tick = int(round(ratio))
-        self.kin = LegKinematics(self.robot)
-        self.monitor = Eq17Monitor(self.robot, 1.0 / self.gait.params.control_rate_hz)
+        # One kinematics for the gait, the monitor and the record: one FK per tick.
+        self.kin = self.gait.kin
+        self.monitor = Eq17Monitor(self.robot, 1.0 / self.gait.params.control_rate_hz,
+                                   kin=self.kin)
+        self.joint_names = tuple(self.world.joint_names)
         self.record = RunRecord()
+        self.n_ticks = 0
+        self.tick_index = 0
+        self.last_command: Optional[GaitCommand] = None
+
+    # -- one tick at a time ---------------------------------------------------------------
+    def start(self) -> None:
+        """Reset the world, the gait and the monitor to the start; make room for the record."""
+        o, w = self.options, self.world
+        w.reset(perturbation=perturbation(o.seed))
+        self.gait.reset()
+        self.monitor.reset()
+        self.n_ticks = int(round(o.duration_s / (self.steps_per_tick * w.dt)))
+        self._every = max(1, self.n_ticks // o.frames) if o.frames else 1
+        names = list(BASE_COLUMNS)
+        for n in self.joint_names:
+            names += [f'{n}_pos', f'{n}_vel']
+        self.record = RunRecord(names, self.n_ticks // self._every + 1, INTEGER_COLUMNS)
+        self._n_joints = len(self.joint_names)
+        self._joint_col = len(BASE_COLUMNS)
+        self._tick_rows: List[int] = []       # the tick of each record row
+        self.tick_index = 0
+        self._air_ticks = 0
+        self._max_tilt = 0.0
+        self._work_j = 0.0
+        self.fell_at: Optional[float] = None
+        self._wall = 0.0
+        self._mass_g = self.robot.total_mass_kg * self.robot.gravity_mps2
+
+    @property
+    def done(self) -> bool:
+        """Return True once the run has reached its duration or stopped at a fall."""
+        return self.tick_index >= self.n_ticks or (
+            self.fell_at is not None and self.options.stop_on_fall)
+
+    def tick(self) -> bool:
+        """
+        Run one control tick: sense, command, monitor, record, check for a fall, step.
+
+        Returns False once the run is over (its duration reached, or a fall that stops it).
+        """
+        if self.done:
+            return False
+        t0 = time.perf_counter()
+        w, g = self.world, self.gait
+        imu = w.imu()
+        joints = w.joint_state()
+        feet = w.foot_states()
+        odom = w.odometry()
+        cmd = g.command(w.time_s, imu, joints,
+                        {'left': feet['left'].normal_force,
+                         'right': feet['right'].normal_force}, odom.speed)
+        w.set_joint_targets(cmd.positions, cmd.velocities)
+        self.last_command = cmd
+        torso = w.torso_state()
+        legs = self.kin.frames(*g.leg_angles(joints))
+        self.monitor.observe_readouts(cmd.phase, torso, joints, feet, imu, legs)
+        in_air = feet['left'].in_air() or feet['right'].in_air()
+        self._air_ticks += in_air
+        tilt = torso.tilt_rad
+        if tilt > self._max_tilt:
+            self._max_tilt = tilt
+        # The servos' positive mechanical work (cost of transport), at the control rate.
+        power = joints.efforts[:12] * joints.velocities[:12]
+        self._work_j += float(power[power > 0.0].sum()) * self.steps_per_tick * w.dt
+        if self.tick_index % self._every == 0:
+            self._sample(w.time_s, torso, joints, feet, cmd, odom, legs, in_air, tilt)
+        b = g.balance
+        if (tilt > b.fallen_tilt_rad or torso.position[2] < b.fallen_height_m
+                or w.other_contacts()):
+            if self.fell_at is None:
+                self.fell_at = w.time_s
+            if self.options.stop_on_fall:
+                self._wall += time.perf_counter() - t0
+                return False
+        w.step(self.steps_per_tick)
+        self.tick_index += 1
+        self._wall += time.perf_counter() - t0
+        return not self.done
+
+    def finish(self) -> dict:
+        """Complete the record with the monitor's terms and return the run's summary."""
+        terms = self.monitor.terms()
+        rows = np.asarray(self._tick_rows, dtype=int)
+        for k, v in terms.items():
+            self.record.set_column(f'eq17_{k}', np.asarray(v, dtype=float)[rows])
+        return self._summary()
 
     def run(self, progress: Optional[Callable[[float], None]] = None) -> dict:
         """Run to the end (or the first fall) and return the summary."""
-        o, w, g = self.options, self.world, self.gait
-        b = g.balance
-        w.reset(perturbation=perturbation(o.seed))
-        g.reset()
-        self.monitor.reset()
-        dt_tick = self.steps_per_tick * w.dt
-        n_ticks = int(round(o.duration_s / dt_tick))
-        every = max(1, n_ticks // o.frames) if o.frames else 1
-        air_ticks = 0
-        max_tilt = 0.0
-        fell_at = None
-        start = time.perf_counter()
-        for tick in range(n_ticks):
-            imu = w.imu()
-            joints = w.joint_state()
-            feet = w.foot_states()
-            odom = w.odometry()
-            cmd = g.command(w.time_s, imu, joints,
-                            {s: f.normal_force for s, f in feet.items()}, odom.speed)
-            w.set_joint_targets(cmd.positions, cmd.velocities)
-            torso = w.torso_state()
-            terms = self.monitor.update(cmd.phase, torso, joints, feet, imu)
-            in_air = any(f.in_air() for f in feet.values())
-            air_ticks += in_air
-            max_tilt = max(max_tilt, torso.tilt_rad)
-            if tick % every == 0:
-                self._sample(w.time_s, torso, joints, feet, cmd, odom, terms, in_air)
-            if progress and tick % 20 == 0:
-                progress(w.time_s / o.duration_s)
-            if (torso.tilt_rad > b.fallen_tilt_rad or torso.position[2] < b.fallen_height_m
-                    or w.other_contacts()):
-                fell_at = w.time_s
-                if o.stop_on_fall:
-                    break
-            w.step(self.steps_per_tick)
-        wall = time.perf_counter() - start
+        self.start()
+        n = self.n_ticks
+        while self.tick():
+            if progress and self.tick_index % 20 == 0:
+                progress(self.tick_index / n)
         if progress:
             progress(1.0)
-        return self._summary(wall, air_ticks, max_tilt, fell_at)
+        return self.finish()
 
-    def _sample(self, t, torso, joints, feet, cmd, odom, terms, in_air) -> None:
+    def _sample(self, t, torso, joints, feet, cmd, odom, legs, in_air, tilt) -> None:
         push = cmd.phase.pushing
-        q = joints.positions
-        hip = self.kin.hip[push]
-        ankle = self.kin.forward(push, q[:6] if push == 'left' else q[6:12])[0] - hip
-        row = {'time_s': t, 'step': cmd.phase.step,
-               'x_m': torso.position[0], 'y_m': torso.position[1], 'z_m': torso.position[2],
-               'qx': torso.orientation[0], 'qy': torso.orientation[1],
-               'qz': torso.orientation[2], 'qw': torso.orientation[3],
-               'vx_mps': torso.linear_velocity[0], 'vy_mps': torso.linear_velocity[1],
-               'vz_mps': torso.linear_velocity[2], 'wz_radps': torso.angular_velocity[2],
-               'tilt_deg': math.degrees(torso.tilt_rad), 'odom_x_m': odom.x,
-               'odom_speed_mps': odom.speed, 'pushing_right': int(push == 'right'),
-               'push_ankle_x_m': ankle[0], 'push_ankle_y_m': ankle[1],
-               'push_ankle_z_m': ankle[2], 'splay_rad': cmd.splay_rad,
-               'capture_inside_m': cmd.capture_inside_m, 'holding': int(cmd.holding),
-               'roll_deg': math.degrees(cmd.roll_rad),
-               'left_fz_n': feet['left'].normal_force,
-               'right_fz_n': feet['right'].normal_force, 'foot_in_air': int(in_air)}
-        for name, pos, vel in zip(joints.names, joints.positions, joints.velocities):
-            row[f'{name}_pos'] = pos
-            row[f'{name}_vel'] = vel
-        row.update({f'eq17_{k}': v for k, v in terms.items()})
-        self.record.add(**row)
+        ankle = legs.ankle(push) - self.kin.hip[push]
+        p, q, v = torso.position, torso.orientation, torso.linear_velocity
+        row = self.record.row()
+        row[:len(BASE_COLUMNS)] = (
+            t, cmd.phase.step, p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2],
+            torso.angular_velocity[2], math.degrees(tilt), odom.x, odom.speed,
+            push == 'right', ankle[0], ankle[1], ankle[2], cmd.splay_rad,
+            cmd.capture_inside_m, cmd.holding, math.degrees(cmd.roll_rad),
+            feet['left'].normal_force, feet['right'].normal_force, in_air)
+        j, n = self._joint_col, self._n_joints
+        row[j:j + 2 * n:2] = joints.positions
+        row[j + 1:j + 2 * n:2] = joints.velocities
+        self._tick_rows.append(self.tick_index)
 
-    def _summary(self, wall: float, air_ticks: int, max_tilt: float,
-                 fell_at: Optional[float]) -> dict:
+    def _summary(self) -> dict:
         w = self.world
+        wall = self._wall
         torso = w.torso_state()
         sim = w.time_s
         distance = float(torso.position[0])
         speed = distance / sim if sim > 0 else 0.0
         g = self.robot.gravity_mps2
         ticks = max(1, int(round(sim / (self.steps_per_tick * w.dt))))
+        travelled = float(np.hypot(torso.position[0], torso.position[1]))
         return {
             'scenario': self.options.scenario,
             'seed': self.options.seed,
@@ -183,10 +287,12 @@ class SkateRun:
             'sustained_speed_mps': self._sustained_speed(SUSTAINED_WINDOW_S),
             'push_friction_use': self._push_friction_use(),
             'cycles': int(sim // self.gait.params.cycle_period_s),
-            'fell': fell_at is not None,
-            'fell_at_s': fell_at,
-            'max_tilt_deg': math.degrees(max_tilt),
-            'air_fraction': air_ticks / ticks,
+            'fell': self.fell_at is not None,
+            'fell_at_s': self.fell_at,
+            'max_tilt_deg': math.degrees(self._max_tilt),
+            'air_fraction': self._air_ticks / ticks,
+            'cost_of_transport': (self._work_j / (self._mass_g * travelled)
+                                  if travelled > 0.01 else None),
             'odometry_distance_m': w.odometry().x,
             'physics_steps_per_s': w.steps / wall if wall > 0 else None,
             'real_time_factor': sim / wall if wall > 0 else None,
@@ -231,8 +337,3 @@ def run_skating(options: RunOptions, robot: Optional[Robot] = None,
     finally:
         run.close()
     return summary, run.record
-
-
-def record_columns(record: RunRecord) -> List[str]:
-    """Return the CSV column names of a record, in order."""
-    return list(record.columns)

@@ -62,7 +62,7 @@ class SkateWorld:
         self.joint_names = tuple(self.robot.leg_joint_names + self.robot.wheel_joint_names)
         self._foot_links = {s: {self._index[f'{s}_ankle_roll']}
                             | {self._index[f'{s}_{w}'] for w in WHEELS} for s in SIDES}
-        self._link_side = {lk: s for s, links in self._foot_links.items() for lk in links}
+        self._link_side = {lk: k for k, s in enumerate(SIDES) for lk in self._foot_links[s]}
         self._foot_state_links = [self._index[f'{s}_{j}'] for s in SIDES
                                   for j in ('ankle_roll',) + WHEELS]
         self._configure_dynamics()
@@ -146,11 +146,12 @@ class SkateWorld:
         self._targets = self._pose.copy()
         self._target_vel = np.zeros(len(self._leg))
         self._apply_targets()
-        self._v_prev = np.array([forward_speed + extra[0], extra[1], 0.0])
-        self._accel = np.zeros(3)
+        self._v_last = (forward_speed + extra[0], extra[1], 0.0)
+        self._v_window_start = self._v_last
         self._accel_window = 0.0
-        self._contact_sums = {side: [0.0] * 8 for side in SIDES}
+        self._contact_sums = ([0.0] * 8, [0.0] * 8)
         self._contact_window = 0.0
+        self._last_points = None
         self._odom = OdometryIntegrator(self.robot.wheel_radius_m)
 
     def set_joint_targets(self, positions: Targets,
@@ -219,6 +220,11 @@ class SkateWorld:
         """Return the leg servos' current position targets [rad], leg joint order."""
         return self._targets.copy()
 
+    @property
+    def joint_target_rates(self) -> np.ndarray:
+        """Return the leg servos' current feed-forward rates [rad/s], leg joint order."""
+        return self._target_vel.copy()
+
     def push_torso(self, force_world: Sequence[float], duration_s: float) -> None:
         """
         Apply an external force [N] (odom frame) to the torso's centre for ``duration_s``.
@@ -236,25 +242,25 @@ class SkateWorld:
 
     def step(self, n: int = 1) -> None:
         """Advance the physics by ``n`` fixed steps of ``dt`` seconds."""
-        c = self._cid
+        c, body, wheels = self._cid, self.body, self._wheels
+        dt = self.dt
         for _ in range(int(n)):
             if self._push_steps > 0:
                 # Deliberate disturbance (push_torso), not control.
-                pos = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)[0]
-                pb.applyExternalForce(self.body, -1, self._push_force.tolist(), pos,
+                pos = pb.getBasePositionAndOrientation(body, physicsClientId=c)[0]
+                pb.applyExternalForce(body, -1, self._push_force.tolist(), pos,
                                       pb.WORLD_FRAME, physicsClientId=c)
                 self._push_steps -= 1
             pb.stepSimulation(physicsClientId=c)
             self.steps += 1
-            self.time_s = self.steps * self.dt
-            lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)
-            v = np.array(lin)
-            self._accel += v - self._v_prev
-            self._accel_window += self.dt
-            self._v_prev = v
-            wheels = pb.getJointStates(self.body, self._wheels, physicsClientId=c)
+            # The IMU's window: its mean acceleration is the velocity change over it.
+            lin, ang = pb.getBaseVelocity(body, physicsClientId=c)
+            self._v_last = lin
+            self._accel_window += dt
+            states = pb.getJointStates(body, wheels, physicsClientId=c)
             loads = self._normal_loads()
-            self._odom.update(self.dt, [w[1] for w in wheels], loads, ang[2])
+            self._odom.update(dt, [w[1] for w in states], loads, ang[2])
+        self.time_s = self.steps * dt
 
     def _normal_loads(self) -> Tuple[float, float]:
         """
@@ -265,21 +271,26 @@ class SkateWorld:
         that foot_states reports the mean over the steps since it was last called (a
         force sensor's anti-alias averaging), not a sample of the last step.
         """
+        points = pb.getContactPoints(self.body, self.floor, physicsClientId=self._cid)
+        self._last_points = points
+        link_side = self._link_side
         sums = self._contact_sums
-        loads = {'left': 0.0, 'right': 0.0}
-        counts = {'left': 0, 'right': 0}
-        for pt in pb.getContactPoints(self.body, self.floor, physicsClientId=self._cid):
-            side = self._link_side.get(pt[3])
-            if side is None:
+        loads = [0.0, 0.0]
+        counts = [0, 0]
+        others = 0
+        for pt in points:
+            k = link_side.get(pt[3])
+            if k is None:
+                others += 1
                 continue
             (px, py, pz), n, d1, d2 = pt[6], pt[7], pt[11], pt[13]
             fn, f1, f2 = pt[9], pt[10], pt[12]
-            loads[side] += fn
-            counts[side] += 1
+            loads[k] += fn
+            counts[k] += 1
             fx = fn * n[0] + f1 * d1[0] + f2 * d2[0]
             fy = fn * n[1] + f1 * d1[1] + f2 * d2[1]
             fz = fn * n[2] + f1 * d1[2] + f2 * d2[2]
-            a = sums[side]
+            a = sums[k]
             a[0] += fx
             a[1] += fy
             a[2] += fz
@@ -290,46 +301,50 @@ class SkateWorld:
             a[7] += py * fz
         self._contact_window += 1.0
         self._contact_counts = counts
-        return loads['left'], loads['right']
+        self._other_points = others
+        return loads[0], loads[1]
 
     # -- readouts -----------------------------------------------------------------------
     def joint_state(self) -> JointReadout:
         """Return the 16 joints' encoders (12 leg joints, then 4 wheels)."""
         states = pb.getJointStates(self.body, self._all, physicsClientId=self._cid)
-        return JointReadout(names=self.joint_names,
-                            positions=np.array([s[0] for s in states]),
-                            velocities=np.array([s[1] for s in states]),
-                            efforts=np.array([s[3] for s in states]))
+        pos, vel, _, eff = zip(*states)
+        return JointReadout(names=self.joint_names, positions=np.array(pos),
+                            velocities=np.array(vel), efforts=np.array(eff))
 
     def torso_state(self) -> TorsoState:
         """Return the torso's true pose and twist (odom frame and base_link)."""
         c = self._cid
         pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
         lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)
-        q = np.array(orn)
-        rot = quat_to_matrix(q)
-        return TorsoState(position=np.array(pos), orientation=q, linear_velocity=np.array(lin),
-                          angular_velocity=np.array(ang),
-                          linear_velocity_body=rot.T @ np.array(lin),
-                          angular_velocity_body=rot.T @ np.array(ang))
+        rot = quat_to_matrix(orn)
+        lin_a, ang_a = np.array(lin), np.array(ang)
+        return TorsoState(position=np.array(pos), orientation=np.array(orn),
+                          linear_velocity=lin_a, angular_velocity=ang_a,
+                          linear_velocity_body=lin_a @ rot, angular_velocity_body=ang_a @ rot)
 
     def imu(self) -> ImuSample:
         """
         Return an IMU sample at imu_link (the torso origin), as a real IMU reports it.
 
         The specific force is the torso's mean acceleration since the previous call
-        (an IMU's anti-alias averaging) minus gravity, in imu_link; at rest it reads
-        +g along the torso's z axis.
+        (an IMU's anti-alias averaging: the velocity change over that window) minus
+        gravity, in imu_link; at rest it reads +g along the torso's z axis.
         """
         t = self.torso_state()
-        g = np.array([0.0, 0.0, -self.robot.gravity_mps2])
-        accel = self._accel / self._accel_window if self._accel_window > 0 else np.zeros(3)
         window = self._accel_window
-        self._accel = np.zeros(3)
+        v0, v1 = self._v_window_start, self._v_last
+        g = self.robot.gravity_mps2
+        if window > 0:
+            accel = np.array([(v1[0] - v0[0]) / window, (v1[1] - v0[1]) / window,
+                              (v1[2] - v0[2]) / window + g])
+        else:
+            accel = np.array([0.0, 0.0, g])
+        self._v_window_start = v1
         self._accel_window = 0.0
         return ImuSample(stamp_s=self.time_s, orientation=t.orientation,
                          angular_velocity=t.angular_velocity_body,
-                         linear_acceleration=t.rotation.T @ (accel - g),
+                         linear_acceleration=accel @ t.rotation,
                          accel_window_s=window)
 
     def foot_states(self) -> Dict[str, FootState]:
@@ -345,30 +360,33 @@ class SkateWorld:
         if self._contact_window == 0:
             self._normal_loads()        # no step since the last read: this instant's contact
         window = self._contact_window
-        sums = {side: np.array(a) / window for side, a in self._contact_sums.items()}
+        sums = self._contact_sums
         counts = self._contact_counts
-        self._contact_sums = {side: [0.0] * 8 for side in SIDES}
+        self._contact_sums = ([0.0] * 8, [0.0] * 8)
         self._contact_window = 0.0
         links = pb.getLinkStates(self.body, self._foot_state_links,
                                  computeForwardKinematics=True, physicsClientId=c)
         wheel_rates = pb.getJointStates(self.body, self._wheels, physicsClientId=c)
+        radius = self.robot.wheel_radius_m
         out = {}
         for k, s in enumerate(SIDES):
             foot, front, rear = links[3 * k:3 * k + 3]
-            ankle = np.array(foot[4])
-            q = np.array(foot[5])
-            axis = quat_to_matrix(q)[:, 0]
-            a = sums[s]
-            force = a[0:3]
+            ax, ay, az = foot[4]
+            qx, qy, qz, qw = foot[5]
+            # The foot's x axis in odom: the first column of its rotation matrix.
+            axis = (1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy + qz * qw),
+                    2 * (qx * qz - qy * qw))
+            fx, fy, fz, mx, my, mz, cx, cy = (v / window for v in sums[k])
             # moment about the ankle = moment about the origin − ankle × force
-            torque = a[3:6] - np.cross(ankle, force)
-            fz = force[2]
-            cop = (np.array([a[6] / fz, a[7] / fz, 0.0]) if fz > 1e-6
+            torque = np.array([mx - (ay * fz - az * fy), my - (az * fx - ax * fz),
+                               mz - (ax * fy - ay * fx)])
+            cop = (np.array([cx / fz, cy / fz, 0.0]) if fz > 1e-6
                    else np.full(3, np.nan))
-            clearance = min(front[0][2], rear[0][2]) - self.robot.wheel_radius_m
-            out[s] = FootState(side=s, force=force, torque=torque, cop=cop,
-                               contacts=counts[s], ankle_position=ankle, orientation=q,
-                               yaw_rad=float(math.atan2(axis[1], axis[0])), axis=axis,
+            clearance = min(front[0][2], rear[0][2]) - radius
+            out[s] = FootState(side=s, force=np.array([fx, fy, fz]), torque=torque, cop=cop,
+                               contacts=counts[k], ankle_position=np.array(foot[4]),
+                               orientation=np.array(foot[5]),
+                               yaw_rad=math.atan2(axis[1], axis[0]), axis=np.array(axis),
                                clearance_m=float(clearance),
                                wheel_rates=(wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
         return out
@@ -379,9 +397,11 @@ class SkateWorld:
 
     def other_contacts(self) -> int:
         """Return how many contact points the floor has with links other than the skates."""
-        return sum(1 for pt in pb.getContactPoints(self.body, self.floor,
-                                                   physicsClientId=self._cid)
-                   if pt[3] not in self._link_side)
+        if self._last_points is None:   # no step since the reset: look now
+            return sum(1 for pt in pb.getContactPoints(self.body, self.floor,
+                                                       physicsClientId=self._cid)
+                       if pt[3] not in self._link_side)
+        return self._other_points
 
     def close(self) -> None:
         """Disconnect the pybullet client; the world cannot be used afterwards."""

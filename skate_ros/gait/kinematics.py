@@ -9,7 +9,8 @@ module uses. Positions are in the torso frame ``base_link`` [m]; the foot frame'
 the ankle point, x along the skate, z up when the foot is flat.
 """
 
-from typing import Dict, Sequence, Tuple
+import math
+from typing import List, NamedTuple, Sequence, Tuple
 
 import numpy as np
 
@@ -43,8 +44,41 @@ class UnreachableError(ValueError):
     """A foot target the leg cannot reach; the message says by how much."""
 
 
+class LegFrames(NamedTuple):
+    """
+    Both legs' joint frames for one set of angles, in base_link [m].
+
+    Index 0 is the left leg, 1 the right; joint k runs hip yaw (0) to ankle roll (5).
+    ``positions[s, k]`` is joint k's origin, ``rotations[s, k]`` its frame after its
+    angle; ``ankle`` and ``foot`` are the last joint's, the foot frame; ``com`` is the
+    whole robot's centre of mass.
+    """
+
+    positions: np.ndarray     # (2, 6, 3)
+    rotations: np.ndarray     # (2, 6, 3, 3)
+    com: np.ndarray           # (3,)
+
+    def ankle(self, side: str) -> np.ndarray:
+        """Return the ``side`` ankle point in base_link [m]."""
+        return self.positions[SIDE_INDEX[side], -1]
+
+    def foot(self, side: str) -> np.ndarray:
+        """Return the ``side`` foot frame's rotation in base_link (3×3)."""
+        return self.rotations[SIDE_INDEX[side], -1]
+
+
+SIDE_INDEX = {'left': 0, 'right': 1}
+
+
 class LegKinematics:
-    """Closed-form IK and FK of both legs, with the dimensions read from the robot."""
+    """
+    Closed-form IK and FK of both legs, with the dimensions read from the robot.
+
+    The URDF's constant joint transforms (origins, origin rotations, axes) are read once;
+    :meth:`frames` then computes both legs' frames and the centre of mass in one
+    vectorised pass, and keeps the last answer for the same angles (the gait, the
+    monitor and the recording of one control tick ask for the same encoders).
+    """
 
     def __init__(self, robot: Robot) -> None:
         """Take the leg dimensions and link masses from ``robot`` (URDF)."""
@@ -52,22 +86,91 @@ class LegKinematics:
         self.thigh = robot.thigh_length_m
         self.shank = robot.shank_length_m
         self.hip = {s: np.array(robot.joints[f'{s}_hip_yaw'].origin_xyz) for s in SIDES}
+        self._hip_lists = {s: self.hip[s].tolist() for s in SIDES}
         self.reach = self.thigh + self.shank
-        self._links = self._mass_chain()
+        self._prepare()
+        self._last_q = None
+        self._last = None
 
-    def _mass_chain(self) -> Dict[str, list]:
-        chain = {}
+    def _prepare(self) -> None:
+        """Read the constant parts of both chains from the URDF."""
+        r = self.robot
+        origins, fixed, axes, link_com, link_mass = [], [], [], [], []
+        wheel_xyz, wheel_mass = [], []
         for s in SIDES:
-            items = []
+            o, f, a, c, m = [], [], [], [], []
             for j in LEG_JOINTS:
-                joint = self.robot.joints[f'{s}_{j}']
-                link = self.robot.links[joint.child]
-                items.append((joint, link))
-            wheels = [(self.robot.joints[f'{s}_{w}'],
-                       self.robot.links[self.robot.joints[f'{s}_{w}'].child])
-                      for w in ('front_wheel', 'rear_wheel')]
-            chain[s] = (items, wheels)
-        return chain
+                joint = r.joints[f'{s}_{j}']
+                link = r.links[joint.child]
+                o.append(joint.origin_xyz)
+                f.append(rpy_matrix(*joint.origin_rpy))
+                axis = np.asarray(joint.axis, dtype=float)
+                a.append(axis / np.linalg.norm(axis))
+                c.append(link.com_xyz)
+                m.append(link.mass)
+            origins.append(o)
+            fixed.append(f)
+            axes.append(a)
+            link_com.append(c)
+            link_mass.append(m)
+            wheels = [r.joints[f'{s}_{w}'] for w in ('front_wheel', 'rear_wheel')]
+            wheel_xyz.append([w.origin_xyz for w in wheels])
+            wheel_mass.append([r.links[w.child].mass for w in wheels])
+        self._origins = np.array(origins, dtype=float)           # (2, 6, 3)
+        self._fixed = np.array(fixed, dtype=float)               # (2, 6, 3, 3)
+        self._fixed_identity = bool(np.allclose(self._fixed, np.eye(3), atol=0.0))
+        axes = np.array(axes, dtype=float)                       # (2, 6, 3)
+        # R(axis, q) = c·I + s·[axis]× + (1 − c)·axis axisᵀ (Rodrigues), split by c, s.
+        self._outer = np.einsum('ski,skj->skij', axes, axes)
+        cross = np.zeros((2, 6, 3, 3))
+        cross[..., 0, 1], cross[..., 0, 2] = -axes[..., 2], axes[..., 1]
+        cross[..., 1, 0], cross[..., 1, 2] = axes[..., 2], -axes[..., 0]
+        cross[..., 2, 0], cross[..., 2, 1] = -axes[..., 1], axes[..., 0]
+        self._cross = cross
+        self._eye_minus_outer = np.eye(3) - self._outer
+        base = r.links['base_link']
+        m_legs = np.array(link_mass, dtype=float)                # (2, 6)
+        m_wheels = np.array(wheel_mass, dtype=float)             # (2, 2)
+        self._link_com = np.array(link_com, dtype=float)         # (2, 6, 3)
+        self._link_mass = m_legs
+        self._wheel_xyz = np.array(wheel_xyz, dtype=float)       # (2, 2, 3)
+        self._wheel_mass = m_wheels
+        self._base_moment = base.mass * np.array(base.com_xyz, dtype=float)
+        self._total_mass = (base.mass + r.links['imu_link'].mass + float(m_legs.sum())
+                            + float(m_wheels.sum()))
+
+    def frames(self, q_left: Sequence[float], q_right: Sequence[float]) -> LegFrames:
+        """
+        Return both legs' frames and the centre of mass for the given angles [rad].
+
+        :param q_left: the left leg's six angles, hip yaw to ankle roll.
+        :param q_right: the right leg's, in the same order.
+        """
+        q = np.concatenate((np.asarray(q_left, dtype=float), np.asarray(q_right, dtype=float)))
+        if self._last_q is not None and np.array_equal(q, self._last_q):
+            return self._last
+        q = q.reshape(2, 6)
+        c, s = np.cos(q)[..., None, None], np.sin(q)[..., None, None]
+        joint_rot = self._outer + c * self._eye_minus_outer + s * self._cross
+        if not self._fixed_identity:
+            joint_rot = self._fixed @ joint_rot
+        rot = np.empty((2, 6, 3, 3))
+        rot[:, 0] = joint_rot[:, 0]
+        for k in range(1, 6):
+            np.matmul(rot[:, k - 1], joint_rot[:, k], out=rot[:, k])
+        # Joint k's origin: the sum of the earlier frames' rotations of the origins.
+        step = np.empty((2, 6, 3))
+        step[:, 0] = self._origins[:, 0]
+        step[:, 1:] = np.einsum('skij,skj->ski', rot[:, :-1], self._origins[:, 1:])
+        pos = np.cumsum(step, axis=1)
+        link_com = pos + np.einsum('skij,skj->ski', rot, self._link_com)
+        wheels = pos[:, -1, None, :] + np.einsum('sij,swj->swi', rot[:, -1], self._wheel_xyz)
+        moment = (self._base_moment + np.einsum('sk,ski->i', self._link_mass, link_com)
+                  + np.einsum('sw,swi->i', self._wheel_mass, wheels))
+        out = LegFrames(positions=pos, rotations=rot, com=moment / self._total_mass)
+        self._last_q = q.reshape(12)
+        self._last = out
+        return out
 
     def inverse(self, side: str, foot_pos: Sequence[float], foot_rot: np.ndarray,
                 strict: bool = True) -> np.ndarray:
@@ -79,33 +182,57 @@ class LegKinematics:
         :param strict: raise :class:`UnreachableError` when the ankle is beyond reach;
             otherwise stretch the leg as far as it goes toward the target.
         """
-        p_hip = self.hip[side]
-        rf = np.asarray(foot_rot, dtype=float)
-        r = rf.T @ (p_hip - np.asarray(foot_pos, dtype=float))
-        c = float(np.linalg.norm(r))
+        return np.array(self.inverse_list(side, foot_pos, foot_rot, strict))
+
+    def inverse_list(self, side: str, foot_pos: Sequence[float], foot_rot: Sequence,
+                     strict: bool = True) -> List[float]:
+        """Return :meth:`inverse`'s six angles [rad] as a list (scalar maths, no arrays)."""
+        hx, hy, hz = self._hip_lists[side]
+        fx, fy, fz = (float(v) for v in foot_pos)
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = (
+            (float(a), float(b), float(c)) for a, b, c in foot_rot)
+        # r = Rfᵀ (p_hip − p_foot): the hip seen from the ankle, in the foot frame.
+        dx, dy, dz = hx - fx, hy - fy, hz - fz
+        rx = r00 * dx + r10 * dy + r20 * dz
+        ry = r01 * dx + r11 * dy + r21 * dz
+        rz = r02 * dx + r12 * dy + r22 * dz
+        c = math.sqrt(rx * rx + ry * ry + rz * rz)
         a, b = self.thigh, self.shank
         if c > a + b - 1e-9 or c < abs(a - b) + 1e-9:
             if strict:
                 raise UnreachableError(
-                    f'{side} foot target {np.round(foot_pos, 4).tolist()} is {c:.4f} m from the '
-                    f'hip; the leg reaches {abs(a - b):.3f} to {a + b:.3f} m')
-            c = min(max(c, abs(a - b) + 1e-9), a + b - 1e-9)
-            r = r / np.linalg.norm(r) * c
+                    f'{side} foot target {[round(v, 4) for v in (fx, fy, fz)]} is {c:.4f} m '
+                    f'from the hip; the leg reaches {abs(a - b):.3f} to {a + b:.3f} m')
+            c_new = min(max(c, abs(a - b) + 1e-9), a + b - 1e-9)
+            rx, ry, rz = rx / c * c_new, ry / c * c_new, rz / c * c_new
+            c = c_new
         c_knee = (c * c - a * a - b * b) / (2.0 * a * b)
-        knee = float(np.arccos(np.clip(c_knee, -1.0, 1.0)))
-        alpha = float(np.arcsin(np.clip(a / c * np.sin(np.pi - knee), -1.0, 1.0)))
-        ankle_roll = float(np.arctan2(r[1], r[2]))
-        if ankle_roll > np.pi / 2:
-            ankle_roll -= np.pi
-        elif ankle_roll < -np.pi / 2:
-            ankle_roll += np.pi
-        ankle_pitch = float(-np.arctan2(r[0], np.sign(r[2]) * np.hypot(r[1], r[2])) - alpha)
-        rh = rf @ rot_x(-ankle_roll) @ rot_y(-ankle_pitch - knee)
-        hip_yaw = float(np.arctan2(-rh[0, 1], rh[1, 1]))
-        cz, sz = np.cos(hip_yaw), np.sin(hip_yaw)
-        hip_roll = float(np.arctan2(rh[2, 1], -rh[0, 1] * sz + rh[1, 1] * cz))
-        hip_pitch = float(np.arctan2(-rh[2, 0], rh[2, 2]))
-        return np.array([hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll])
+        knee = math.acos(min(max(c_knee, -1.0), 1.0))
+        alpha = math.asin(min(max(a / c * math.sin(math.pi - knee), -1.0), 1.0))
+        ankle_roll = math.atan2(ry, rz)
+        if ankle_roll > math.pi / 2:
+            ankle_roll -= math.pi
+        elif ankle_roll < -math.pi / 2:
+            ankle_roll += math.pi
+        sign_z = 1.0 if rz > 0 else (-1.0 if rz < 0 else 0.0)
+        ankle_pitch = -math.atan2(rx, sign_z * math.hypot(ry, rz)) - alpha
+        # Rh = Rf · Rx(−ankle_roll) · Ry(−ankle_pitch − knee): the hip's frame.
+        ca, sa = math.cos(-ankle_roll), math.sin(-ankle_roll)
+        b_ang = -ankle_pitch - knee
+        cb, sb = math.cos(b_ang), math.sin(b_ang)
+        m00, m02 = cb, sb
+        m10, m11, m12 = sa * sb, ca, -sa * cb
+        m20, m21, m22 = -ca * sb, sa, ca * cb
+        h01 = r01 * m11 + r02 * m21
+        h11 = r11 * m11 + r12 * m21
+        h21 = r21 * m11 + r22 * m21
+        h20 = r20 * m00 + r21 * m10 + r22 * m20
+        h22 = r20 * m02 + r21 * m12 + r22 * m22
+        hip_yaw = math.atan2(-h01, h11)
+        cz, sz = math.cos(hip_yaw), math.sin(hip_yaw)
+        hip_roll = math.atan2(h21, -h01 * sz + h11 * cz)
+        hip_pitch = math.atan2(-h20, h22)
+        return [hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll]
 
     def forward(self, side: str, q: Sequence[float]) -> Tuple[np.ndarray, np.ndarray]:
         """
@@ -113,45 +240,10 @@ class LegKinematics:
 
         Walks the URDF chain (joint origins and axes), so it checks :meth:`inverse`.
         """
-        frames = self._frames(side, q)
-        return frames[-1][0], frames[-1][1]
-
-    def _frames(self, side: str, q: Sequence[float]) -> list:
-        items, _ = self._links[side]
-        p = np.zeros(3)
-        rot = np.eye(3)
-        out = []
-        for (joint, _link), angle in zip(items, q):
-            p = p + rot @ np.array(joint.origin_xyz)
-            rot = rot @ rpy_matrix(*joint.origin_rpy)
-            axis = np.array(joint.axis)
-            rot = rot @ _axis_angle(axis, float(angle))
-            out.append((p.copy(), rot.copy()))
-        return out
+        zeros = np.zeros(6)
+        f = self.frames(q, zeros) if side == 'left' else self.frames(zeros, q)
+        return f.ankle(side).copy(), f.foot(side).copy()
 
     def center_of_mass(self, q_left: Sequence[float], q_right: Sequence[float]) -> np.ndarray:
         """Return the whole robot's centre of mass in base_link [m] for the given leg angles."""
-        total = self.robot.links['base_link'].mass * np.array(
-            self.robot.links['base_link'].com_xyz)
-        mass = self.robot.links['base_link'].mass + self.robot.links['imu_link'].mass
-        for side, q in (('left', q_left), ('right', q_right)):
-            items, wheels = self._links[side]
-            frames = self._frames(side, q)
-            for (joint, link), (p, rot) in zip(items, frames):
-                total = total + link.mass * (p + rot @ np.array(link.com_xyz))
-                mass += link.mass
-            p_foot, r_foot = frames[-1]
-            for joint, link in wheels:
-                total = total + link.mass * (p_foot + r_foot @ np.array(joint.origin_xyz))
-                mass += link.mass
-        return total / mass
-
-
-def _axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
-    axis = axis / np.linalg.norm(axis)
-    x, y, z = axis
-    c, s = np.cos(angle), np.sin(angle)
-    t = 1.0 - c
-    return np.array([[t * x * x + c, t * x * y - s * z, t * x * z + s * y],
-                     [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
-                     [t * x * z - s * y, t * y * z + s * x, t * z * z + c]])
+        return self.frames(q_left, q_right).com.copy()

@@ -11,7 +11,7 @@ leg inverse kinematics. Nothing here touches the simulator.
 
 from dataclasses import dataclass
 import math
-from typing import Dict, Mapping, Optional
+from typing import Dict, Mapping, NamedTuple, Optional, Tuple
 
 import numpy as np
 
@@ -89,6 +89,7 @@ class DShapeGait:
         self._splay = 0.0
         self._landing = 0.0
         self._q_prev = None
+        self._names_seen = None
         self.enabled = True
 
     # -- the plan -------------------------------------------------------------------------
@@ -146,7 +147,7 @@ class DShapeGait:
     def command(self, time_s: float, imu: ImuSample, joints: JointReadout,
                 foot_forces: Mapping[str, float], speed_mps: float) -> GaitCommand:
         """
-        Return the leg targets for this tick.
+        Return the leg targets for this tick: sense, phase, plan the CoM, place feet, IK.
 
         :param time_s: time since the gait started [s].
         :param imu: the IMU sample (orientation imu_link → odom; gyro in imu_link).
@@ -154,16 +155,43 @@ class DShapeGait:
         :param foot_forces: each skate's vertical contact force [N], by side.
         :param speed_mps: forward speed from the wheel odometry [m/s].
         """
-        p, b = self.params, self.balance
-        # Rates are differenced over the time since the last tick: the control period,
-        # unless the ticks came irregularly (over ROS, on a loaded machine).
+        dt = self._tick_period(time_s)
+        ph, scale = self._phase(time_s, speed_mps)
+        sense = self._sense(imu, joints, ph, dt)
+        c_target = self._plan_com(ph, scale)
+        feet, yaws, splay, delta = self._place_feet(time_s, ph, scale, sense, c_target,
+                                                    foot_forces, speed_mps)
+        positions = self._solve_ik(feet, yaws, sense.level_to_torso)
+        velocities = np.zeros(12) if self._q_prev is None else (positions - self._q_prev) / dt
+        self._q_prev = positions
+        return GaitCommand(positions=positions, velocities=velocities, phase=ph,
+                           splay_rad=splay, feet_level=feet, load_delta_m=delta,
+                           capture_inside_m=self._capture_inside, holding=self._holding,
+                           roll_rad=sense.roll)
+
+    # -- the steps of one tick ------------------------------------------------------------
+    def _tick_period(self, time_s: float) -> float:
+        """
+        Return the period [s] rates are differenced over.
+
+        The control period, unless the ticks came irregularly (over ROS, on a loaded
+        machine): then the time since the last tick.
+        """
         gap = self.dt if self._last_time is None else time_s - self._last_time
-        dt = self.dt if abs(gap - self.dt) <= 0.25 * self.dt else max(gap, 0.25 * self.dt)
+        return self.dt if abs(gap - self.dt) <= 0.25 * self.dt else max(gap, 0.25 * self.dt)
+
+    def _phase(self, time_s: float, speed_mps: float) -> Tuple[GaitPhase, float]:
+        """
+        Advance the gait's clock; return the phase and the D's scale (0..1) for this tick.
+
+        From rest the strokes grow over ``start_ramp_s``; each stroke's D is sized at its
+        start from the measured speed (full-size pushes from rest bounced the skater off
+        its skates); a disabled gait keeps the D at 0.
+        """
+        p = self.params
         ph = self._advance_clock(time_s)
         scale = smoothstep(time_s / p.start_ramp_s) if p.start_ramp_s > 0 else 1.0
         if ph.stroke != self._sized_stroke:
-            # Each stroke's D is sized at its start from the measured speed: full-size
-            # pushes from rest bounced the skater off its skates.
             self._sized_stroke = ph.stroke
             grow = smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps) \
                 if p.push_full_speed_mps > 0 else 1.0
@@ -174,114 +202,163 @@ class DShapeGait:
         if ph.stroke != self._stroke:
             self._stroke = ph.stroke
             self.load.hand_over()
-        roll, pitch, yaw = roll_pitch_yaw(np.asarray(imu.orientation))
-        r_level_to_torso = self.tilt.update(roll, pitch, ph.in_air).T
+        return ph, scale
+
+    def _sense(self, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
+               dt: float) -> '_Sensed':
+        """
+        Estimate from the IMU and the encoders: attitude, the CoM and how it moves.
+
+        The feet are planned from the CoM mapped through the tilt loop's rotation; the
+        capture point inside the stationary skate's line, from the measured attitude,
+        gates the lift-off (:meth:`_advance_clock`).
+        """
+        roll, pitch, yaw = roll_pitch_yaw(imu.orientation)
+        level_to_torso = self.tilt.update(roll, pitch, ph.in_air).T
+        r_plan = level_to_torso.T
         # The torso's measured attitude (no yaw), for estimating where the CoM is.
         r_tilt = rot_y(pitch) @ rot_x(roll)
-        r_plan = r_level_to_torso.T
-
-        q = dict(zip(joints.names, np.asarray(joints.positions).tolist()))
-        q_left = [q[n] for n in self.robot.leg_joints('left')]
-        q_right = [q[n] for n in self.robot.leg_joints('right')]
-        com_torso = self.kin.center_of_mass(q_left, q_right)
-        ankles = {'left': self.kin.forward('left', q_left)[0],
-                  'right': self.kin.forward('right', q_right)[0]}
-        # The feet are planned from the CoM mapped through the tilt loop's rotation.
+        q_left, q_right = self.leg_angles(joints)
+        legs = self.kin.frames(q_left, q_right)
+        com_torso = legs.com
+        ankle_stat = legs.ankle(ph.stationary)
         com = self.com_filter(r_plan @ com_torso)
-        stat, push = ph.stationary, ph.pushing
-        s_sign = SIGN[stat]
         # CoM velocity over the stationary skate (plan frame), for landing and steering.
-        rel_plan = com - r_plan @ ankles[stat]
+        stat = ph.stationary
+        rel_plan = com - r_plan @ ankle_stat
         prev = self._com_prev.get(stat, rel_plan)
         com_vel = self.com_vel_filter((rel_plan - prev) / dt)
         self._com_prev = {stat: rel_plan}
-        # Capture point inside the stationary skate's line (toward the pushing skate), from
-        # the measured attitude [m]: it gates the lift-off (_advance_clock).
-        rel = r_tilt @ (com_torso - ankles[stat])
+        # Capture point inside the stationary skate's line (toward the pushing skate) [m].
+        rel = r_tilt @ (com_torso - ankle_stat)
         prev_est = self._est_prev.get(stat, rel)
         vel_est = self.est_vel_filter((rel - prev_est) / dt)
         self._est_prev = {stat: rel}
         tau = math.sqrt(max(float(-rel[2]), 0.05) / self.robot.gravity_mps2)
-        self._capture_inside = -s_sign * float(rel[1] + tau * vel_est[1])
+        self._capture_inside = -SIGN[stat] * float(rel[1] + tau * vel_est[1])
+        return _Sensed(roll=roll, yaw=yaw, level_to_torso=level_to_torso, com=com,
+                       com_vel_y=float(com_vel[1]))
 
-        offset = d_offset(p, ph.ground_phase, ph.air_phase, ph.in_air, scale)
-        half = p.stance_width_m / 2.0
-        c_lift = (half - p.com_inside_m) * scale
+    def leg_angles(self, joints: JointReadout) -> Tuple[np.ndarray, np.ndarray]:
+        """Return the left and right legs' six encoder angles [rad], read by name."""
+        if joints.names is not self._names_seen:
+            index = {n: k for k, n in enumerate(joints.names)}
+            self._leg_index = (np.array([index[n] for n in self.robot.leg_joints('left')]),
+                               np.array([index[n] for n in self.robot.leg_joints('right')]))
+            self._names_seen = joints.names
+        q = np.asarray(joints.positions, dtype=float)
+        return q[self._leg_index[0]], q[self._leg_index[1]]
+
+    def _plan_com(self, ph: GaitPhase, scale: float) -> float:
+        """
+        Return where the CoM is planned sideways [m], toward the stationary skate's side.
+
+        The CoM starts the push where the last stroke left it, com_inside_m inside the
+        skate that now pushes (continuous across the stroke boundary), and crosses to
+        com_inside_m inside the stationary skate's line over com_shift_fraction of the
+        push: the pushing skate carries weight while it pushes. In the air it stays there.
+        """
+        p = self.params
+        c_lift = (p.stance_width_m / 2.0 - p.com_inside_m) * scale
         if ph.in_air:
-            c_target = c_lift
-        else:
-            # The CoM starts the push where the last stroke left it, com_inside_m inside the
-            # skate that now pushes (continuous across the stroke boundary), and crosses to
-            # com_inside_m inside the stationary skate's line over com_shift_fraction of the
-            # push: the pushing skate carries weight while it pushes.
-            c_target = c_lift * (2.0 * smoothstep(ph.ground_phase / p.com_shift_fraction)
-                                 - 1.0)
+            return c_lift
+        return c_lift * (2.0 * smoothstep(ph.ground_phase / p.com_shift_fraction) - 1.0)
+
+    def _place_feet(self, time_s: float, ph: GaitPhase, scale: float, sense: '_Sensed',
+                    c_target: float, foot_forces: Mapping[str, float],
+                    speed_mps: float) -> tuple:
+        """
+        Return the feet's targets (level frame), their yaws, the splay and the load delta.
+
+        The pushing skate follows the D beside the stationary one; in the air it lands
+        where the capture point says. The pushing skate is turned out by the splay; the
+        stationary skate steers into a lateral fall (bicycle rule, harder at speed).
+        """
+        p, b = self.params, self.balance
+        stat, push = ph.stationary, ph.pushing
+        s_sign = SIGN[stat]
+        offset = d_offset(p, ph.ground_phase, ph.air_phase, ph.in_air, scale)
         # Lateral places [m] of the skates relative to the CoM, level frame.
-        y_stat = s_sign * (half - c_target)
+        y_stat = s_sign * (p.stance_width_m / 2.0 - c_target)
         y_push_home = y_stat - s_sign * p.stance_width_m
         if ph.in_air:
-            lat_speed = -s_sign * float(com_vel[1])  # toward the pushing side, > 0
+            lat_speed = -s_sign * sense.com_vel_y  # toward the pushing side, > 0
             cap = capture_offset(lat_speed, p.hip_height_m, self.robot.gravity_mps2)
             self._landing = b.capture_gain * cap * smoothstep(ph.air_phase / 0.5) * scale
         else:
             self._landing = 0.0
         y_push = y_push_home - s_sign * (offset.out + self._landing)
-
         if not ph.in_air:
             self._splay = push_splay(p, offset, speed_mps) * scale
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
-        lat = float(com_vel[1])
-        # Steering: the stationary skate turns into a lateral fall (bicycle rule), harder
-        # at speed (lean_steer_speed_gain per m/s of forward speed).
         k_steer = b.lean_steer_gain + b.lean_steer_speed_gain * max(speed_mps, 0.0)
-        steer = min(max(k_steer * lat, -b.steer_limit_rad), b.steer_limit_rad)
+        steer = min(max(k_steer * sense.com_vel_y, -b.steer_limit_rad), b.steer_limit_rad)
         world_yaw = {stat: steer * scale, push: SIGN[push] * yaw_push}
         # Vertical: hips at hip_height; the load-sharing loop lengthens one leg.
         share_wanted = lever_share(0.0, y_stat, y_push)
-        forces = [max(float(foot_forces.get(s, 0.0)), 0.0) for s in (stat, push)]
-        total = sum(forces)
-        share = forces[0] / total if total > 1e-3 else share_wanted
+        f_stat = max(float(foot_forces.get(stat, 0.0)), 0.0)
+        f_push = max(float(foot_forces.get(push, 0.0)), 0.0)
+        total = f_stat + f_push
+        share = f_stat / total if total > 1e-3 else share_wanted
         delta = self.load.update(share_wanted, share, not ph.in_air and total > 1.0)
         # The skater crouches from its standing pose to hip_height_m over crouch_time_s
         # (at once it jolted the start); it stays crouched while the gait is disabled.
         crouch = smoothstep(time_s / p.crouch_time_s) if p.crouch_time_s > 0 else 1.0
         hip_height = self._stand_height + (p.hip_height_m - self._stand_height) * crouch
         z_foot = self._hip_z() - (hip_height - self._ankle_z())
+        com = sense.com
         feet = {
             stat: np.array([com[0], com[1] + y_stat, z_foot - delta / 2.0]),
             push: np.array([com[0] - offset.back, com[1] + y_push,
                             z_foot + offset.up + delta / 2.0]),
         }
-        # Skate yaws are set relative to the torso; a slow loop on the IMU's heading turns
-        # both skates back toward the start heading.
-        # Headings: a skate in the air is set down pointing along the start heading (IMU
-        # yaw); a skate on the floor holds its heading in the world while the torso is
-        # turned back over it, its relative yaw decaying at heading_gain [1/s].
+        yaws = self._skate_yaws(ph, sense.yaw, world_yaw)
+        splay = yaw_push if not ph.in_air else self._splay
+        return feet, yaws, splay, delta
+
+    def _skate_yaws(self, ph: GaitPhase, imu_yaw: float,
+                    world_yaw: Mapping[str, float]) -> Dict[str, float]:
+        """
+        Return each skate's yaw relative to the torso [rad].
+
+        A skate in the air is set down pointing along the start heading (IMU yaw); a skate
+        on the floor holds its heading in the world while the torso is turned back over it,
+        its relative yaw decaying at heading_gain [1/s].
+        """
+        b, push = self.balance, ph.pushing
+        limit = b.steer_limit_rad * 2
         for side in SIDES:
             if ph.in_air and side == push:
                 w = smoothstep(ph.air_phase / 0.7)
-                self._rel_yaw[side] = (1 - w) * self._rel_lift + w * (-yaw)
+                rel = (1 - w) * self._rel_lift + w * (-imu_yaw)
             else:
-                self._rel_yaw[side] -= b.heading_gain * self._rel_yaw[side] * self.dt
-            self._rel_yaw[side] = min(max(self._rel_yaw[side], -b.steer_limit_rad * 2),
-                                      b.steer_limit_rad * 2)
+                rel = self._rel_yaw[side] - b.heading_gain * self._rel_yaw[side] * self.dt
+            self._rel_yaw[side] = min(max(rel, -limit), limit)
         if not ph.in_air:
             self._rel_lift = self._rel_yaw[push]
-        yaws = {side: self._rel_yaw[side] + world_yaw[side] for side in SIDES}
-        positions = np.zeros(12)
-        for k, s in enumerate(('left', 'right')):
-            p_t = r_level_to_torso @ feet[s]
-            rot_t = r_level_to_torso @ rot_z(yaws[s])
+        return {side: self._rel_yaw[side] + world_yaw[side] for side in SIDES}
+
+    def _solve_ik(self, feet: Mapping[str, np.ndarray], yaws: Mapping[str, float],
+                  level_to_torso: np.ndarray) -> np.ndarray:
+        """Return the 12 joint targets [rad] that put the feet at their level-frame targets."""
+        out = []
+        for s in ('left', 'right'):
+            p_t = level_to_torso @ feet[s]
+            rot_t = level_to_torso @ rot_z(yaws[s])
             try:
-                positions[6 * k:6 * k + 6] = self.kin.inverse(s, p_t, rot_t, strict=True)
+                out += self.kin.inverse_list(s, p_t, rot_t, strict=True)
             except UnreachableError:
-                positions[6 * k:6 * k + 6] = self.kin.inverse(s, p_t, rot_t, strict=False)
-        velocities = np.zeros(12) if self._q_prev is None else (positions - self._q_prev) / dt
-        self._q_prev = positions
-        return GaitCommand(positions=positions, velocities=velocities, phase=ph,
-                           splay_rad=yaw_push if not ph.in_air else self._splay,
-                           feet_level=feet, load_delta_m=delta,
-                           capture_inside_m=self._capture_inside, holding=self._holding,
-                           roll_rad=roll)
+                out += self.kin.inverse_list(s, p_t, rot_t, strict=False)
+        return np.array(out)
+
+
+class _Sensed(NamedTuple):
+    """What one tick estimated from the IMU and the encoders."""
+
+    roll: float                  # the IMU's torso roll [rad]
+    yaw: float                   # the IMU's heading [rad]
+    level_to_torso: np.ndarray   # level plan frame → torso (tilt loop), 3×3
+    com: np.ndarray              # CoM in the plan frame, low-passed [m]
+    com_vel_y: float             # lateral CoM velocity over the stationary skate [m/s]
