@@ -30,7 +30,6 @@ import pytest
 from skate_ros.gait.params import gait_params
 from skate_ros.gait.phase import GaitPhase, phase_at
 from skate_ros.gait.skating import DShapeGait
-from skate_ros.model import agreement
 from skate_ros.monitor import Eq17Monitor
 from skate_ros.resources import default_config_path
 from skate_ros.robot import load_robot, Robot, SIDES
@@ -246,9 +245,9 @@ def free_roll(world):
     """
     Return a 1.5 s free roll from 0.5 m/s holding the standing pose, watched in step 1 and 4.
 
-    0.5 m/s, not 1 m/s: from about 1 m/s up, each wheel's contact manifold holds 4 points
-    instead of 1 and after ~1.4 s the roll's deceleration drifts off C_rr·g (to 80% by
-    2.4 s); at 0.5 m/s the roll decelerates at the rolling-resistance figure throughout.
+    0.5 m/s: below the band of roll speeds (about 0.7-0.87 m/s) in which Bullet's rolling
+    friction brakes a skater by only 70-100 % of C_rr·g (docs/contact.md; test_world.py
+    tests the drift). Here the whole roll decelerates at the rolling-resistance figure.
     """
     world.reset(forward_speed=0.5)
     monitors = [(new_monitor(world), phase_of(world.robot, 1)),
@@ -379,12 +378,47 @@ def test_stroke_change_does_not_difference_one_skates_wheels_against_the_others(
 
 # -- summary ---------------------------------------------------------------------------------
 
-def test_summary_is_the_agreement_of_its_history(world):
+def test_summary_reads_known_values_from_a_controlled_history(world):
     """
-    Over 2.5 s of the real gait: summary() is model.agreement of the recorded ÿ series.
+    Fed samples whose ÿ are known by hand, summary() reports their RMSE, bias and count.
 
-    RMSE and correlation are also checked against numpy directly, and ``samples``
-    against the number of updates.
+    Step 1 (the right skate pushes), the torso rolling at a steady 0.5 m/s along x (so the
+    measured ÿ is 0 at every sample), both skates along x, the wheels at a steady rate
+    (θ̈ = 0), and the right skate's horizontal force across its axis, F_p alternately
+    10 N and 30 N: α = 90° and β = 0, so by MODEL.md's (17)-(20) the paper's ÿ is
+    F_p·(1 − μ_f)/M_t − μ_f·g·(3 − C_rr/μ_f + C_rr) and the consistent model's
+    (F_p·cos(β − α) − C_rr·M_t·g)/(M_t + 4·I/r²) = −C_rr·M_t·g/(M_t + 4·I/r²). Against a
+    measured 0, the bias is the models' mean, the RMSE their root mean square, and the
+    correlation undefined (the measured series does not vary).
+    """
+    rb = world.robot
+    m, g, mu, crr = rb.total_mass_kg, rb.gravity_mps2, rb.mu_f, rb.c_rr
+    monitor = new_monitor(world)
+    pushes = [10.0, 30.0] * 20
+    for f_p in pushes:
+        monitor.estimate(1, {'right': (0.0, f_p, 20.0), 'left': (0.0, 0.0, 23.0)},
+                         {s: (1.0, 0.0, 0.0) for s in SIDES},
+                         {s: (25.0, 25.0) for s in SIDES}, (0.5, 0.0, 0.0), 0.0)
+    c = mu * g * (3.0 - crr / mu + crr)
+    paper = [f * (1.0 - mu) / m - c for f in pushes]
+    consistent = -crr * m * g / effective_mass(rb)
+    s = monitor.summary()
+    assert s['samples'] == len(pushes)
+    assert s['bias_mps2'] == pytest.approx(sum(paper) / len(paper), rel=1e-9)
+    assert s['rmse_mps2'] == pytest.approx(
+        math.sqrt(sum(y * y for y in paper) / len(paper)), rel=1e-9)
+    assert s['correlation'] is None
+    assert s['consistent']['samples'] == len(pushes)
+    assert s['consistent']['bias_mps2'] == pytest.approx(consistent, rel=1e-9)
+    assert s['consistent']['rmse_mps2'] == pytest.approx(abs(consistent), rel=1e-9)
+    assert s['consistent']['correlation'] is None
+
+
+def test_real_gait_history_pushes_only_in_the_pushing_steps(world):
+    """
+    Over 2.5 s of the real gait the monitor keeps one sample per update, in every step.
+
+    In steps 3 and 6 (the air return) nothing pushes: F_p = 0 and α is undefined (NaN).
     """
     gait = DShapeGait(world.robot)
     dt, steps = control_period(world.robot)
@@ -405,16 +439,9 @@ def test_summary_is_the_agreement_of_its_history(world):
     assert set(steps_fed) == {1, 2, 3, 4, 5, 6}
     h = monitor.history
     assert all(len(v) == n for v in h.values())
-    s = monitor.summary()
-    paper = agreement(np.array(h['y_ddot_model']), np.array(h['y_ddot_measured']))
-    consistent = agreement(np.array(h['y_ddot_consistent']), np.array(h['y_ddot_measured']))
-    assert s['samples'] == paper['samples'] == n
-    for key in ('rmse_mps2', 'correlation', 'bias_mps2'):
-        assert s[key] == pytest.approx(paper[key], rel=1e-12)
-    assert s['consistent'] == pytest.approx(consistent, rel=1e-12)
-    model, measured = np.array(h['y_ddot_model']), np.array(h['y_ddot_measured'])
-    assert s['rmse_mps2'] == pytest.approx(float(np.sqrt(np.mean((model - measured) ** 2))))
-    assert s['correlation'] == pytest.approx(float(np.corrcoef(model, measured)[0, 1]))
+    assert monitor.summary()['samples'] == n
     between = np.isin(steps_fed, (3, 6))
     assert np.all(np.array(h['F_p'])[between] == 0.0), 'steps 3 and 6: nothing pushes'
     assert np.all(np.isnan(np.array(h['alpha'])[between]))
+    pushing = ~between & (np.array(h['F_p']) > 1.0)
+    assert pushing.sum() > 0.3 * n, 'the pushing steps push'
