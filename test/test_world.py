@@ -171,8 +171,13 @@ def free_roll(w: SkateWorld, speed: float, seconds: float) -> dict:
 
 @pytest.fixture(scope='module')
 def roll_1mps(world):
-    """Return the record of a 2.5 s free roll from 1 m/s (the world is reset after)."""
-    record = free_roll(world, 1.0, 2.5)
+    """
+    Return the record of a 4 s free roll from 1 m/s (the world is reset after).
+
+    It slows to about 0.6 m/s, through the band of speeds (about 0.7-0.87 m/s) in which
+    the rolling friction brakes less than C_rr·g (docs/contact.md).
+    """
+    record = free_roll(world, 1.0, 4.0)
     world.reset()
     return record
 
@@ -183,18 +188,54 @@ def deceleration(record: dict, t0: float, t1: float) -> float:
     return -float(np.polyfit(record['t'][m], record['vx'][m], 1)[0])
 
 
+def rolling_deceleration(w: SkateWorld) -> float:
+    """
+    Return C_rr·g·M_t / (M_t + 4·I/r²) [m/s²]: a free roll's deceleration.
+
+    Bullet's rolling friction is a torque C_rr·r·N on each wheel, so the floor holds the
+    robot back by C_rr·M_t·g, and the four spinning wheels add 4·I/r² to the mass it
+    slows: 1.4 % less than C_rr·g.
+    """
+    rb = w.robot
+    m = rb.total_mass_kg
+    spin = 4 * rb.wheel_inertia_kgm2 / rb.wheel_radius_m ** 2
+    return rb.c_rr * rb.gravity_mps2 * m / (m + spin)
+
+
 def test_free_roll_stays_upright_on_both_skates(roll_1mps):
-    """From 1 m/s, holding the pose: tilt < 10°, torso height within 2 cm, for 2.5 s."""
-    assert roll_1mps['t'][-1] >= 2.0
+    """From 1 m/s, holding the pose: tilt < 10°, torso height within 2 cm, for 4 s."""
+    assert roll_1mps['t'][-1] >= 4.0 - 1e-9
     assert np.max(roll_1mps['tilt']) < math.radians(10.0)
     assert np.max(np.abs(roll_1mps['z'] - roll_1mps['z0'])) < 0.02
     assert min(roll_1mps['contacts']) > 0, 'a skate left the floor'
 
 
-def test_free_roll_decelerates_at_c_rr_g(world, roll_1mps):
-    """The torso's x velocity, fitted over 0.2..2.2 s, falls at C_rr·g within 15%."""
-    expected = world.robot.c_rr * world.robot.gravity_mps2
-    assert deceleration(roll_1mps, 0.2, 2.2) == pytest.approx(expected, rel=0.15)
+def test_free_roll_decelerates_at_c_rr_g_but_less_in_the_drift_band(world, roll_1mps):
+    """
+    From 1 m/s to 0.6 m/s over 4 s: C_rr·g outside 0.68-0.9 m/s, 70-102 % of it inside.
+
+    The whole roll (0.2 s on: the first 0.2 s are the reset's contacts settling) is one
+    record. Every 0.4 s window of it decelerates at 0.70 to 1.02 times C_rr·g; the
+    windows whose speeds all lie above 0.9 m/s or below 0.68 m/s decelerate at
+    :func:`rolling_deceleration` within 2 %; a line fitted to the whole roll, at 0.85 to
+    1.0 times C_rr·g. Between about 0.87 and 0.7 m/s a wheel's load comes to be shared
+    among several of its contact manifold's points, and the braking drops to about 0.77
+    of C_rr·g (docs/contact.md): the drift bound here is the one the docs state.
+    """
+    crr_g = world.robot.c_rr * world.robot.gravity_mps2
+    exact = rolling_deceleration(world)
+    t, vx = roll_1mps['t'], roll_1mps['vx']
+    outside = 0
+    for t0 in np.arange(0.2, t[-1] - 0.4 + 1e-9, 0.1):
+        window = (t >= t0) & (t <= t0 + 0.4)
+        a = deceleration(roll_1mps, t0, t0 + 0.4)
+        assert 0.70 * crr_g <= a <= 1.02 * crr_g, (t0, a / crr_g)
+        if vx[window].min() > 0.9 or vx[window].max() < 0.68:
+            outside += 1
+            assert a == pytest.approx(exact, rel=0.02), (t0, a / crr_g)
+    assert outside >= 5, 'the roll must also run outside the drift band'
+    whole = deceleration(roll_1mps, 0.2, t[-1])
+    assert 0.85 * crr_g <= whole <= 1.0 * crr_g, whole / crr_g
 
 
 def test_wheel_odometry_agrees_with_the_true_displacement(roll_1mps):
@@ -212,6 +253,8 @@ def test_fast_free_roll_wheels_keep_up(world):
     """
     At 3 m/s (150 rad/s, under the URDF's wheel limit) the wheels roll without skidding.
 
+    The roll decelerates at :func:`rolling_deceleration` within 2 %.
+
     Bullet clamps a multibody's joint rates at 100 rad/s unless told otherwise, which
     would make these wheels skid above 2 m/s.
     """
@@ -222,8 +265,9 @@ def test_fast_free_roll_wheels_keep_up(world):
     v_end = record['vx'][-1]
     np.testing.assert_allclose(record['wheel_rates'], v_end / world.robot.wheel_radius_m,
                                rtol=0.02)
-    expected = world.robot.c_rr * world.robot.gravity_mps2
-    assert deceleration(record, 0.1, 0.6) == pytest.approx(expected, rel=0.15)
+    # The whole roll after the reset's first 0.1 s, far above the drift band.
+    assert deceleration(record, 0.1, record['t'][-1]) == pytest.approx(
+        rolling_deceleration(world), rel=0.02)
 
 
 # -- grip --------------------------------------------------------------------------------
