@@ -56,27 +56,54 @@ def test_d_path_continuous_at_step_boundaries(params):
             assert getattr(a, rate) == pytest.approx(getattr(b, rate), abs=1e-3)
 
 
+def _swaying_readouts(robot, gait):
+    """
+    Return per-tick readouts (IMU, encoders, normal forces) of a skater swaying sideways.
+
+    A standing world (its servos holding the standing pose; the gait's commands are not
+    applied) is pushed sideways, 4 N for 0.1 s, alternately left and right 0.1 s before
+    each of three role swaps of the gait fed from index 20 on: its CoM then moves sideways
+    at up to about 0.08 m/s, as it does when a returning skate lands.
+    """
+    swaps = int(round(gait.params.stroke_period_s / gait.dt))
+    out = []
+    with SkateWorld(robot) as w:
+        w.step(300)
+        for k in range(3 * swaps + 40):
+            if k % swaps == 0:
+                w.push_torso([0.0, 4.0 if (k // swaps) % 2 == 0 else -4.0, 0.0], 0.1)
+            w.step(5)
+            feet = w.foot_states()
+            out.append((w.imu(), w.joint_state(),
+                        {s: f.normal_force for s, f in feet.items()}))
+    return out
+
+
+@pytest.mark.xfail(strict=True, reason='issue 11: the touchdown landing offset drops to 0 '
+                   'in one tick at the role swap (skating.py), a sideways step of the '
+                   'returning skate of about 1.5 mm here, 14 mm at 0.1 m/s')
 def test_planned_feet_do_not_jump_when_the_skates_swap_roles(robot):
     """
     Where the skates are planned relative to the CoM is continuous across strokes.
 
     At a stroke's end the returning skate comes to rest beside the stationary one and the
-    next push starts from rest, so, fed one standing readout (nothing but the plan
-    changes), neither skate's level-frame target may move 1 mm in the tick the roles swap.
+    next push starts from rest, so neither skate's level-frame target may move 1 mm in the
+    tick the roles swap. The gait is fed the readouts of a skater swaying sideways (a
+    standing readout alone would hide the landing offset, which follows the CoM's
+    sideways speed).
     """
-    with SkateWorld(robot) as w:
-        imu, joints = w.imu(), w.joint_state()
     gait = DShapeGait(robot)
-    forces = {'left': 20.0, 'right': 20.0}
     p = gait.params
-    t, prev, jumps = p.start_ramp_s + p.stroke_period_s, None, []
-    while len(jumps) < 3:
+    readouts = _swaying_readouts(robot, gait)
+    t, prev, jumps = p.start_ramp_s + p.stroke_period_s - 20 * gait.dt, None, []
+    for imu, joints, forces in readouts:
         cmd = gait.command(t, imu, joints, forces, 0.5)
         if prev is not None and cmd.phase.stroke != prev.phase.stroke:
             jumps.append(max(float(np.linalg.norm(cmd.feet_level[s] - prev.feet_level[s]))
                              for s in ('left', 'right')))
         prev = cmd
         t += gait.dt
+    assert len(jumps) == 3
     assert max(jumps) < 1e-3, jumps
 
 
@@ -88,10 +115,17 @@ def test_d_is_pushed_out_on_the_floor_and_returned_in_the_air(params):
     assert end_push.out == pytest.approx(params.push_width_m)
     assert mid_air.up == pytest.approx(params.lift_height_m)
     assert mid_air.out_rate < 0.0
-    # The air return is faster than the push: more distance per second.
+    # The air return brings the skate back the whole width, faster than the push took it
+    # out: its rates [m/s], integrated over the air time, give the offsets they report.
     t_ground = params.ground_fraction * params.stroke_period_s
     t_air = params.stroke_period_s - t_ground
-    assert params.push_width_m / t_air > params.push_width_m / t_ground
+    ground = [d_offset(params, u, 0.0, False) for u in np.linspace(0.0, 1.0, 201)]
+    air = [d_offset(params, 1.0, u, True) for u in np.linspace(0.0, 1.0, 201)]
+    assert air[-1].out == pytest.approx(0.0, abs=1e-9) and air[-1].out_rate == 0.0
+    rates = np.array([o.out_rate for o in air])
+    back = float(np.sum(rates[1:] + rates[:-1]) / 2 * t_air / 200)   # trapezoids
+    assert back == pytest.approx(-params.push_width_m, rel=1e-3)
+    assert max(-o.out_rate for o in air) > max(o.out_rate for o in ground)
 
 
 def _standing_inputs(robot):
@@ -130,18 +164,25 @@ def test_steps_4_to_6_mirror_steps_1_to_3(robot):
 
 
 def test_ik_round_trip_across_the_path(robot):
+    """
+    The joint targets reach the planned feet: forward kinematics of them, within 1 mm.
+
+    The IMU reads the torso level, so the tilt loop maps the level-frame plan into the
+    torso frame unchanged and the plan is the torso-frame target itself.
+    """
     imu, joints, forces = _standing_inputs(robot)
+    imu = replace(imu, orientation=np.array([0.0, 0.0, 0.0, 1.0]))
     kin = LegKinematics(robot)
     gait = DShapeGait(robot)
     params = gait.params
-    worst = 0.0
+    worst, samples = 0.0, 0
     for t in np.arange(0.0, params.cycle_period_s + params.start_ramp_s, 0.01):
         cmd = gait.command(t, imu, joints, forces, 0.3)
         for k, side in enumerate(('left', 'right')):
-            q = cmd.positions[6 * k:6 * k + 6]
-            reached = kin.forward(side, q)[0]
-            target = gait.tilt.update(gait.tilt.roll, gait.tilt.pitch).T @ cmd.feet_level[side]
-            worst = max(worst, float(np.linalg.norm(reached - target)))
+            reached = kin.forward(side, cmd.positions[6 * k:6 * k + 6])[0]
+            worst = max(worst, float(np.linalg.norm(reached - cmd.feet_level[side])))
+            samples += 1
+    assert samples > 1000
     assert worst < 1e-3
 
 
@@ -162,7 +203,7 @@ def test_unreachable_foot_path_is_refused(robot, params):
 
 
 def test_ten_second_run_skates_forward_with_a_lifted_return():
-    """A floor of behaviour reached today (seed 0, no perturbation): see the README."""
+    """A floor of behaviour reached today (seed 0, no perturbation)."""
     summary, record = run_skating(RunOptions(duration_s=10.0, seed=0))
     assert not summary['fell']
     assert summary['distance_m'] > 1.0
@@ -177,25 +218,33 @@ def test_ten_second_run_skates_forward_with_a_lifted_return():
     assert steps == {1, 2, 3, 4, 5, 6}
 
 
-def test_ten_second_runs_reach_the_goal_for_at_least_three_seeds():
+@pytest.mark.parametrize('seed', range(1, 7))
+def test_ten_second_run_reaches_the_goal(seed):
     """
-    Issue 3: 10 s, mean speed >= 0.2 m/s, air fraction >= 0.1, no fall, for >= 3 seeds.
+    10 s from rest, a seeded twist of the torso: no fall, 0.2 m/s mean, air fraction 0.1.
 
-    Seeds 1-6 (each a small random initial twist of the torso); some of them still fall
-    (README, "Figures"), so this asserts the issue's criterion as worded: at least three.
+    Every seed of 1-6 must (issue 3's goal). The benchmark ``python3 bench/bench_gait.py
+    --seeds 20`` measures falls over 20 s on seeds 0-19 (bench/RESULTS.md), which these
+    runs' first 10 s are.
     """
-    good = []
-    for seed in range(1, 7):
-        summary, _ = run_skating(RunOptions(duration_s=10.0, seed=seed))
-        if (not summary['fell'] and summary['mean_speed_mps'] >= 0.2
-                and summary['air_fraction'] >= 0.1):
-            good.append(seed)
-    assert len(good) >= 3, f'only seeds {good} reached the goal'
+    summary, _ = run_skating(RunOptions(duration_s=10.0, seed=seed))
+    assert not summary['fell'], f'seed {seed} fell at {summary["fell_at_s"]} s'
+    assert summary['mean_speed_mps'] >= 0.2
+    assert summary['air_fraction'] >= 0.1
 
 
-def test_paper_scenario_two_cycles_forward_100_frames():
-    summary, record = run_skating(RunOptions(duration_s=5.0, scenario='paper',
-                                             stop_on_fall=False))
-    assert len(record.columns['time_s']) == 100
-    assert summary['cycles'] == 2
-    assert summary['distance_m'] > 0.05
+def test_paper_scenario_skates_forward_without_falling():
+    """
+    The paper's run (5 s, the six steps twice): no fall, 0.15 m forward, skates lifted.
+
+    Today it makes about 0.32 m; a gait whose pushes do not drive it (the pushing skate
+    not turned out, or pushed out 1 mm) makes about 0.02 m. In the air returns one skate
+    is off the floor for at least half the time the scenario plans for them.
+    """
+    summary, _ = run_skating(RunOptions(duration_s=5.0, scenario='paper'))
+    assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
+    assert summary['sim_time_s'] == pytest.approx(5.0)
+    assert summary['distance_m'] > 0.15
+    p = gait_params(load_robot().config.raw)
+    planned_air = 4 * (1.0 - p.ground_fraction) * p.stroke_period_s / 5.0  # 4 returns
+    assert summary['air_fraction'] > 0.5 * planned_air
