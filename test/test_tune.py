@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from skate_ros.cli import main
 from skate_ros.config import load_yaml
-from skate_ros.gait.params import GAIT_RANGES
+from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
 from skate_ros.resources import default_config_path
 import yaml
 
@@ -144,3 +144,30 @@ def test_ray_address_without_ray_is_refused(tmp_path, capsys):
                  '--ray-address', 'auto']) == 2
     assert "'cluster' extra" in capsys.readouterr().err
     assert not (tmp_path / 'x').exists()
+
+
+def test_the_default_search_lies_inside_the_declared_ranges():
+    """Every default parameter is known and searchable, its window inside its range."""
+    from skate_ros.tune.space import build_space, DEFAULT_WINDOWS, known_parameters
+    raw = load_yaml(default_config_path())
+    space = build_space(None, raw)
+    assert space.names == list(DEFAULT_WINDOWS)
+    assert set(space.names) <= set(known_parameters())
+    for d in space.dims:
+        section, field = d.name.split('.')
+        low, high, low_open, high_open, _ = GAIT_RANGES[field] if section == 'gait' else \
+            BALANCE_RANGES[field]
+        assert low <= d.low < d.high <= high, d.name
+        for u in (0.0, 0.5, 1.0):
+            v = d.value(u)
+            assert (low < v if low_open else low <= v) and (v < high if high_open else v <= high)
+        assert d.low <= raw[section][field] <= d.high, d.name
+
+
+def test_open_ends_of_a_range_are_kept_off():
+    """A window on an open end of its declared range never reaches that end."""
+    from skate_ros.tune.space import build_space
+    raw = load_yaml(default_config_path())
+    (d,) = build_space(['gait.ground_fraction=0:1'], raw).dims
+    assert 0.0 < d.value(0.0) < 0.01 and 0.99 < d.value(1.0) < 1.0
+    assert d.value(-3.0) == d.value(0.0) and d.value(0.5) == 0.5

@@ -11,7 +11,7 @@ from typing import Any, Dict, Optional
 from skate_ros.resources import default_config_path
 
 #: Settings' defaults where the command line does not give them (a new study).
-DEFAULTS = {'generations': 10, 'seeds': 3, 'duration_s': 20.0, 'seed': 0, 'sigma': 0.2,
+DEFAULTS = {'generations': 10, 'seeds': 3, 'duration_s': 20.0, 'seed': 0, 'sigma': 0.1,
             'fall_penalty': 1.0, 'cot_weight': 0.0}
 
 
@@ -47,9 +47,10 @@ def add_tune_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument('--seed', type=int, default=None,
                    help='seed of the CMA-ES search (default 0): the same seed, the same study')
     p.add_argument('--sigma', type=float, default=None,
-                   help='initial step, share of each window (default 0.2)')
+                   help='initial step, share of each window (default 0.1)')
     p.add_argument('--fall-penalty', type=float, default=None, metavar='MPS',
-                   help='taken off the score of a run that fell [m/s] (default 1)')
+                   help='taken off the score of a run that fell at the start, half of it for '
+                        'a fall at the end [m/s] (default 1)')
     p.add_argument('--cot-weight', type=float, default=None, metavar='W',
                    help='taken off per unit of cost of transport [m/s] (default 0)')
     p.add_argument('--ray-address', metavar='ADDR', default=None,

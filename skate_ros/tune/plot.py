@@ -11,6 +11,7 @@ from typing import Dict, List, Union
 import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 import numpy as np  # noqa: E402
 
 
@@ -29,6 +30,7 @@ def plot_convergence(objectives: Dict[int, List[float]], path: Union[str, Path],
     ax.plot(gens, median, 's--', color='#6baed6', label='median of the generation')
     ax.plot(gens, np.maximum.accumulate(best), '-', color='#a50f15', lw=2.0, alpha=0.6,
             label='best so far')
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel('generation (0: the starting configuration)')
     ax.set_ylabel('objective [m/s]')
     ax.set_title(title, fontsize=10)

@@ -32,33 +32,26 @@ NOT_SEARCHABLE = frozenset({'gait.control_rate_hz', 'balance.fallen_tilt_rad',
 
 #: The default search (``skate tune`` without ``--param``) and the window of each, inside
 #: its declared range, where a working gait of this 0.25 m leg lies [SI units, rad]: the
-#: D's shape and timing, the splay, the CoM plan and the balance gains. A window is widened
-#: to take in the configuration's own value. Not searched by default: the start
-#: (``start_ramp_s``, ``crouch_time_s``: a short study would learn to skip them), the
-#: filters, the load-sharing loop (off) and the steering limits.
+#: D's size and timing, the crouch, the splay, the CoM plan and the lift-off's balance. A
+#: window is widened to take in the configuration's own value. Not searched by default:
+#: the start (``start_ramp_s``, ``crouch_time_s``, ``push_scale_at_rest``: a short study
+#: would learn to skip it), the lift and stance width, the filters and the other gains
+#: (``--param`` adds any of them).
 DEFAULT_WINDOWS: Dict[str, Tuple[float, float]] = {
-    'gait.stroke_period_s': (0.4, 1.2),
-    'gait.ground_fraction': (0.6, 0.9),
-    'gait.push_width_m': (0.02, 0.1),
-    'gait.push_length_m': (0.0, 0.06),
-    'gait.lift_height_m': (0.01, 0.04),
-    'gait.hip_height_m': (0.16, 0.22),
-    'gait.stance_width_m': (0.06, 0.14),
-    'gait.splay_max_rad': (0.3, 1.0),
-    'gait.splay_min_rad': (0.05, 0.4),
-    'gait.speed_margin_mps': (0.0, 0.8),
-    'gait.com_inside_m': (0.0, 0.06),
-    'gait.com_shift_fraction': (0.3, 1.0),
-    'gait.push_scale_at_rest': (0.4, 1.0),
-    'gait.push_full_speed_mps': (0.1, 0.8),
-    'balance.tilt_gain': (0.0, 1.5),
-    'balance.single_support_roll_gain': (0.0, 1.5),
-    'balance.capture_gain': (0.3, 2.0),
-    'balance.lean_steer_gain': (0.0, 2.0),
-    'balance.lean_steer_speed_gain': (0.0, 2.0),
-    'balance.capture_min_m': (-0.02, 0.05),
-    'balance.capture_max_m': (0.04, 0.15),
-    'balance.max_wait_s': (0.1, 1.0),
+    'gait.stroke_period_s': (0.5, 1.0),
+    'gait.ground_fraction': (0.65, 0.9),
+    'gait.push_width_m': (0.03, 0.09),
+    'gait.push_length_m': (0.0, 0.05),
+    'gait.hip_height_m': (0.16, 0.21),
+    'gait.splay_max_rad': (0.4, 1.0),
+    'gait.splay_min_rad': (0.05, 0.35),
+    'gait.speed_margin_mps': (0.1, 0.6),
+    'gait.com_inside_m': (0.0, 0.05),
+    'gait.push_full_speed_mps': (0.1, 0.6),
+    'balance.single_support_roll_gain': (0.0, 1.0),
+    'balance.capture_gain': (0.5, 1.5),
+    'balance.capture_min_m': (0.0, 0.04),
+    'balance.capture_max_m': (0.05, 0.12),
 }
 
 #: How far inside an open end of a declared range the search stays, share of the window.

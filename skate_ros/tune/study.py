@@ -2,13 +2,16 @@
 A ``skate tune`` study: CMA-ES over the search space, its record on disk and its result.
 
 The search maximises the objective of a candidate: over the seeds 1..K, the mean of each
-run's ``sustained_speed_mps`` (the torso's mean speed over its last 5 s, or the whole run
-if shorter) less ``fall_penalty`` [m/s] if it fell and ``cot_weight`` times its
-``cost_of_transport`` (where the run's summary has it). A configuration the gait refuses
-scores as a fall at rest, ``-fall_penalty``. CMA-ES (the ``cma`` package) runs in the
-normalised coordinates of :class:`~skate_ros.tune.space.SearchSpace`, bounded to [0, 1],
-from the configuration's own values, with its own seeded random numbers (``seed``): the
-same settings give the same study. Generation 0 is the starting configuration itself.
+run's score (:func:`run_score`): its ``sustained_speed_mps`` (the torso's mean speed over
+its last 5 s, or the whole run if shorter), less a fall penalty if it fell (the whole
+``fall_penalty`` [m/s] for a fall at the start, half of it for one at the end, so that
+the search can tell a gait that lasts longer from one that falls at once), less
+``cot_weight`` times its ``cost_of_transport`` (where the run's summary has it). A
+configuration the gait refuses scores as a fall at the start. CMA-ES (the ``cma``
+package) runs in the normalised coordinates of :class:`~skate_ros.tune.space.SearchSpace`,
+bounded to [0, 1], from the configuration's own values, with its own seeded random
+numbers (``seed``): the same settings give the same study. Generation 0 is the starting
+configuration itself.
 
 Files in the study's folder: ``study.json`` (the settings), ``evaluations.csv`` (one row
 per run, written as it finishes), ``best.yaml`` (the best configuration so far, a full
@@ -60,7 +63,7 @@ class StudySettings:
     seeds: int                   # runs per candidate, seeds 1..seeds
     duration_s: float            # simulated time of each run [s]
     seed: int = 0                # CMA-ES's random numbers
-    sigma: float = 0.2           # initial step, share of each parameter's window
+    sigma: float = 0.1           # initial step, share of each parameter's window
     fall_penalty: float = 1.0    # [m/s] taken off a run that fell
     cot_weight: float = 0.0      # [m/s] per unit of cost of transport
 
@@ -123,16 +126,24 @@ def resume_settings(out: Path, given: Mapping[str, Any]) -> StudySettings:
     return replace(settings, **changes)
 
 
-def run_score(metrics: Mapping[str, Any], fall_penalty: float, cot_weight: float) -> float:
+def run_score(metrics: Mapping[str, Any], duration_s: float, fall_penalty: float,
+              cot_weight: float) -> float:
     """
     Return one run's score [m/s]: sustained speed, less the fall penalty and the CoT term.
+
+    A run of ``duration_s`` [s] that fell at t loses ``fall_penalty · (1 − t / (2 ·
+    duration_s))``: all of it at the start, half at the end.
 
     :raises ConfigError: when ``cot_weight`` > 0 and the run's summary has no
         ``cost_of_transport``.
     """
     if metrics.get('error'):
         return -fall_penalty
-    score = float(metrics['sustained_speed_mps']) - fall_penalty * bool(metrics['fell'])
+    score = float(metrics['sustained_speed_mps'])
+    if metrics['fell']:
+        fell_at = metrics.get('fell_at_s')
+        lasted = min(max(float(fell_at) / duration_s, 0.0), 1.0) if fell_at is not None else 0.0
+        score -= fall_penalty * (1.0 - 0.5 * lasted)
     if cot_weight > 0:
         cot = metrics.get('cost_of_transport')
         if cot is None:
@@ -321,7 +332,7 @@ class Study:
                     continue
                 tasks.append(RunTask(g, c, seed, s.duration_s, config))
         for task, metrics in pool.run(tasks):
-            score = run_score(metrics, s.fall_penalty, s.cot_weight)
+            score = run_score(metrics, s.duration_s, s.fall_penalty, s.cot_weight)
             row = {'generation': g, 'candidate': task.candidate, 'seed': task.seed,
                    **points[task.candidate], **metrics, 'objective': score}
             self._writer.writerow({k: _cell(row[k]) for k in self.columns})
@@ -388,7 +399,7 @@ class Study:
         s = self.settings
         return plot_convergence(
             self.objectives(), self.out / CONVERGENCE_PNG,
-            f'skate tune: {len(self.space.dims)} parameters, population {s.population}, '
+            f'skate tune: {len(self.space.dims)} parameter(s), population {s.population}, '
             f'{s.seeds} seeds x {s.duration_s:g} s')
 
     def _finish(self) -> Dict[str, Any]:
