@@ -6,7 +6,7 @@ of the same URDF with the same settings run side by side in this process, in alt
 chunks of control ticks, so they share the machine's noise. The raw loop makes exactly
 the pybullet calls the run makes (per physics step: ``stepSimulation``, the base
 velocity, the wheels' joint states, the floor's contact points; per control tick: 12
-servo targets in, the 16 joint states, the base pose and twist twice, the six foot links'
+servo targets in, the 16 joint states, the base pose and twist, the six foot links'
 states and the wheel states out) and replays the run's own servo targets, so it does the
 same physics; everything the run does beyond those calls (gait, balance, kinematics,
 monitor, readout processing, recording) is what the ratio charges. Goal (issue 9): the
@@ -57,7 +57,7 @@ class RawLoop:
         """One control tick: the run's reads, 12 targets in, then its physics steps."""
         r = self.raw
         c, b = r.cid, r.body
-        pb.getBasePositionAndOrientation(b, physicsClientId=c)      # imu
+        pb.getBasePositionAndOrientation(b, physicsClientId=c)      # imu, torso truth
         pb.getBaseVelocity(b, physicsClientId=c)
         pb.getJointStates(b, r.all, physicsClientId=c)              # encoders
         pb.getLinkStates(b, self.feet, computeForwardKinematics=True, physicsClientId=c)
@@ -67,8 +67,6 @@ class RawLoop:
                                      targetVelocity=rates[k], positionGain=r.kp,
                                      velocityGain=r.kd, force=r.effort[k],
                                      maxVelocity=r.vmax[k], physicsClientId=c)
-        pb.getBasePositionAndOrientation(b, physicsClientId=c)      # torso truth
-        pb.getBaseVelocity(b, physicsClientId=c)
         for _ in range(self.n):
             pb.stepSimulation(physicsClientId=c)
             pb.getBaseVelocity(b, physicsClientId=c)

@@ -103,9 +103,15 @@ class Eq17Monitor:
         return self._axes(self.kin.frames(left, right), orientation)
 
     @staticmethod
-    def _axes(legs: LegFrames, orientation: Sequence[float]) -> Dict[str, np.ndarray]:
-        rot = quat_to_matrix(orientation)
-        return {side: rot @ legs.foot(side)[:, 0] for side in SIDES}
+    def _axes(legs: LegFrames, orientation: Sequence[float]) -> Dict[str, tuple]:
+        """Return each skate's long axis in odom: the torso's rotation of its foot's x axis."""
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = quat_to_matrix(orientation).tolist()
+        out = {}
+        for side in SIDES:
+            fx, fy, fz = legs.foot(side)[:, 0].tolist()
+            out[side] = (r00 * fx + r01 * fy + r02 * fz, r10 * fx + r11 * fy + r12 * fz,
+                         r20 * fx + r21 * fy + r22 * fz)
+        return out
 
     def observe(self, step: int, foot_forces: Mapping[str, Sequence[float]],
                 skate_axes: Mapping[str, Sequence[float]],

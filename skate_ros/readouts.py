@@ -3,7 +3,8 @@ What the world reports: plain, typed samples of joints, torso, IMU, feet and odo
 
 World-frame quantities are in the ``odom`` frame of REP 105 (the world's origin, x along
 the start heading, z up); body quantities are in ``base_link`` or ``imu_link``.
-Quaternions are (x, y, z, w), as in ROS messages and pybullet.
+Quaternions are (x, y, z, w), as in ROS messages and pybullet. The samples are slotted
+dataclasses (cheap to make at the control rate); treat them as read-only.
 """
 
 from dataclasses import dataclass
@@ -13,7 +14,7 @@ from typing import Tuple
 import numpy as np
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class JointReadout:
     """Joint encoders: names, positions [rad], velocities [rad/s], efforts [N·m]."""
 
@@ -27,7 +28,7 @@ class JointReadout:
         return dict(zip(self.names, self.positions.tolist()))
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class TorsoState:
     """
     Ground truth of the torso (``base_link``) in the ``odom`` frame.
@@ -61,7 +62,7 @@ class TorsoState:
         return math.atan2(2.0 * (x * y + z * w), 1.0 - 2.0 * (y * y + z * z))
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class ImuSample:
     """
     An IMU sample in ``imu_link`` as a real IMU gives it (REP 145).
@@ -78,7 +79,7 @@ class ImuSample:
     accel_window_s: float
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class FootState:
     """
     One skate: its contact with the floor and its pose (odom frame).
@@ -113,7 +114,7 @@ class FootState:
         return self.contacts == 0 and self.clearance_m > clearance_m
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class WheelOdometry:
     """
     Pose and twist integrated from the wheels' rotation and the gyro (odom frame).

@@ -205,7 +205,7 @@ class SkateRun:
         w.set_joint_targets(cmd.positions, cmd.velocities)
         self.last_command = cmd
         torso = w.torso_state()
-        legs = self.kin.frames(*g.leg_angles(joints))
+        legs = g.last_legs
         self.monitor.observe_readouts(cmd.phase, torso, joints, feet, imu, legs)
         in_air = feet['left'].in_air() or feet['right'].in_air()
         self._air_ticks += in_air

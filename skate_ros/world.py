@@ -70,6 +70,8 @@ class SkateWorld:
         self._upper = np.array([self.robot.joints[n].upper for n in self.robot.leg_joint_names])
         self._effort = [self.robot.joints[n].effort for n in self.robot.leg_joint_names]
         self._vmax = [self.robot.joints[n].velocity for n in self.robot.leg_joint_names]
+        self._vmax_array = np.array(self._vmax)
+        self._zeros = np.zeros(len(self._leg))
         self._pose = np.array([self.robot.config.initial_pose.get(n, 0.0)
                                for n in self.robot.leg_joint_names])
         self._place_on_floor()
@@ -152,6 +154,7 @@ class SkateWorld:
         self._contact_sums = ([0.0] * 8, [0.0] * 8)
         self._contact_window = 0.0
         self._last_points = None
+        self._torso = None
         self._odom = OdometryIntegrator(self.robot.wheel_radius_m)
 
     def set_joint_targets(self, positions: Targets,
@@ -167,13 +170,16 @@ class SkateWorld:
             infinite value); the previous targets are kept.
         """
         pos = self._vector(positions, self._targets, 'positions')
-        vel = self._vector(velocities, np.zeros(len(self._leg)), 'velocities') \
-            if velocities is not None else np.zeros(len(self._leg))
-        self._targets = np.clip(pos, self._lower, self._upper)
-        self._target_vel = np.clip(vel, -np.array(self._vmax), np.array(self._vmax))
+        vel = self._vector(velocities, self._zeros, 'velocities') \
+            if velocities is not None else self._zeros
+        self._targets = np.minimum(np.maximum(pos, self._lower), self._upper)
+        self._target_vel = np.minimum(np.maximum(vel, -self._vmax_array), self._vmax_array)
         self._apply_targets()
 
     def _vector(self, values: Targets, base: np.ndarray, what: str) -> np.ndarray:
+        if type(values) is np.ndarray and values.shape == base.shape \
+                and values.dtype == np.float64 and np.isfinite(values).all():
+            return values       # the gait's own arrays: nothing to convert
         names = self.robot.leg_joint_names
         if isinstance(values, Mapping):
             unknown = [k for k in values if k not in names]
@@ -208,12 +214,12 @@ class SkateWorld:
 
     def _apply_targets(self) -> None:
         sc = self.robot.config.servo
-        for k, j in enumerate(self._leg):
-            pb.setJointMotorControl2(
-                self.body, j, pb.POSITION_CONTROL, targetPosition=float(self._targets[k]),
-                targetVelocity=float(self._target_vel[k]), positionGain=sc.position_gain,
-                velocityGain=sc.velocity_gain, force=self._effort[k],
-                maxVelocity=self._vmax[k], physicsClientId=self._cid)
+        c, body, kp, kd = self._cid, self.body, sc.position_gain, sc.velocity_gain
+        control, mode = pb.setJointMotorControl2, pb.POSITION_CONTROL
+        for j, q, v, f, vmax in zip(self._leg, self._targets.tolist(),
+                                    self._target_vel.tolist(), self._effort, self._vmax):
+            control(body, j, mode, targetPosition=q, targetVelocity=v, positionGain=kp,
+                    velocityGain=kd, force=f, maxVelocity=vmax, physicsClientId=c)
 
     @property
     def joint_targets(self) -> np.ndarray:
@@ -314,6 +320,13 @@ class SkateWorld:
 
     def torso_state(self) -> TorsoState:
         """Return the torso's true pose and twist (odom frame and base_link)."""
+        if self._torso is not None and self._torso[0] == self.steps:
+            return self._torso[1]      # no step since the last read: the same state
+        t = self._read_torso()
+        self._torso = (self.steps, t)
+        return t
+
+    def _read_torso(self) -> TorsoState:
         c = self._cid
         pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
         lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)

@@ -31,7 +31,6 @@ from typing import Tuple
 
 import numpy as np
 
-from skate_ros.gait.kinematics import rot_x, rot_y
 from skate_ros.gait.params import BalanceParams
 
 
@@ -53,7 +52,11 @@ class LowPass:
         self.value = None
 
     def __call__(self, x):
-        """Feed ``x`` and return the filtered value."""
+        """Feed ``x`` (a float, or anything numpy takes) and return the filtered value."""
+        if type(x) is float:
+            v = self.value
+            self.value = x if v is None else v + self.alpha * (x - v)
+            return self.value
         x = np.asarray(x, dtype=float)
         self.value = x.copy() if self.value is None else self.value + self.alpha * (
             x - self.value)
@@ -69,6 +72,7 @@ class TiltCompensation:
         self.single_gain = params.single_support_roll_gain
         self.filter = LowPass(params.tilt_filter_hz, dt)
         self.roll = self.pitch = 0.0
+        self.rows = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
     def update(self, roll: float, pitch: float, single_support: bool = False) -> np.ndarray:
         """
@@ -88,7 +92,11 @@ class TiltCompensation:
         """
         self.roll, self.pitch = (float(v) for v in self.filter([roll, pitch]))
         k_roll = -self.single_gain if single_support else self.gain
-        return rot_y(-self.gain * self.pitch) @ rot_x(-k_roll * self.roll)
+        # Ry(b)·Rx(a), written out.
+        a, b = -k_roll * self.roll, -self.gain * self.pitch
+        ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+        self.rows = ((cb, sb * sa, sb * ca), (0.0, ca, -sa), (-sb, cb * sa, cb * ca))
+        return np.array(self.rows)
 
 
 class LoadSharing:

@@ -46,25 +46,24 @@ class UnreachableError(ValueError):
 
 class LegFrames(NamedTuple):
     """
-    Both legs' joint frames for one set of angles, in base_link [m].
+    Both legs' foot frames and the robot's centre of mass for one set of angles.
 
-    Index 0 is the left leg, 1 the right; joint k runs hip yaw (0) to ankle roll (5).
-    ``positions[s, k]`` is joint k's origin, ``rotations[s, k]`` its frame after its
-    angle; ``ankle`` and ``foot`` are the last joint's, the foot frame; ``com`` is the
-    whole robot's centre of mass.
+    In base_link [m]; index 0 is the left leg, 1 the right. ``ankles[s]`` is the ankle
+    point (the foot frame's origin), ``feet[s]`` the foot frame's rotation (3×3), ``com``
+    the whole robot's centre of mass.
     """
 
-    positions: np.ndarray     # (2, 6, 3)
-    rotations: np.ndarray     # (2, 6, 3, 3)
-    com: np.ndarray           # (3,)
+    ankles: Tuple[np.ndarray, np.ndarray]
+    feet: Tuple[np.ndarray, np.ndarray]
+    com: np.ndarray
 
     def ankle(self, side: str) -> np.ndarray:
         """Return the ``side`` ankle point in base_link [m]."""
-        return self.positions[SIDE_INDEX[side], -1]
+        return self.ankles[SIDE_INDEX[side]]
 
     def foot(self, side: str) -> np.ndarray:
         """Return the ``side`` foot frame's rotation in base_link (3×3)."""
-        return self.rotations[SIDE_INDEX[side], -1]
+        return self.feet[SIDE_INDEX[side]]
 
 
 SIDE_INDEX = {'left': 0, 'right': 1}
@@ -118,7 +117,7 @@ class LegKinematics:
             wheel_mass.append([r.links[w.child].mass for w in wheels])
         self._origins = np.array(origins, dtype=float)           # (2, 6, 3)
         self._fixed = np.array(fixed, dtype=float)               # (2, 6, 3, 3)
-        self._fixed_identity = bool(np.allclose(self._fixed, np.eye(3), atol=0.0))
+        self._fixed_identity = bool((self._fixed == np.eye(3)).all())
         axes = np.array(axes, dtype=float)                       # (2, 6, 3)
         # R(axis, q) = c·I + s·[axis]× + (1 − c)·axis axisᵀ (Rodrigues), split by c, s.
         self._outer = np.einsum('ski,skj->skij', axes, axes)
@@ -138,22 +137,84 @@ class LegKinematics:
         self._base_moment = base.mass * np.array(base.com_xyz, dtype=float)
         self._total_mass = (base.mass + r.links['imu_link'].mass + float(m_legs.sum())
                             + float(m_wheels.sum()))
+        self._base_moment_list = self._base_moment.tolist()
+        self._wheels_list = [list(zip(self._wheel_xyz[s].tolist(), self._wheel_mass[s].tolist()))
+                             for s in (0, 1)]
+        # The scalar walk needs every axis along a frame axis and no origin rotations.
+        principal = np.isclose(np.abs(axes), 1.0).any(axis=-1).all()
+        if principal and self._fixed_identity:
+            self._principal = [
+                [(tuple(self._origins[s, k].tolist()), int(np.argmax(np.abs(axes[s, k]))),
+                  float(np.sign(axes[s, k][np.argmax(np.abs(axes[s, k]))])),
+                  tuple(self._link_com[s, k].tolist()), float(m_legs[s, k]))
+                 for k in range(6)] for s in (0, 1)]
+        else:
+            self._principal = None
 
     def frames(self, q_left: Sequence[float], q_right: Sequence[float]) -> LegFrames:
         """
-        Return both legs' frames and the centre of mass for the given angles [rad].
+        Return both legs' foot frames and the centre of mass for the given angles [rad].
 
         :param q_left: the left leg's six angles, hip yaw to ankle roll.
         :param q_right: the right leg's, in the same order.
         """
-        q = np.concatenate((np.asarray(q_left, dtype=float), np.asarray(q_right, dtype=float)))
-        if self._last_q is not None and np.array_equal(q, self._last_q):
+        q = _floats(q_left) + _floats(q_right)
+        if q == self._last_q:
             return self._last
-        q = q.reshape(2, 6)
+        if self._principal is not None:
+            out = self._frames_principal(q)
+        else:
+            out = self._frames_general(np.array(q).reshape(2, 6))
+        self._last_q = q
+        self._last = out
+        return out
+
+    def _frames_principal(self, q: List[float]) -> LegFrames:
+        """Walk both chains in scalar maths (every axis a frame axis, no origin rotation)."""
+        moment = list(self._base_moment_list)
+        ankles, feet = [], []
+        for s in (0, 1):
+            r00, r01, r02 = 1.0, 0.0, 0.0
+            r10, r11, r12 = 0.0, 1.0, 0.0
+            r20, r21, r22 = 0.0, 0.0, 1.0
+            px = py = pz = 0.0
+            for k, ((ox, oy, oz), axis, sign, (cx, cy, cz), mass) in enumerate(
+                    self._principal[s]):
+                px += r00 * ox + r01 * oy + r02 * oz
+                py += r10 * ox + r11 * oy + r12 * oz
+                pz += r20 * ox + r21 * oy + r22 * oz
+                angle = q[6 * s + k] * sign
+                c, n = math.cos(angle), math.sin(angle)
+                # R ← R · R_axis(angle): only two columns change.
+                if axis == 0:
+                    r01, r02 = r01 * c + r02 * n, r02 * c - r01 * n
+                    r11, r12 = r11 * c + r12 * n, r12 * c - r11 * n
+                    r21, r22 = r21 * c + r22 * n, r22 * c - r21 * n
+                elif axis == 1:
+                    r00, r02 = r00 * c - r02 * n, r02 * c + r00 * n
+                    r10, r12 = r10 * c - r12 * n, r12 * c + r10 * n
+                    r20, r22 = r20 * c - r22 * n, r22 * c + r20 * n
+                else:
+                    r00, r01 = r00 * c + r01 * n, r01 * c - r00 * n
+                    r10, r11 = r10 * c + r11 * n, r11 * c - r10 * n
+                    r20, r21 = r20 * c + r21 * n, r21 * c - r20 * n
+                moment[0] += mass * (px + r00 * cx + r01 * cy + r02 * cz)
+                moment[1] += mass * (py + r10 * cx + r11 * cy + r12 * cz)
+                moment[2] += mass * (pz + r20 * cx + r21 * cy + r22 * cz)
+            for (wx, wy, wz), mass in self._wheels_list[s]:
+                moment[0] += mass * (px + r00 * wx + r01 * wy + r02 * wz)
+                moment[1] += mass * (py + r10 * wx + r11 * wy + r12 * wz)
+                moment[2] += mass * (pz + r20 * wx + r21 * wy + r22 * wz)
+            ankles.append(np.array((px, py, pz)))
+            feet.append(np.array(((r00, r01, r02), (r10, r11, r12), (r20, r21, r22))))
+        m = self._total_mass
+        return LegFrames(ankles=tuple(ankles), feet=tuple(feet),
+                         com=np.array((moment[0] / m, moment[1] / m, moment[2] / m)))
+
+    def _frames_general(self, q: np.ndarray) -> LegFrames:
+        """Walk both chains with matrices: any joint axes and origin rotations."""
         c, s = np.cos(q)[..., None, None], np.sin(q)[..., None, None]
-        joint_rot = self._outer + c * self._eye_minus_outer + s * self._cross
-        if not self._fixed_identity:
-            joint_rot = self._fixed @ joint_rot
+        joint_rot = self._fixed @ (self._outer + c * self._eye_minus_outer + s * self._cross)
         rot = np.empty((2, 6, 3, 3))
         rot[:, 0] = joint_rot[:, 0]
         for k in range(1, 6):
@@ -167,10 +228,8 @@ class LegKinematics:
         wheels = pos[:, -1, None, :] + np.einsum('sij,swj->swi', rot[:, -1], self._wheel_xyz)
         moment = (self._base_moment + np.einsum('sk,ski->i', self._link_mass, link_com)
                   + np.einsum('sw,swi->i', self._wheel_mass, wheels))
-        out = LegFrames(positions=pos, rotations=rot, com=moment / self._total_mass)
-        self._last_q = q.reshape(12)
-        self._last = out
-        return out
+        return LegFrames(ankles=(pos[0, -1], pos[1, -1]), feet=(rot[0, -1], rot[1, -1]),
+                         com=moment / self._total_mass)
 
     def inverse(self, side: str, foot_pos: Sequence[float], foot_rot: np.ndarray,
                 strict: bool = True) -> np.ndarray:
@@ -247,3 +306,10 @@ class LegKinematics:
     def center_of_mass(self, q_left: Sequence[float], q_right: Sequence[float]) -> np.ndarray:
         """Return the whole robot's centre of mass in base_link [m] for the given leg angles."""
         return self.frames(q_left, q_right).com.copy()
+
+
+def _floats(values: Sequence[float]) -> List[float]:
+    """Return ``values`` as a list of Python floats (fast for numpy arrays)."""
+    if isinstance(values, np.ndarray):
+        return values.astype(float, copy=False).tolist()
+    return [float(v) for v in values]

@@ -13,14 +13,13 @@ Offsets are in the level frame (x forward, z up), with ``out`` measured away fro
 (−y for the right skate, +y for the left).
 """
 
-from dataclasses import dataclass
 import math
+from typing import NamedTuple
 
 from skate_ros.gait.params import GaitParams
 
 
-@dataclass(frozen=True)
-class FootOffset:
+class FootOffset(NamedTuple):
     """
     Offset of the pushing skate from its place beside the stationary skate.
 

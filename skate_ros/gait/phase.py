@@ -8,14 +8,13 @@ out, then pushing in the triangle pose) and in the air for the rest (step 3: lif
 brought back fast beside the stationary skate).
 """
 
-from dataclasses import dataclass
 import math
+from typing import NamedTuple
 
 from skate_ros.gait.params import GaitParams
 
 
-@dataclass(frozen=True)
-class GaitPhase:
+class GaitPhase(NamedTuple):
     """The gait's state at one instant."""
 
     time_s: float

@@ -9,7 +9,6 @@ masses), then mapped into the torso frame by the tilt loop, then through the clo
 leg inverse kinematics. Nothing here touches the simulator.
 """
 
-from dataclasses import dataclass
 import math
 from typing import Dict, Mapping, NamedTuple, Optional, Tuple
 
@@ -18,7 +17,7 @@ import numpy as np
 from skate_ros.config import ConfigError
 from skate_ros.gait.balance import (capture_offset, lever_share, LoadSharing, LowPass,
                                     roll_pitch_yaw, TiltCompensation)
-from skate_ros.gait.kinematics import LegKinematics, rot_x, rot_y, rot_z, UnreachableError
+from skate_ros.gait.kinematics import LegKinematics, UnreachableError
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
 from skate_ros.gait.paths import d_offset, push_splay, smoothstep
@@ -29,8 +28,7 @@ from skate_ros.robot import Robot, SIDES
 SIGN = {'left': 1.0, 'right': -1.0}
 
 
-@dataclass(frozen=True)
-class GaitCommand:
+class GaitCommand(NamedTuple):
     """One tick's output: leg joint targets [rad] and rates [rad/s], and what led to them."""
 
     positions: np.ndarray
@@ -71,12 +69,13 @@ class DShapeGait:
         """Start again from standing at time 0."""
         self.tilt = TiltCompensation(self.balance, self.dt)
         self.load = LoadSharing(self.balance, self.dt)
-        self.com_filter = LowPass(10.0, self.dt)
+        self.com_filter_x = LowPass(10.0, self.dt)
+        self.com_filter_y = LowPass(10.0, self.dt)
         self.com_vel_filter = LowPass(8.0, self.dt)
         self._rel_yaw = dict.fromkeys(SIDES, 0.0)
         self._rel_lift = 0.0
-        self._com_prev = {}
-        self._est_prev = {}
+        self._com_prev = (None, 0.0)
+        self._est_prev = (None, 0.0)
         self.est_vel_filter = LowPass(8.0, self.dt)
         self._capture_inside = None
         self._clock = 0.0
@@ -90,6 +89,7 @@ class DShapeGait:
         self._landing = 0.0
         self._q_prev = None
         self._names_seen = None
+        self.last_legs = None       # the leg frames of the last tick's encoders
         self.enabled = True
 
     # -- the plan -------------------------------------------------------------------------
@@ -161,7 +161,7 @@ class DShapeGait:
         c_target = self._plan_com(ph, scale)
         feet, yaws, splay, delta = self._place_feet(time_s, ph, scale, sense, c_target,
                                                     foot_forces, speed_mps)
-        positions = self._solve_ik(feet, yaws, sense.level_to_torso)
+        positions = self._solve_ik(feet, yaws, sense.plan_rows)
         velocities = np.zeros(12) if self._q_prev is None else (positions - self._q_prev) / dt
         self._q_prev = positions
         return GaitCommand(positions=positions, velocities=velocities, phase=ph,
@@ -209,35 +209,42 @@ class DShapeGait:
         """
         Estimate from the IMU and the encoders: attitude, the CoM and how it moves.
 
-        The feet are planned from the CoM mapped through the tilt loop's rotation; the
-        capture point inside the stationary skate's line, from the measured attitude,
-        gates the lift-off (:meth:`_advance_clock`).
+        The feet are planned from the CoM mapped through the tilt loop's rotation (the
+        plan frame); the capture point inside the stationary skate's line, from the
+        measured attitude, gates the lift-off (:meth:`_advance_clock`). Scalar maths: of
+        the CoM's motion over the stationary skate only its sideways part is used.
         """
         roll, pitch, yaw = roll_pitch_yaw(imu.orientation)
-        level_to_torso = self.tilt.update(roll, pitch, ph.in_air).T
-        r_plan = level_to_torso.T
-        # The torso's measured attitude (no yaw), for estimating where the CoM is.
-        r_tilt = rot_y(pitch) @ rot_x(roll)
-        q_left, q_right = self.leg_angles(joints)
-        legs = self.kin.frames(q_left, q_right)
-        com_torso = legs.com
-        ankle_stat = legs.ankle(ph.stationary)
-        com = self.com_filter(r_plan @ com_torso)
-        # CoM velocity over the stationary skate (plan frame), for landing and steering.
+        r_plan = self.tilt.update(roll, pitch, ph.in_air)
+        (p00, p01, p02), (p10, p11, p12), _ = self.tilt.rows
+        legs = self.last_legs = self.kin.frames(*self.leg_angles(joints))
+        cx, cy, cz = legs.com.tolist()
         stat = ph.stationary
-        rel_plan = com - r_plan @ ankle_stat
-        prev = self._com_prev.get(stat, rel_plan)
-        com_vel = self.com_vel_filter((rel_plan - prev) / dt)
-        self._com_prev = {stat: rel_plan}
-        # Capture point inside the stationary skate's line (toward the pushing skate) [m].
-        rel = r_tilt @ (com_torso - ankle_stat)
-        prev_est = self._est_prev.get(stat, rel)
-        vel_est = self.est_vel_filter((rel - prev_est) / dt)
-        self._est_prev = {stat: rel}
-        tau = math.sqrt(max(float(-rel[2]), 0.05) / self.robot.gravity_mps2)
-        self._capture_inside = -SIGN[stat] * float(rel[1] + tau * vel_est[1])
-        return _Sensed(roll=roll, yaw=yaw, level_to_torso=level_to_torso, com=com,
-                       com_vel_y=float(com_vel[1]))
+        ax, ay, az = legs.ankle(stat).tolist()
+        com_x = self.com_filter_x(p00 * cx + p01 * cy + p02 * cz)
+        com_y = self.com_filter_y(p10 * cx + p11 * cy + p12 * cz)
+        # CoM velocity over the stationary skate (plan frame), for landing and steering.
+        rel_plan_y = com_y - (p10 * ax + p11 * ay + p12 * az)
+        prev_side, prev = self._com_prev
+        if prev_side != stat:
+            prev = rel_plan_y
+        com_vel_y = self.com_vel_filter((rel_plan_y - prev) / dt)
+        self._com_prev = (stat, rel_plan_y)
+        # Capture point inside the stationary skate's line (toward the pushing skate) [m],
+        # from the measured attitude Ry(pitch)·Rx(roll) of the CoM over the skate.
+        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+        dx, dy, dz = cx - ax, cy - ay, cz - az
+        rel_y = cr * dy - sr * dz
+        rel_z = -sp * dx + cp * sr * dy + cp * cr * dz
+        prev_side, prev = self._est_prev
+        if prev_side != stat:
+            prev = rel_y
+        vel_est_y = self.est_vel_filter((rel_y - prev) / dt)
+        self._est_prev = (stat, rel_y)
+        tau = math.sqrt(max(-rel_z, 0.05) / self.robot.gravity_mps2)
+        self._capture_inside = -SIGN[stat] * (rel_y + tau * vel_est_y)
+        return _Sensed(roll=roll, yaw=yaw, plan_rows=self.tilt.rows, plan=r_plan,
+                       com=(com_x, com_y), com_vel_y=com_vel_y)
 
     def leg_angles(self, joints: JointReadout) -> Tuple[np.ndarray, np.ndarray]:
         """Return the left and right legs' six encoder angles [rad], read by name."""
@@ -341,12 +348,23 @@ class DShapeGait:
         return {side: self._rel_yaw[side] + world_yaw[side] for side in SIDES}
 
     def _solve_ik(self, feet: Mapping[str, np.ndarray], yaws: Mapping[str, float],
-                  level_to_torso: np.ndarray) -> np.ndarray:
-        """Return the 12 joint targets [rad] that put the feet at their level-frame targets."""
+                  plan_rows: tuple) -> np.ndarray:
+        """
+        Return the 12 joint targets [rad] that put the feet at their level-frame targets.
+
+        ``plan_rows`` is the plan frame's rotation (torso → plan, rows); its transpose
+        maps the targets into the torso frame.
+        """
+        (l00, l10, l20), (l01, l11, l21), (l02, l12, l22) = plan_rows
         out = []
         for s in ('left', 'right'):
-            p_t = level_to_torso @ feet[s]
-            rot_t = level_to_torso @ rot_z(yaws[s])
+            fx, fy, fz = feet[s].tolist()
+            p_t = (l00 * fx + l01 * fy + l02 * fz, l10 * fx + l11 * fy + l12 * fz,
+                   l20 * fx + l21 * fy + l22 * fz)
+            cz, sz = math.cos(yaws[s]), math.sin(yaws[s])
+            rot_t = ((l00 * cz + l01 * sz, l01 * cz - l00 * sz, l02),
+                     (l10 * cz + l11 * sz, l11 * cz - l10 * sz, l12),
+                     (l20 * cz + l21 * sz, l21 * cz - l20 * sz, l22))
             try:
                 out += self.kin.inverse_list(s, p_t, rot_t, strict=True)
             except UnreachableError:
@@ -359,6 +377,7 @@ class _Sensed(NamedTuple):
 
     roll: float                  # the IMU's torso roll [rad]
     yaw: float                   # the IMU's heading [rad]
-    level_to_torso: np.ndarray   # level plan frame → torso (tilt loop), 3×3
-    com: np.ndarray              # CoM in the plan frame, low-passed [m]
+    plan_rows: tuple             # torso → plan frame (tilt loop), 3×3 as rows
+    plan: np.ndarray             # the same as an array
+    com: Tuple[float, float]     # CoM in the plan frame, x and y, low-passed [m]
     com_vel_y: float             # lateral CoM velocity over the stationary skate [m/s]
