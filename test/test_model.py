@@ -1,4 +1,4 @@
-"""Tests of skate_ros.model (equation (17) as MODEL.md reads it) and skate_ros.figures."""
+"""Tests of skate_ros.model (equation (17), read as docs/equation17.md says) and figures."""
 
 from dataclasses import replace
 import json
@@ -20,12 +20,12 @@ from skate_ros.model import (
 
 @pytest.fixture
 def sanity_consts() -> ModelConstants:
-    """Return MODEL.md's sanity-figure robot."""
+    """Return the robot of docs/equation17.md's check by hand."""
     return ModelConstants(mass_kg=3.0, gravity_mps2=9.81, mu_f=0.2, c_rr=0.01,
                           wheel_inertia_kgm2=2e-6, wheel_radius_m=0.02)
 
 
-# (a) The MODEL.md identity: (17) equals the force balance (11) built from (3)-(9).
+# (a) The identity of docs/equation17.md: (17) equals the force balance (11) built from (3)-(9).
 
 def test_paper_terms_equal_force_balance_for_random_inputs():
     """Equation (17) equals the force balance (11) for 1000 random inputs."""
@@ -72,7 +72,7 @@ def test_paper_terms_vectorised_equals_scalar_calls(sanity_consts):
 
 
 def test_intermediate_forces_match_equations_3_to_9(sanity_consts):
-    """The intermediate forces are those of MODEL.md (3)-(9)."""
+    """The intermediate forces are those of (3)-(9) in docs/equation17.md."""
     t = paper_terms(sanity_consts, 30.0, math.pi / 2, math.pi / 2, 100.0)
     w = 3.0 * 9.81
     assert t.N_s == pytest.approx(w)
@@ -98,10 +98,10 @@ def test_as_dict_is_json_ready(sanity_consts):
     assert isinstance(paper_terms(sanity_consts, 1.0, 1.0, 1.0, 1.0), Eq17Terms)
 
 
-# (b) MODEL.md's sanity figures.
+# (b) The check by hand of docs/equation17.md.
 
 def test_sanity_figures(sanity_consts):
-    """MODEL.md's sanity figures: A = 8.000, B = 6.667e-5, C = 5.788, ÿ = 2.212."""
+    """The check by hand (docs/equation17.md): A = 8.000, B = 6.667e-5, C = 5.788, ÿ = 2.212."""
     t = paper_terms(sanity_consts, 30.0, math.pi / 2, math.pi / 2, 0.0)
     assert t.A == pytest.approx(8.000, abs=5e-4)
     assert t.B == pytest.approx(6.667e-5, rel=1e-3)

@@ -385,7 +385,7 @@ def test_summary_reads_known_values_from_a_controlled_history(world):
     Step 1 (the right skate pushes), the torso rolling at a steady 0.5 m/s along x (so the
     measured ÿ is 0 at every sample), both skates along x, the wheels at a steady rate
     (θ̈ = 0), and the right skate's horizontal force across its axis, F_p alternately
-    10 N and 30 N: α = 90° and β = 0, so by MODEL.md's (17)-(20) the paper's ÿ is
+    10 N and 30 N: α = 90° and β = 0, so by (17)-(20) (docs/equation17.md) the paper's ÿ is
     F_p·(1 − μ_f)/M_t − μ_f·g·(3 − C_rr/μ_f + C_rr) and the consistent model's
     (F_p·cos(β − α) − C_rr·M_t·g)/(M_t + 4·I/r²) = −C_rr·M_t·g/(M_t + 4·I/r²). Against a
     measured 0, the bias is the models' mean, the RMSE their root mean square, and the
