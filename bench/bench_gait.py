@@ -11,38 +11,36 @@ pushes is.
 import argparse
 import json
 from multiprocessing import Pool
+from pathlib import Path
+import sys
 
 import numpy as np
 
-from skate_ros.robot import load_robot
-from skate_ros.runner import perturbation, run_skating, RunOptions, SkateRun
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results import record  # noqa: E402, I100
+from skate_ros.robot import load_robot  # noqa: E402, I100
+from skate_ros.runner import run_skating, RunOptions, SkateRun  # noqa: E402
 
 
 def push_survived(impulse_ns: float, at_s: float = 6.0, duration_s: float = 20.0) -> bool:
-    """Run seed 0, push the torso sideways at ``at_s`` [s] with ``impulse_ns`` over 0.1 s."""
-    run = SkateRun(RunOptions(duration_s=duration_s, seed=0))
-    w, g = run.world, run.gait
-    w.reset(perturbation=perturbation(0))
-    g.reset()
-    n = run.steps_per_tick
-    fell = False
+    """
+    Run seed 0, push the torso sideways at ``at_s`` [s] with ``impulse_ns`` over 0.1 s.
+
+    Judged by the run's own fall rule (tilt, height, any link but the skates on the
+    floor) until 3 s after the push.
+    """
+    run = SkateRun(RunOptions(duration_s=min(duration_s, at_s + 3.0), seed=0))
     try:
-        while w.time_s < at_s + 3.0:
-            imu, joints, feet, odom = w.imu(), w.joint_state(), w.foot_states(), w.odometry()
-            cmd = g.command(w.time_s, imu, joints, {s: f.normal_force for s, f in feet.items()},
-                            odom.speed)
-            w.set_joint_targets(cmd.positions, cmd.velocities)
-            if abs(w.time_s - at_s) < 0.5 * n * w.dt:
+        run.start()
+        pushed = False
+        while run.tick():
+            if not pushed and run.world.time_s >= at_s - 1e-9:
                 # Deliberate disturbance through the world's API.
-                w.push_torso([0.0, impulse_ns / 0.1, 0.0], 0.1)    # +y: to the left
-            w.step(n)
-            t = w.torso_state()
-            if t.tilt_rad > g.balance.fallen_tilt_rad or t.position[2] < g.balance.fallen_height_m:
-                fell = True
-                break
+                run.world.push_torso([0.0, impulse_ns / 0.1, 0.0], 0.1)    # +y: to the left
+                pushed = True
+        return run.fell_at is None
     finally:
         run.close()
-    return not fell
 
 
 def _seeded(args: tuple) -> dict:
@@ -99,6 +97,30 @@ def main() -> None:
         every = j
     print(json.dumps({'largest_sideways_impulse_survived_everywhere_Ns': every,
                       'survived_share': {str(j): sum(o) / len(o) for j, o in rates.items()}}))
+    rows = [{'what': f'falls in {len(runs)} seeded {a.duration:g} s runs (seeds 0-'
+                     f'{len(runs) - 1})', 'measured': str(falls), 'goal': 'no fall'}]
+    if ok:
+        mean = np.mean([r['mean_speed_mps'] for r in ok])
+        cot = [r['cost_of_transport'] for r in ok if r.get('cost_of_transport') is not None]
+        rows += [
+            {'what': f'mean speed from rest over {a.duration:g} s (no-fall runs)',
+             'measured': f'{mean:.3f} m/s, Froude {mean * mean / (g * leg):.3f}',
+             'goal': 'Froude >= 0.2 (20 s)'},
+            {'what': 'speed over the last 5 s', 'measured':
+             f'{last:.3f} m/s, Froude {last * last / (g * leg):.3f}', 'goal': 'Froude >= 0.4'},
+            {'what': 'air fraction', 'measured':
+             f'{np.mean([r["air_fraction"] for r in ok]):.3f}', 'goal': '>= 0.1'},
+            {'what': 'cost of transport (positive joint work / (M g distance))',
+             'measured': f'{np.mean(cot):.3f}' if cot else 'n/a', 'goal': '-'}]
+    n_push = len(a.push_times) * 2
+    rows += [{'what': f'sideways push, 0.1 s, at {len(a.push_times)} times over a stroke, '
+                      f'both ways ({n_push} pushes): survived everywhere',
+              'measured': f'{every:g} N s', 'goal': '0.5 N s'},
+             {'what': f'survived of {n_push} pushes at ' + ' / '.join(
+                 f'{j:g}' for j in sorted(rates)) + ' N s',
+              'measured': ' / '.join(str(sum(rates[j])) for j in sorted(rates)),
+              'goal': str(n_push)}]
+    print(f'wrote {record("gait", rows, "python3 bench/bench_gait.py " + " ".join(sys.argv[1:]))}')
 
 
 if __name__ == '__main__':

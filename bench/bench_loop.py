@@ -33,6 +33,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a ch
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_world import RawSkater  # noqa: E402, I100
+from results import record  # noqa: E402, I100
 from skate_ros.robot import load_robot, Robot  # noqa: E402
 from skate_ros.runner import RunOptions, SkateRun  # noqa: E402
 
@@ -173,6 +174,18 @@ def main(argv: List[str] = None) -> int:
     print(json.dumps({'loop_ratio_wall': best['ratio_wall'], 'loop_ratio_cpu': best['ratio_cpu'],
                       'run_steps_per_s': best['run_wall'], 'raw_steps_per_s': best['raw_wall'],
                       'plots_s': costs['plots_s'], 'csv_summary_s': costs['csv_summary_s']}))
+    command = 'python3 bench/bench_loop.py' + ''.join(f' {x}' for x in (argv or sys.argv[1:]))
+    path = record('loop', [
+        {'what': f'skate run loop vs raw pybullet (same calls, its targets replayed), '
+                 f'{a.duration:g} s, best of {a.repeats}',
+         'measured': f'{best["run_wall"]:.0f} vs {best["raw_wall"]:.0f} steps/s, ratio '
+                     f'{best["ratio_wall"]:.3f} (CPU time {best["ratio_cpu"]:.3f})',
+         'goal': f'>= {GOAL_RATIO}'},
+        {'what': 'all figures of skate run --out', 'measured': f'{costs["plots_s"]:.2f} s',
+         'goal': f'<= {GOAL_PLOTS_S:g} s'},
+        {'what': 'run.csv + summary.json', 'measured': f'{costs["csv_summary_s"]:.2f} s',
+         'goal': '-'}], command)
+    print(f'wrote {path}')
     return 0
 
 
