@@ -151,8 +151,8 @@ def test_the_default_search_lies_inside_the_declared_ranges():
     from skate_ros.tune.space import build_space, DEFAULT_WINDOWS, known_parameters
     raw = load_yaml(default_config_path())
     space = build_space(None, raw)
-    assert space.names == list(DEFAULT_WINDOWS)
-    assert set(space.names) <= set(known_parameters())
+    assert len(space.names) >= 14
+    assert space.names == [n for n in DEFAULT_WINDOWS if n in known_parameters()]
     for d in space.dims:
         section, field = d.name.split('.')
         low, high, low_open, high_open, _ = GAIT_RANGES[field] if section == 'gait' else \
@@ -171,3 +171,15 @@ def test_open_ends_of_a_range_are_kept_off():
     (d,) = build_space(['gait.ground_fraction=0:1'], raw).dims
     assert 0.0 < d.value(0.0) < 0.01 and 0.99 < d.value(1.0) < 1.0
     assert d.value(-3.0) == d.value(0.0) and d.value(0.5) == 0.5
+
+
+def test_a_start_the_gait_refuses_is_refused(tmp_path, capsys):
+    """A starting configuration whose D is beyond the leg's reach: exit 2, named, no study."""
+    raw = load_yaml(default_config_path())
+    raw['gait']['push_width_m'] = 0.15
+    path = tmp_path / 'too_wide.yaml'
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    assert main(['tune', '--config', str(path), '--out', str(tmp_path / 'x'),
+                 '--generations', '1']) == 2
+    assert 'gait.push_width_m' in capsys.readouterr().err
+    assert not (tmp_path / 'x').exists()

@@ -90,7 +90,7 @@ class _ProgressBar:
 
 
 def _settings(args: argparse.Namespace):
-    from skate_ros.tune.space import DEFAULT_WINDOWS
+    from skate_ros.tune.space import DEFAULT_WINDOWS, known_parameters
     from skate_ros.tune.study import (default_population, resume_settings, STUDY_JSON,
                                       StudySettings)
     given: Dict[str, Any] = {
@@ -106,7 +106,8 @@ def _settings(args: argparse.Namespace):
     values['config'] = values['config'] or str(default_config_path())
     values['params'] = values['params'] or ()
     if values['population'] is None:
-        values['population'] = default_population(len(values['params'] or DEFAULT_WINDOWS))
+        values['population'] = default_population(
+            len(values['params'] or [n for n in DEFAULT_WINDOWS if n in known_parameters()]))
     return StudySettings(**values)
 
 

@@ -36,7 +36,7 @@ NOT_SEARCHABLE = frozenset({'gait.control_rate_hz', 'balance.fallen_tilt_rad',
 #: window is widened to take in the configuration's own value. Not searched by default:
 #: the start (``start_ramp_s``, ``crouch_time_s``, ``push_scale_at_rest``: a short study
 #: would learn to skip it), the lift and stance width, the filters and the other gains
-#: (``--param`` adds any of them).
+#: (``--param`` adds any of them). A name this version of the gait does not have is left out.
 DEFAULT_WINDOWS: Dict[str, Tuple[float, float]] = {
     'gait.stroke_period_s': (0.5, 1.0),
     'gait.ground_fraction': (0.65, 0.9),
@@ -52,6 +52,7 @@ DEFAULT_WINDOWS: Dict[str, Tuple[float, float]] = {
     'balance.capture_gain': (0.5, 1.5),
     'balance.capture_min_m': (0.0, 0.04),
     'balance.capture_max_m': (0.05, 0.12),
+    'gait.target_speed_mps': (0.3, 1.5),
 }
 
 #: How far inside an open end of a declared range the search stays, share of the window.
@@ -201,7 +202,8 @@ def build_space(specs: Optional[Sequence[str]], raw: Mapping[str, Any]) -> Searc
     :raises ConfigError: naming the parameter when it is unknown, not searchable, given
         twice, or its range or window is empty.
     """
-    specs = list(specs) if specs else list(DEFAULT_WINDOWS)
+    known = set(known_parameters())
+    specs = list(specs) if specs else [n for n in DEFAULT_WINDOWS if n in known]
     dims, seen = [], set()
     for spec in specs:
         name, window = parse_param(spec)

@@ -203,16 +203,19 @@ class Study:
         """
         Check ``settings``, build the search space and prepare ``out``.
 
-        :raises ConfigError: for a bad setting or parameter, a configuration that does
-            not load, a folder that already holds a study (without ``resume``), or a
-            study to resume whose settings or configuration differ.
+        :raises ConfigError: for a bad setting or parameter, a starting configuration that
+            does not load or that the gait refuses, a folder that already holds a study
+            (without ``resume``), or a study to resume whose settings or configuration
+            differ.
         """
+        from skate_ros.gait.skating import DShapeGait
         from skate_ros.robot import load_robot
         settings.check()
         self.settings = settings
         self.out = Path(out)
         self.log = log
         robot = load_robot(settings.config)
+        DShapeGait(robot)  # the start must be a gait: its parameters and its D's reach
         self.base = copy.deepcopy(robot.config.raw)
         self.base['robot']['urdf'] = portable_urdf(robot)
         self.space: SearchSpace = build_space(settings.params, self.base)
