@@ -29,10 +29,10 @@ import pytest
 
 from skate_ros.gait.params import gait_params
 from skate_ros.gait.phase import GaitPhase, phase_at
-from skate_ros.gait.skating import DShapeGait
 from skate_ros.monitor import Eq17Monitor
 from skate_ros.resources import default_config_path
 from skate_ros.robot import load_robot, Robot, SIDES
+from skate_ros.runner import RunOptions, SkateRun
 from skate_ros.world import SkateWorld
 
 # Sampled after the low-pass (10 Hz: time constant 16 ms) and the start-up transient of a
@@ -414,32 +414,31 @@ def test_summary_reads_known_values_from_a_controlled_history(world):
     assert s['consistent']['correlation'] is None
 
 
-def test_real_gait_history_pushes_only_in_the_pushing_steps(world):
+def test_real_gait_history_pushes_only_in_the_pushing_steps():
     """
-    Over 2.5 s of the real gait the monitor keeps one sample per update, in every step.
+    Over 2.5 s of the real gait the monitor keeps one sample per tick, in every step.
 
-    In steps 3 and 6 (the air return) nothing pushes: F_p = 0 and α is undefined (NaN).
+    The gait runs as ``skate run`` runs it (SkateRun.tick). In steps 3 and 6 (the air
+    return) nothing pushes: F_p = 0 and α is undefined (NaN).
     """
-    gait = DShapeGait(world.robot)
-    dt, steps = control_period(world.robot)
-    world.reset()
-    gait.reset()
-    monitor = new_monitor(world)
-    steps_fed = []
-    n = int(round(2.5 / dt))
-    for _ in range(n):
-        imu, joints, feet = world.imu(), world.joint_state(), world.foot_states()
-        cmd = gait.command(world.time_s, imu, joints,
-                           {s: f.normal_force for s, f in feet.items()},
-                           world.odometry().speed)
-        world.set_joint_targets(cmd.positions, cmd.velocities)
-        monitor.update(cmd.phase, world.torso_state(), joints, feet, imu)
-        steps_fed.append(cmd.phase.step)
-        world.step(steps)
+    run = SkateRun(RunOptions(duration_s=2.5))
+    try:
+        run.start()
+        steps_fed = []
+        while True:
+            going = run.tick()
+            steps_fed.append(run.last_command.phase.step)
+            if not going:
+                break
+        assert run.fell_at is None
+        n = run.tick_index
+        h = run.monitor.history
+    finally:
+        run.close()
+    assert n == run.n_ticks == len(steps_fed)
     assert set(steps_fed) == {1, 2, 3, 4, 5, 6}
-    h = monitor.history
     assert all(len(v) == n for v in h.values())
-    assert monitor.summary()['samples'] == n
+    assert run.monitor.summary()['samples'] == n
     between = np.isin(steps_fed, (3, 6))
     assert np.all(np.array(h['F_p'])[between] == 0.0), 'steps 3 and 6: nothing pushes'
     assert np.all(np.isnan(np.array(h['alpha'])[between]))

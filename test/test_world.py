@@ -99,34 +99,39 @@ def linear_momentum(w: SkateWorld) -> np.ndarray:
     return p
 
 
-def test_foot_forces_are_the_mean_over_the_control_period(world):
+def test_foot_forces_are_the_mean_over_the_control_period():
     """
     Skating, the skates' forces read once per 5 physics steps account for the momentum.
 
     The floor's forces and gravity are the only forces on the robot, so the reported
     forces, each the mean over its 5 steps, times 5 dt, plus M·g·t, must add up to the
     change of the robot's linear momentum. The last step's contact alone, sampled like
-    this, missed it by about 0.7 N along x.
+    this, missed it by about 0.7 N along x. The gait runs as ``skate run`` runs it
+    (SkateRun.tick); the forces are read after each tick's 5 steps.
     """
-    from skate_ros.gait.skating import DShapeGait
-    gait = DShapeGait(world.robot)
-    world.reset()
-    gait.reset()
-    feet = world.foot_states()
-    mass = world.robot.total_mass_kg
-    start = linear_momentum(world)
-    impulse = np.zeros(3)
+    from skate_ros.runner import RunOptions, SkateRun
     ticks = 600
-    for _ in range(ticks):
-        cmd = gait.command(world.time_s, world.imu(), world.joint_state(),
-                           {s: f.normal_force for s, f in feet.items()},
-                           world.odometry().speed)
-        world.set_joint_targets(cmd.positions, cmd.velocities)
-        world.step(5)
-        feet = world.foot_states()
-        impulse += sum(f.force for f in feet.values()) * 5 * world.dt
-    impulse[2] -= mass * world.robot.gravity_mps2 * ticks * 5 * world.dt
-    change = linear_momentum(world) - start
+    run = SkateRun(RunOptions(duration_s=ticks * 0.005))
+    try:
+        run.start()
+        w = run.world
+        assert run.steps_per_tick == 5
+        mass = w.robot.total_mass_kg
+        start = linear_momentum(w)
+        impulse = np.zeros(3)
+        n = 0
+        while True:
+            going = run.tick()
+            if run.tick_index > n:      # the tick stepped the physics
+                n = run.tick_index
+                impulse += sum(f.force for f in w.foot_states().values()) * 5 * w.dt
+            if not going:
+                break
+        assert n == ticks and run.fell_at is None
+        impulse[2] -= mass * w.robot.gravity_mps2 * ticks * 5 * w.dt
+        change = linear_momentum(w) - start
+    finally:
+        run.close()
     assert change[0] > 0.2, 'the gait must have got the robot going'
     assert np.all(np.abs(impulse - change) < 0.01), (impulse, change)
 
