@@ -29,7 +29,6 @@ from numpy.typing import ArrayLike
 from skate_ros.gait.balance import LowPass
 from skate_ros.gait.kinematics import LegFrames, LegKinematics
 from skate_ros.model import agreement, consistent_y_ddot, ModelConstants, paper_terms
-from skate_ros.readouts import quat_to_matrix
 from skate_ros.robot import Robot, SIDES
 
 THETA_DDOT_CUTOFF_HZ = 10.0
@@ -105,10 +104,13 @@ class Eq17Monitor:
     @staticmethod
     def _axes(legs: LegFrames, orientation: Sequence[float]) -> Dict[str, tuple]:
         """Return each skate's long axis in odom: the torso's rotation of its foot's x axis."""
-        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = quat_to_matrix(orientation).tolist()
+        x, y, z, w = (float(v) for v in orientation)
+        # The rotation matrix of the quaternion (x, y, z, w), written out.
+        r00, r01, r02 = 1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)
+        r10, r11, r12 = 2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)
+        r20, r21, r22 = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
         out = {}
-        for side in SIDES:
-            fx, fy, fz = legs.foot(side)[:, 0].tolist()
+        for side, ((fx, _, _), (fy, _, _), (fz, _, _)) in zip(SIDES, legs.feet):
             out[side] = (r00 * fx + r01 * fy + r02 * fz, r10 * fx + r11 * fy + r12 * fz,
                          r20 * fx + r21 * fy + r22 * fz)
         return out

@@ -150,6 +150,7 @@ class SkateRun:
         self.monitor = Eq17Monitor(self.robot, 1.0 / self.gait.params.control_rate_hz,
                                    kin=self.kin)
         self.joint_names = tuple(self.world.joint_names)
+        self._hips = {side: self.kin.hip[side].tolist() for side in self.kin.hip}
         self.record = RunRecord()
         self.n_ticks = 0
         self.tick_index = 0
@@ -178,6 +179,7 @@ class SkateRun:
         self.fell_at: Optional[float] = None
         self._wall = 0.0
         self._mass_g = self.robot.total_mass_kg * self.robot.gravity_mps2
+        self._tick_s = self.steps_per_tick * w.dt
 
     @property
     def done(self) -> bool:
@@ -214,7 +216,7 @@ class SkateRun:
             self._max_tilt = tilt
         # The servos' positive mechanical work (cost of transport), at the control rate.
         power = joints.efforts[:12] * joints.velocities[:12]
-        self._work_j += float(power[power > 0.0].sum()) * self.steps_per_tick * w.dt
+        self._work_j += float(np.maximum(power, 0.0).sum()) * self._tick_s
         if self.tick_index % self._every == 0:
             self._sample(w.time_s, torso, joints, feet, cmd, odom, legs, in_air, tilt)
         b = g.balance
@@ -251,13 +253,14 @@ class SkateRun:
 
     def _sample(self, t, torso, joints, feet, cmd, odom, legs, in_air, tilt) -> None:
         push = cmd.phase.pushing
-        ankle = legs.ankle(push) - self.kin.hip[push]
+        ax, ay, az = legs.ankles[0 if push == 'left' else 1]
+        hx, hy, hz = self._hips[push]
         p, q, v = torso.position, torso.orientation, torso.linear_velocity
         row = self.record.row()
         row[:len(BASE_COLUMNS)] = (
             t, cmd.phase.step, p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2],
             torso.angular_velocity[2], math.degrees(tilt), odom.x, odom.speed,
-            push == 'right', ankle[0], ankle[1], ankle[2], cmd.splay_rad,
+            push == 'right', ax - hx, ay - hy, az - hz, cmd.splay_rad,
             cmd.capture_inside_m, cmd.holding, math.degrees(cmd.roll_rad),
             feet['left'].normal_force, feet['right'].normal_force, in_air)
         j, n = self._joint_col, self._n_joints

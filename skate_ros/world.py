@@ -178,7 +178,7 @@ class SkateWorld:
 
     def _vector(self, values: Targets, base: np.ndarray, what: str) -> np.ndarray:
         if type(values) is np.ndarray and values.shape == base.shape \
-                and values.dtype == np.float64 and np.isfinite(values).all():
+                and values.dtype == np.float64 and math.isfinite(values.sum()):
             return values       # the gait's own arrays: nothing to convert
         names = self.robot.leg_joint_names
         if isinstance(values, Mapping):
@@ -280,23 +280,29 @@ class SkateWorld:
         points = pb.getContactPoints(self.body, self.floor, physicsClientId=self._cid)
         self._last_points = points
         link_side = self._link_side
-        sums = self._contact_sums
-        loads = [0.0, 0.0]
-        counts = [0, 0]
-        others = 0
+        n_left = n_right = others = 0
+        z_left = z_right = 0.0
+        acc = ([0.0] * 8, [0.0] * 8)
         for pt in points:
             k = link_side.get(pt[3])
             if k is None:
                 others += 1
                 continue
-            (px, py, pz), n, d1, d2 = pt[6], pt[7], pt[11], pt[13]
+            px, py, pz = pt[6]
+            nx, ny, nz = pt[7]
             fn, f1, f2 = pt[9], pt[10], pt[12]
-            loads[k] += fn
-            counts[k] += 1
-            fx = fn * n[0] + f1 * d1[0] + f2 * d2[0]
-            fy = fn * n[1] + f1 * d1[1] + f2 * d2[1]
-            fz = fn * n[2] + f1 * d1[2] + f2 * d2[2]
-            a = sums[k]
+            d1x, d1y, d1z = pt[11]
+            d2x, d2y, d2z = pt[13]
+            fx = fn * nx + f1 * d1x + f2 * d2x
+            fy = fn * ny + f1 * d1y + f2 * d2y
+            fz = fn * nz + f1 * d1z + f2 * d2z
+            if k == 0:
+                n_left += 1
+                z_left += fn
+            else:
+                n_right += 1
+                z_right += fn
+            a = acc[k]
             a[0] += fx
             a[1] += fy
             a[2] += fz
@@ -305,10 +311,14 @@ class SkateWorld:
             a[5] += px * fy - py * fx
             a[6] += px * fz
             a[7] += py * fz
+        if n_left or n_right:
+            for total, a in zip(self._contact_sums, acc):
+                for i in range(8):
+                    total[i] += a[i]
         self._contact_window += 1.0
-        self._contact_counts = counts
+        self._contact_counts = (n_left, n_right)
         self._other_points = others
-        return loads[0], loads[1]
+        return z_left, z_right
 
     # -- readouts -----------------------------------------------------------------------
     def joint_state(self) -> JointReadout:
@@ -320,21 +330,25 @@ class SkateWorld:
 
     def torso_state(self) -> TorsoState:
         """Return the torso's true pose and twist (odom frame and base_link)."""
-        if self._torso is not None and self._torso[0] == self.steps:
-            return self._torso[1]      # no step since the last read: the same state
-        t = self._read_torso()
-        self._torso = (self.steps, t)
-        return t
+        return self._torso_and_rotation()[0]
 
-    def _read_torso(self) -> TorsoState:
+    def _torso_and_rotation(self) -> Tuple[TorsoState, np.ndarray]:
+        """Return the torso state and its rotation matrix, read once per physics step."""
+        if self._torso is None or self._torso[0] != self.steps:
+            t, rot = self._read_torso()
+            self._torso = (self.steps, t, rot)
+        return self._torso[1], self._torso[2]
+
+    def _read_torso(self) -> Tuple[TorsoState, np.ndarray]:
         c = self._cid
         pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
         lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)
         rot = quat_to_matrix(orn)
-        lin_a, ang_a = np.array(lin), np.array(ang)
-        return TorsoState(position=np.array(pos), orientation=np.array(orn),
-                          linear_velocity=lin_a, angular_velocity=ang_a,
-                          linear_velocity_body=lin_a @ rot, angular_velocity_body=ang_a @ rot)
+        v = np.array(pos + orn + lin + ang)
+        body = v[7:13].reshape(2, 3) @ rot
+        return TorsoState(position=v[0:3], orientation=v[3:7], linear_velocity=v[7:10],
+                          angular_velocity=v[10:13], linear_velocity_body=body[0],
+                          angular_velocity_body=body[1]), rot
 
     def imu(self) -> ImuSample:
         """
@@ -344,7 +358,7 @@ class SkateWorld:
         (an IMU's anti-alias averaging: the velocity change over that window) minus
         gravity, in imu_link; at rest it reads +g along the torso's z axis.
         """
-        t = self.torso_state()
+        t, rot = self._torso_and_rotation()
         window = self._accel_window
         v0, v1 = self._v_window_start, self._v_last
         g = self.robot.gravity_mps2
@@ -357,7 +371,7 @@ class SkateWorld:
         self._accel_window = 0.0
         return ImuSample(stamp_s=self.time_s, orientation=t.orientation,
                          angular_velocity=t.angular_velocity_body,
-                         linear_acceleration=accel @ t.rotation,
+                         linear_acceleration=accel @ rot,
                          accel_window_s=window)
 
     def foot_states(self) -> Dict[str, FootState]:
@@ -389,18 +403,22 @@ class SkateWorld:
             # The foot's x axis in odom: the first column of its rotation matrix.
             axis = (1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy + qz * qw),
                     2 * (qx * qz - qy * qw))
-            fx, fy, fz, mx, my, mz, cx, cy = (v / window for v in sums[k])
+            inv = 1.0 / window
+            fx, fy, fz, mx, my, mz, cx, cy = [v * inv for v in sums[k]]
             # moment about the ankle = moment about the origin − ankle × force
-            torque = np.array([mx - (ay * fz - az * fy), my - (az * fx - ax * fz),
-                               mz - (ax * fy - ay * fx)])
-            cop = (np.array([cx / fz, cy / fz, 0.0]) if fz > 1e-6
-                   else np.full(3, np.nan))
-            clearance = min(front[0][2], rear[0][2]) - radius
-            out[s] = FootState(side=s, force=np.array([fx, fy, fz]), torque=torque, cop=cop,
-                               contacts=counts[k], ankle_position=np.array(foot[4]),
-                               orientation=np.array(foot[5]),
-                               yaw_rad=math.atan2(axis[1], axis[0]), axis=np.array(axis),
-                               clearance_m=float(clearance),
+            if fz > 1e-6:
+                cop_x, cop_y, cop_z = cx / fz, cy / fz, 0.0
+            else:
+                cop_x = cop_y = cop_z = math.nan
+            # One array for the sample's vectors; the fields are views of it.
+            v = np.array((fx, fy, fz, mx - (ay * fz - az * fy), my - (az * fx - ax * fz),
+                          mz - (ax * fy - ay * fx), cop_x, cop_y, cop_z, ax, ay, az,
+                          qx, qy, qz, qw) + axis)
+            out[s] = FootState(side=s, force=v[0:3], torque=v[3:6], cop=v[6:9],
+                               contacts=counts[k], ankle_position=v[9:12],
+                               orientation=v[12:16], yaw_rad=math.atan2(axis[1], axis[0]),
+                               axis=v[16:19],
+                               clearance_m=min(front[0][2], rear[0][2]) - radius,
                                wheel_rates=(wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
         return out
 

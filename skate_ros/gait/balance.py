@@ -90,13 +90,18 @@ class TiltCompensation:
         the stance foot is moved under the lean (the torso is bent into the fall, whose
         reaction swings the legs and the CoM back over the skate).
         """
-        self.roll, self.pitch = (float(v) for v in self.filter([roll, pitch]))
+        return np.array(self.update_rows(roll, pitch, single_support))
+
+    def update_rows(self, roll: float, pitch: float,
+                    single_support: bool = False) -> Tuple[tuple, tuple, tuple]:
+        """Do :meth:`update`; return R as a tuple of rows (also kept in ``rows``)."""
+        self.roll, self.pitch = self.filter(np.array((roll, pitch))).tolist()
         k_roll = -self.single_gain if single_support else self.gain
         # Ry(b)·Rx(a), written out.
         a, b = -k_roll * self.roll, -self.gain * self.pitch
         ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
         self.rows = ((cb, sb * sa, sb * ca), (0.0, ca, -sa), (-sb, cb * sa, cb * ca))
-        return np.array(self.rows)
+        return self.rows
 
 
 class LoadSharing:

@@ -49,21 +49,22 @@ class LegFrames(NamedTuple):
     Both legs' foot frames and the robot's centre of mass for one set of angles.
 
     In base_link [m]; index 0 is the left leg, 1 the right. ``ankles[s]`` is the ankle
-    point (the foot frame's origin), ``feet[s]`` the foot frame's rotation (3×3), ``com``
-    the whole robot's centre of mass.
+    point (the foot frame's origin), ``feet[s]`` the foot frame's rotation (rows),
+    ``com`` the whole robot's centre of mass; plain tuples (cheap at the control rate),
+    :meth:`ankle` and :meth:`foot` give arrays.
     """
 
-    ankles: Tuple[np.ndarray, np.ndarray]
-    feet: Tuple[np.ndarray, np.ndarray]
-    com: np.ndarray
+    ankles: Tuple[Tuple[float, float, float], Tuple[float, float, float]]
+    feet: Tuple[tuple, tuple]
+    com: Tuple[float, float, float]
 
     def ankle(self, side: str) -> np.ndarray:
         """Return the ``side`` ankle point in base_link [m]."""
-        return self.ankles[SIDE_INDEX[side]]
+        return np.array(self.ankles[SIDE_INDEX[side]])
 
     def foot(self, side: str) -> np.ndarray:
         """Return the ``side`` foot frame's rotation in base_link (3×3)."""
-        return self.feet[SIDE_INDEX[side]]
+        return np.array(self.feet[SIDE_INDEX[side]])
 
 
 SIDE_INDEX = {'left': 0, 'right': 1}
@@ -205,11 +206,11 @@ class LegKinematics:
                 moment[0] += mass * (px + r00 * wx + r01 * wy + r02 * wz)
                 moment[1] += mass * (py + r10 * wx + r11 * wy + r12 * wz)
                 moment[2] += mass * (pz + r20 * wx + r21 * wy + r22 * wz)
-            ankles.append(np.array((px, py, pz)))
-            feet.append(np.array(((r00, r01, r02), (r10, r11, r12), (r20, r21, r22))))
+            ankles.append((px, py, pz))
+            feet.append(((r00, r01, r02), (r10, r11, r12), (r20, r21, r22)))
         m = self._total_mass
         return LegFrames(ankles=tuple(ankles), feet=tuple(feet),
-                         com=np.array((moment[0] / m, moment[1] / m, moment[2] / m)))
+                         com=(moment[0] / m, moment[1] / m, moment[2] / m))
 
     def _frames_general(self, q: np.ndarray) -> LegFrames:
         """Walk both chains with matrices: any joint axes and origin rotations."""
@@ -228,8 +229,10 @@ class LegKinematics:
         wheels = pos[:, -1, None, :] + np.einsum('sij,swj->swi', rot[:, -1], self._wheel_xyz)
         moment = (self._base_moment + np.einsum('sk,ski->i', self._link_mass, link_com)
                   + np.einsum('sw,swi->i', self._wheel_mass, wheels))
-        return LegFrames(ankles=(pos[0, -1], pos[1, -1]), feet=(rot[0, -1], rot[1, -1]),
-                         com=moment / self._total_mass)
+        return LegFrames(ankles=(tuple(pos[0, -1].tolist()), tuple(pos[1, -1].tolist())),
+                         feet=(tuple(map(tuple, rot[0, -1].tolist())),
+                               tuple(map(tuple, rot[1, -1].tolist()))),
+                         com=tuple((moment / self._total_mass).tolist()))
 
     def inverse(self, side: str, foot_pos: Sequence[float], foot_rot: np.ndarray,
                 strict: bool = True) -> np.ndarray:
@@ -301,11 +304,11 @@ class LegKinematics:
         """
         zeros = np.zeros(6)
         f = self.frames(q, zeros) if side == 'left' else self.frames(zeros, q)
-        return f.ankle(side).copy(), f.foot(side).copy()
+        return f.ankle(side), f.foot(side)
 
     def center_of_mass(self, q_left: Sequence[float], q_right: Sequence[float]) -> np.ndarray:
         """Return the whole robot's centre of mass in base_link [m] for the given leg angles."""
-        return self.frames(q_left, q_right).com.copy()
+        return np.array(self.frames(q_left, q_right).com)
 
 
 def _floats(values: Sequence[float]) -> List[float]:
