@@ -5,7 +5,7 @@
 sim_node:
   ros__parameters:
     config_file: ''
-    physics_rate_hz: 1000.0
+    physics_rate_hz: 0.0        # 0: config/skater.yaml's world.physics_rate_hz
     publish_rate_hz: 200.0
     real_time_factor: 1.0
     gui: false
@@ -13,6 +13,7 @@ sim_node:
     step_count: 10
     lockstep: true              # wait for gait_node's answer to each sample (see README)
     lockstep_timeout_s: 0.25    # wall time [s] to wait for it before stepping on without
+    gait_reset_service: /gait_node/reset   # ~/reset restarts the gait through it first
 
 gait_node:
   ros__parameters:

@@ -11,7 +11,7 @@ holds the last point. A new trajectory replaces what is left of the old one.
 
 from dataclasses import dataclass
 import math
-from typing import Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -31,6 +31,29 @@ class Trajectory:
 
 
 Point = Tuple[Sequence[float], Sequence[float], float]
+
+
+def command_points(positions: Sequence[float], velocities: Sequence[float], period_s: float,
+                   periods: int = 1) -> List[Point]:
+    """
+    Return trajectory points that carry one controller command, consistent with each other.
+
+    The first point is the command itself at ``time_from_start`` 0: positions [rad] and
+    rates [rad/s], as an in-process run applies them. The next ``periods`` points, one
+    control period ``period_s`` [s] apart, continue it along its rates (position
+    ``p + v·t``, rate ``v``), so the follower's cubic Hermite between them is that straight
+    line: it neither wiggles nor reverses the rate, and a command that arrives late is
+    continued for at most ``periods`` periods, then held.
+    """
+    if not (math.isfinite(period_s) and period_s > 0):
+        raise ValueError(f'period must be > 0 s, got {period_s!r}')
+    p = np.asarray(positions, dtype=float)
+    v = np.asarray(velocities, dtype=float)
+    if p.shape != v.shape:
+        raise ValueError(f'{p.size} positions but {v.size} velocities')
+    vel = v.tolist()
+    return [((p + v * (k * period_s)).tolist(), vel, k * period_s)
+            for k in range(periods + 1)]
 
 
 def validate(names: Sequence[str], points: Sequence[Point],

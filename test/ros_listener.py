@@ -14,6 +14,13 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
 SIM_DIAGNOSTICS = 'skate_ros: sim_node'
+#: What rclpy itself gives every node: /rosout and /parameter_events out, /clock in on sim
+#: time, and the parameter and type-description services.
+IMPLICIT_PUBLISHED = {'/rosout', '/parameter_events'}
+IMPLICIT_SUBSCRIBED = {'/parameter_events', '/clock'}
+IMPLICIT_SERVICES = ('describe_parameters', 'get_parameter_types', 'get_parameters',
+                     'list_parameters', 'set_parameters', 'set_parameters_atomically',
+                     'get_type_description')
 
 
 def stamp_rate_hz(messages):
@@ -28,6 +35,50 @@ def stamp_rate_hz(messages):
     stamps = sorted({m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in messages})
     gaps = [b - a for a, b in zip(stamps, stamps[1:])]
     return 1.0 / statistics.median(gaps) if gaps else float('nan')
+
+
+def interface_mismatches(node, interface, timeout_s=30.0):
+    """
+    Return how a running node's graph differs from its skate_ros.interface description.
+
+    The publishers, subscriptions and services the ROS graph shows for the node named
+    ``interface.name`` (waiting up to ``timeout_s`` for discovery) against the interface's
+    names and types, rclpy's own entities (:data:`IMPLICIT_PUBLISHED`, ...
+    :data:`IMPLICIT_SERVICES`) aside. An empty list: they agree.
+    """
+    def expected(topics):
+        return {(t.resolved, t.msg_type) for t in topics}
+
+    def seen(names_and_types, implicit):
+        return {(n, t) for n, types in names_and_types for t in types if n not in implicit}
+
+    def services(name):
+        return {(f'/{name}/{s.name[2:]}' if s.name.startswith('~/') else s.name, s.srv_type)
+                for s in interface.services}
+
+    ours = f'/{interface.name}/'
+    implicit_services = {ours + s for s in IMPLICIT_SERVICES}
+    end = time.monotonic() + timeout_s
+    while True:
+        problems = []
+        graph = {
+            'publishes': (seen(node.get_publisher_names_and_types_by_node(
+                interface.name, '/'), IMPLICIT_PUBLISHED), expected(interface.publishes)),
+            'subscribes': (seen(node.get_subscriber_names_and_types_by_node(
+                interface.name, '/'), IMPLICIT_SUBSCRIBED), expected(interface.subscribes)),
+            'offers': (seen(node.get_service_names_and_types_by_node(
+                interface.name, '/'), implicit_services), services(interface.name)),
+        }
+        for what, (actual, described) in graph.items():
+            if actual - described:
+                problems.append(f'{interface.name} {what} {sorted(actual - described)}, '
+                                'which its interface does not list')
+            if described - actual:
+                problems.append(f'{interface.name} does not show {sorted(described - actual)}, '
+                                f'which its interface says it {what}')
+        if not problems or time.monotonic() > end:
+            return problems
+        time.sleep(0.5)
 
 
 class TopicListener:

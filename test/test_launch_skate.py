@@ -5,9 +5,12 @@ Launches the installed skate.launch.py with its default parameters file, subscri
 every topic the nodes promise (with the publishers' QoS: /imu/data best effort, the rest
 reliable) and checks what arrives: all topics, /joint_states at publish_rate_hz within 10%,
 stamped; /odom x growing by at least 1 m in 10 s of sim time; sim_node and gait_node in
-lockstep; /skate/eq17's labels; a bad /joint_trajectory refused (sim_node's /diagnostics
-counts it) while the sim keeps publishing; and exit code 0 for every process after launch
-shuts them down.
+lockstep; /skate/eq17's labels, with A, B and C finite and B > 0 while a skate pushes; a
+bad /joint_trajectory refused (sim_node's /diagnostics counts it) while the sim keeps
+publishing; gait_node's parameters checked when set (read-only, out of the legs' reach);
+sim_node's ~/reset restarting gait_node too (its first commands are the standing pose
+again, and it does not fall); each node's topics and services as skate_ros.interface
+describes them; and exit code 0 for every process after launch shuts them down.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
 """
 
@@ -38,14 +41,19 @@ import launch_testing  # noqa: E402
 import launch_testing.actions  # noqa: E402
 import launch_testing.asserts  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
+from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos import qos_profile_sensor_data, QoSProfile  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import Imu, JointState  # noqa: E402
 from std_msgs.msg import Float64MultiArray, UInt8  # noqa: E402
+from std_srvs.srv import Trigger  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
 import yaml  # noqa: E402
 
-from ros_listener import stamp_rate_hz, TopicListener  # noqa: E402, I100
+from ros_listener import interface_mismatches, stamp_rate_hz, TopicListener  # noqa: E402, I100
+from skate_ros.interface import gait_node_interface, MONITOR_NODE, SIM_NODE  # noqa: E402
+from skate_ros.robot import load_robot  # noqa: E402
 
 EQ17_LABELS = ['F_p', 'alpha', 'beta', 'theta_ddot', 'A', 'B_theta_ddot', 'C',
                'y_ddot_model', 'y_ddot_measured']
@@ -94,6 +102,11 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         cls.start_listening('skate_launch_test', TOPICS)
         cls.pub_traj = cls.node.create_publisher(JointTrajectory, '/joint_trajectory',
                                                  RELIABLE)
+        cls.clients = {
+            'reset': cls.node.create_client(Trigger, '/sim_node/reset'),
+            'gait_set': cls.node.create_client(SetParameters, '/gait_node/set_parameters'),
+            'gait_get': cls.node.create_client(GetParameters, '/gait_node/get_parameters'),
+        }
 
     @classmethod
     def tearDownClass(cls):
@@ -105,6 +118,26 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         """Return the latest /clock time [s], or None."""
         clock = self.latest('/clock')
         return None if clock is None else clock.clock.sec + clock.clock.nanosec * 1e-9
+
+    def call(self, name, request, timeout_s=20.0):
+        """Call a service by its key in ``clients`` and return the response."""
+        client = self.clients[name]
+        self.assertTrue(client.wait_for_service(timeout_sec=STARTUP_TIMEOUT_S),
+                        f'service {client.srv_name} never appeared')
+        future = client.call_async(request)
+        self.wait_until(future.done, timeout_s, f'a response from {client.srv_name}')
+        return future.result()
+
+    def set_gait_parameters(self, **values):
+        """Set gait_node parameters (dots as double underscores) at once; return the results."""
+        request = SetParameters.Request(parameters=[
+            Parameter(name.replace('__', '.'), value=v).to_parameter_msg()
+            for name, v in values.items()])
+        return self.call('gait_set', request).results
+
+    def gait_parameter(self, name):
+        """Return one gait_node parameter's value (a ParameterValue message)."""
+        return self.call('gait_get', GetParameters.Request(names=[name])).values[0]
 
     def joint_states_in(self, seconds):
         """Return the /joint_states messages received over the next ``seconds``."""
@@ -195,6 +228,37 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         self.assertEqual([d.label for d in msg.layout.dim], EQ17_LABELS)
         self.assertEqual(len(msg.data), len(EQ17_LABELS))
 
+    def test_eq17_terms_are_finite_and_b_positive_while_a_skate_pushes(self):
+        """
+        While a skate pushes (F_p > 0, α defined), A, B·θ̈ and C are finite, and B > 0.
+
+        B = n·I / (M_t·r) is a constant of the robot: where θ̈ is not near 0, B·θ̈ / θ̈ must
+        be that one positive number in every message.
+        """
+        self.wait_for('/skate/eq17')
+        self.wait_for('/joint_trajectory')
+        pushing = []
+        end = time.monotonic() + 60.0
+        while len(pushing) < 40 and time.monotonic() < end:
+            with self.lock:
+                msgs = [m for _, m in self.received['/skate/eq17'][-400:]]
+            pushing = []
+            for m in msgs:
+                v = dict(zip((d.label for d in m.layout.dim), m.data))
+                if v['F_p'] > 1e-3 and math.isfinite(v['alpha']):
+                    pushing.append(v)
+            time.sleep(0.5)
+        self.assertGreaterEqual(len(pushing), 40, 'too few /skate/eq17 samples of a push')
+        bs = []
+        for v in pushing:
+            for k in ('A', 'B_theta_ddot', 'C'):
+                self.assertTrue(math.isfinite(v[k]), f'{k} = {v[k]} while pushing: {v}')
+            if abs(v['theta_ddot']) > 1e-2:
+                bs.append(v['B_theta_ddot'] / v['theta_ddot'])
+        self.assertGreater(len(bs), 10, 'theta_ddot stayed near 0 in every push sample')
+        self.assertGreater(min(bs), 0.0, f'B <= 0: {min(bs)}')
+        self.assertLess(max(bs) - min(bs), 1e-6 * max(bs), f'B is not constant: {bs[:5]}')
+
     def test_a_bad_trajectory_is_refused_and_the_sim_keeps_publishing(self):
         """Unknown joint, then NaN: each refused (sim_node's diagnostics), sim still running."""
         joints = list(self.wait_for('/joint_trajectory').joint_names)
@@ -227,6 +291,70 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         stamp = self.latest('/joint_states').header.stamp
         self.assertGreater(stamp.sec + stamp.nanosec * 1e-9, before,
                            'sim time must advance after a refused trajectory')
+
+    def test_gait_parameters_are_checked_when_set(self):
+        """Read-only and unreachable values are refused with a reason; a good one applies."""
+        self.wait_for('/joint_trajectory')
+        rate = self.gait_parameter('gait.control_rate_hz').double_value
+        refused = self.set_gait_parameters(gait__control_rate_hz=rate / 2)
+        self.assertFalse(refused[0].successful, 'gait.control_rate_hz is read-only')
+        width = self.gait_parameter('gait.push_width_m').double_value
+        hip = self.gait_parameter('gait.hip_height_m').double_value
+        for name, value in (('gait.push_width_m', 0.15), ('gait.hip_height_m', 0.3)):
+            result = self.set_gait_parameters(**{name.replace('.', '__'): value})[0]
+            self.assertFalse(result.successful, f'{name}={value} was accepted')
+            self.assertIn('beyond', result.reason)
+        self.assertEqual(self.gait_parameter('gait.push_width_m').double_value, width)
+        self.assertEqual(self.gait_parameter('gait.hip_height_m').double_value, hip)
+        gain = self.gait_parameter('balance.tilt_gain').double_value
+        try:
+            self.assertTrue(self.set_gait_parameters(balance__tilt_gain=gain + 0.1)[0]
+                            .successful)
+            self.assertAlmostEqual(self.gait_parameter('balance.tilt_gain').double_value,
+                                   gain + 0.1)
+        finally:
+            self.assertTrue(self.set_gait_parameters(balance__tilt_gain=gain)[0].successful)
+
+    def test_reset_restarts_the_gait_from_standing(self):
+        """
+        sim_node's ~/reset restarts gait_node too: its first commands are the standing pose.
+
+        gait_node's first commands after a (re)start are within 0.1 rad of the configured
+        standing pose on every leg joint (its crouch and ramp start from there; skating they
+        are 0.3-0.7 rad from it), and the robot then does not fall in 3 s of sim time.
+        """
+        self.wait_for('/joint_trajectory')
+        self.wait_until(lambda: (self.sim_time() or 0.0) > 3.0, 60.0, '3 s of sim time')
+        response = self.call('reset', Trigger.Request())
+        self.assertTrue(response.success, response.message)
+        self.assertIn('gait restarted', response.message)
+        t_reset = self.sim_time()
+        robot = load_robot()
+        pose = [robot.config.initial_pose.get(n, 0.0) for n in robot.leg_joint_names]
+
+        def first_commands():
+            with self.lock:
+                later = [m for _, m in self.received['/joint_trajectory'][-400:]
+                         if m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 > t_reset]
+            return later[:5] if len(later) >= 5 else None
+        for msg in self.wait_until(first_commands, 20.0, 'commands after the reset'):
+            q = dict(zip(msg.joint_names, msg.points[0].positions))
+            worst = max(abs(q[n] - p) for n, p in zip(robot.leg_joint_names, pose))
+            self.assertLess(worst, 0.1, 'after ~/reset gait_node did not start from standing')
+        lowest = []
+
+        def three_seconds_on():
+            lowest.append(self.latest('/ground_truth/odom').pose.pose.position.z)
+            return self.sim_time() > t_reset + 3.0
+        self.wait_until(three_seconds_on, 60.0, '3 s of sim time after the reset')
+        self.assertGreater(min(lowest), robot.config.raw['balance']['fallen_height_m'],
+                           'the robot fell after ~/reset')
+
+    def test_each_node_offers_what_its_interface_describes(self):
+        """Topics (names, types) and services as skate_ros.interface lists them."""
+        self.wait_for('/skate/eq17')
+        for interface in (SIM_NODE, gait_node_interface(), MONITOR_NODE):
+            self.assertEqual(interface_mismatches(self.node, interface), [])
 
 
 @launch_testing.post_shutdown_test()

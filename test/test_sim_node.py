@@ -3,10 +3,12 @@ launch_testing integration test of sim_node alone under ROS 2 Jazzy (colcon test
 
 Launches the installed sim_node with the package's parameters file (no gait), then checks
 its contract from outside, over ROS: frames and covariances of what it publishes; ~/pause
-stops sim time, ~/step advances exactly step_count physics steps, ~/reset returns the
-robot to the origin; parameters outside their range (or read-only) are refused with a
-reason and the old value kept, an accepted publish_rate_hz changes the rate; a good
-/joint_trajectory moves a joint there, a bad one changes nothing; exit code 0.
+stops sim time, ~/step advances exactly step_count physics steps (physics_rate_hz 0: at
+the robot configuration's rate), ~/reset returns the robot to the origin (and says there
+was no controller to restart); parameters outside their range (or read-only) are refused
+with a reason and the old value kept, an accepted publish_rate_hz changes the rate; a good
+/joint_trajectory moves a joint there, a bad one changes nothing; the node's topics and
+services are those skate_ros.interface.SIM_NODE describes; exit code 0.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
 """
 
@@ -46,7 +48,9 @@ from tf2_msgs.msg import TFMessage  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
 import yaml  # noqa: E402
 
-from ros_listener import stamp_rate_hz, TopicListener  # noqa: E402, I100
+from ros_listener import interface_mismatches, stamp_rate_hz, TopicListener  # noqa: E402, I100
+from skate_ros.interface import SIM_NODE  # noqa: E402
+from skate_ros.robot import load_robot  # noqa: E402
 
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {
@@ -125,6 +129,11 @@ class TestSimNode(TopicListener, unittest.TestCase):
         """Return one parameter value of sim_node (a ParameterValue message)."""
         return self.call('get', GetParameters.Request(names=[name])).values[0]
 
+    def physics_rate_hz(self):
+        """Return the physics rate in force: the parameter's, or the configuration's if 0."""
+        rate = float(self.params['physics_rate_hz'])
+        return rate or load_robot().config.world.physics_rate_hz
+
     def joint_states_rate(self, seconds):
         """
         Return the /joint_states rate [Hz] of sim time, from ``seconds`` of wall time.
@@ -194,7 +203,7 @@ class TestSimNode(TopicListener, unittest.TestCase):
             self.assertTrue(response.success, response.message)
             t1 = self.wait_until(lambda: self.sim_time() != t0 and self.sim_time(), 5.0,
                                  '/clock after ~/step')
-            dt = self.params['step_count'] / self.params['physics_rate_hz']
+            dt = self.params['step_count'] / self.physics_rate_hz()
             self.assertAlmostEqual(t1 - t0, dt, delta=1e-6)
         finally:
             self.assertTrue(self.call('pause', SetBool.Request(data=False)).success)
@@ -206,6 +215,7 @@ class TestSimNode(TopicListener, unittest.TestCase):
         self.wait_for('/ground_truth/odom')
         response = self.call('reset', Trigger.Request())
         self.assertTrue(response.success, response.message)
+        self.assertIn('no controller reset', response.message)   # no gait_node here
         time.sleep(0.3)
         p = self.latest('/ground_truth/odom').pose.pose.position
         self.assertLess(math.hypot(p.x, p.y), 0.01)
@@ -213,6 +223,17 @@ class TestSimNode(TopicListener, unittest.TestCase):
         self.assertLess(math.hypot(odom.x, odom.y), 0.01)
 
     # -- parameters ------------------------------------------------------------------------
+    def test_the_node_offers_what_its_interface_describes(self):
+        """Topics (names, types) and services as skate_ros.interface.SIM_NODE lists them."""
+        self.wait_for('/joint_states')
+        self.assertEqual(interface_mismatches(self.node, SIM_NODE), [])
+
+    def test_physics_rate_hz_0_is_the_configuration_s(self):
+        """The parameter's default is 0, and the world then steps at the YAML's rate."""
+        self.assertEqual(SIM_NODE.parameter('physics_rate_hz').default, 0.0)
+        self.assertEqual(self.get_parameter('physics_rate_hz').double_value,
+                         float(self.params['physics_rate_hz']))
+
     def test_parameters_out_of_range_or_read_only_are_refused_and_kept(self):
         """Refusals carry a reason; the value in force does not change."""
         rate = self.get_parameter('publish_rate_hz').double_value

@@ -2,17 +2,16 @@
 
 from typing import Callable, Dict, Optional
 
-from geometry_msgs.msg import WrenchStamped
 import numpy as np
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
 
+from skate_ros.interface import WRENCHES
 from skate_ros.nodes import conversions as cv
-from skate_ros.robot import SIDES
+from skate_ros.nodes.params import subscription
 
 
 def subscribe_foot_forces(
-        node: Node, qos: QoSProfile,
+        node: Node,
         on_stamp: Optional[Callable[[str, float], None]] = None) -> Dict[str, np.ndarray]:
     """
     Subscribe ``node`` to both skates' wrenches; return the dict they keep up to date.
@@ -23,13 +22,13 @@ def subscribe_foot_forces(
     """
     latest: Dict[str, np.ndarray] = {}
 
-    def keep(side: str, msg: WrenchStamped) -> None:
+    def keep(side: str, msg) -> None:
         f = msg.wrench.force
-        latest[side] = np.array([f.x, f.y, f.z])
+        latest[side] = np.array((f.x, f.y, f.z))
         if on_stamp is not None:
             on_stamp(side, cv.seconds(msg.header.stamp.sec, msg.header.stamp.nanosec))
 
-    for side in SIDES:
-        node.create_subscription(WrenchStamped, f'{side}_foot/wrench',
-                                 lambda m, s=side: keep(s, m), qos)
+    for topic in WRENCHES:
+        side = topic.name.split('_', 1)[0]
+        subscription(node, topic, lambda m, s=side: keep(s, m))
     return latest

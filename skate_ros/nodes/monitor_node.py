@@ -6,23 +6,22 @@ Subscribes /joint_states, /imu/data, /ground_truth/odom (the measured torso moti
 skate_ros.monitor.Eq17Monitor, exactly as ``skate run`` uses them.
 """
 
+from array import array
 import math
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.node import Node
-from rclpy.qos import qos_profile_sensor_data, QoSProfile
-from sensor_msgs.msg import Imu, JointState
+from skate_ros.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
+                                 MONITOR_NODE, TRUTH)
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
-from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
-                                    load_robot_for)
+from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import quat_to_matrix
 from skate_ros.robot import SIDES
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension, UInt8
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 
 class MonitorNode(Node):
@@ -31,11 +30,7 @@ class MonitorNode(Node):
     def __init__(self) -> None:
         """Declare parameters, subscribe, and start the sampling timer (sim time)."""
         super().__init__('monitor_node')
-        p = declare(self, {
-            'config_file': config_file_parameter(),
-            'rate_hz': (200.0, descriptor('sampling rate of the estimators [Hz]', 1.0, 2000.0,
-                                          read_only=True)),
-        })
+        p = declare(self, MONITOR_NODE.parameters)
         robot = load_robot_for(self, p['config_file'])
         self.robot = robot
         self.monitor = Eq17Monitor(robot, 1.0 / p['rate_hz'])
@@ -44,35 +39,39 @@ class MonitorNode(Node):
         self.wheels = None
         self.orientation = None
         self.truth = None
-        reliable = QoSProfile(depth=10)
-        self.create_subscription(JointState, 'joint_states', self._on_joints, reliable)
-        self.create_subscription(Imu, 'imu/data', self._on_imu, qos_profile_sensor_data)
-        self.create_subscription(Odometry, 'ground_truth/odom', self._on_truth, reliable)
-        self.create_subscription(UInt8, 'skate/gait_step', self._on_step, reliable)
-        self.wrench = subscribe_foot_forces(self, reliable)
-        self.pub_terms = self.create_publisher(Float64MultiArray, 'skate/eq17', reliable)
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', reliable)
+        subscription(self, JOINT_STATES, self._on_joints)
+        subscription(self, IMU, self._on_imu)
+        subscription(self, TRUTH, self._on_truth)
+        subscription(self, GAIT_STEP, self._on_step)
+        self.wrench = subscribe_foot_forces(self)
+        self.pub_terms = publisher(self, EQ17)
+        self.pub_diag = publisher(self, DIAGNOSTICS)
+        # One /skate/eq17 message, filled in place: one dimension per entry, so that each
+        # entry is named by its label.
+        self.terms = Float64MultiArray()
+        self.terms.layout.dim = [MultiArrayDimension(label=k, size=1, stride=1)
+                                 for k in LABELS]
         self.create_timer(1.0 / p['rate_hz'], self._tick)
         self.create_timer(1.0, self._publish_diagnostics)
 
-    def _on_joints(self, m: JointState) -> None:
+    def _on_joints(self, m) -> None:
         legs = dict(zip(m.name, m.position))
         rates = dict(zip(m.name, m.velocity))
         self.legs = legs
         self.wheels = {s: (rates.get(f'{s}_front_wheel', 0.0), rates.get(f'{s}_rear_wheel', 0.0))
                        for s in SIDES}
 
-    def _on_imu(self, m: Imu) -> None:
+    def _on_imu(self, m) -> None:
         o = m.orientation
         self.orientation = np.array([o.x, o.y, o.z, o.w])
 
-    def _on_truth(self, m: Odometry) -> None:
+    def _on_truth(self, m) -> None:
         o, v = m.pose.pose.orientation, m.twist.twist.linear
         q = np.array([o.x, o.y, o.z, o.w])
         rot = quat_to_matrix(q)
         self.truth = (rot @ np.array([v.x, v.y, v.z]), math.atan2(rot[1, 0], rot[0, 0]))
 
-    def _on_step(self, m: UInt8) -> None:
+    def _on_step(self, m) -> None:
         self.step = int(m.data)
 
     def _tick(self) -> None:
@@ -89,11 +88,8 @@ class MonitorNode(Node):
             return
         terms = self.monitor.estimate(self.step, forces, axes, self.wheels, self.truth[0],
                                       self.truth[1])
-        msg = Float64MultiArray()
-        # One dimension per entry, so that each entry is named by its label.
-        msg.layout.dim = [MultiArrayDimension(label=k, size=1, stride=1) for k in LABELS]
-        msg.data = [float(terms[k]) for k in LABELS]
-        self.pub_terms.publish(msg)
+        self.terms.data = array('d', [terms[k] for k in LABELS])
+        self.pub_terms.publish(self.terms)
 
     def _publish_diagnostics(self) -> None:
         s = self.monitor.summary()

@@ -1,53 +1,64 @@
-"""Declaring ROS parameters with descriptions and ranges (rclpy, Jazzy)."""
+"""Declaring a node's parameters, topics and services from skate_ros.interface (rclpy, Jazzy)."""
 
-from typing import Any, Dict, Optional, Tuple
+import importlib
+from typing import Any, Callable, Dict, Iterable
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data, QoSProfile
 
 from skate_ros.config import ConfigError
+from skate_ros.interface import Parameter, Topic
 from skate_ros.robot import load_robot, Robot
 
+#: The QoS profiles of skate_ros.interface.QOS.
+QOS_PROFILES = {
+    'reliable': QoSProfile(depth=10),
+    'sensor_data': qos_profile_sensor_data,
+    'tf': QoSProfile(depth=100),
+}
 
-def descriptor(text: str, low: Optional[float] = None, high: Optional[float] = None,
-               read_only: bool = False) -> ParameterDescriptor:
-    """Return a descriptor with ``text``; ints get an integer range, floats a float range."""
-    d = ParameterDescriptor(description=text, read_only=read_only)
-    if low is not None and high is not None:
-        if isinstance(low, int) and isinstance(high, int):
-            d.integer_range = [IntegerRange(from_value=low, to_value=high, step=1)]
+
+def descriptor(p: Parameter) -> ParameterDescriptor:
+    """
+    Return the descriptor of ``p``: its meaning, read-only flag and range.
+
+    Ints get an integer range, floats a float range. An open bound is not expressible in a
+    descriptor; the node's own check refuses it when it applies a value.
+    """
+    d = ParameterDescriptor(description=p.description, read_only=p.read_only)
+    if p.low is not None and p.high is not None:
+        if isinstance(p.default, int) and not isinstance(p.default, bool):
+            d.integer_range = [IntegerRange(from_value=int(p.low), to_value=int(p.high),
+                                            step=1)]
         else:
-            d.floating_point_range = [FloatingPointRange(from_value=float(low),
-                                                         to_value=float(high), step=0.0)]
+            d.floating_point_range = [FloatingPointRange(
+                from_value=float(p.low), to_value=float(p.high), step=0.0)]
     return d
 
 
-def declare(node: Node, spec: Dict[str, Tuple[Any, ParameterDescriptor]]) -> Dict[str, Any]:
-    """Declare every ``name: (default, descriptor)`` of ``spec``; return the values in force."""
-    out = {}
-    for name, (default, desc) in spec.items():
-        out[name] = node.declare_parameter(name, default, desc).value
-    return out
+def declare(node: Node, parameters: Iterable[Parameter]) -> Dict[str, Any]:
+    """Declare each of ``parameters`` on ``node``; return the values in force, by name."""
+    return {p.name: node.declare_parameter(p.name, p.default, descriptor(p)).value
+            for p in parameters}
 
 
-def range_spec(ranges: Dict[str, tuple], values: Dict[str, float],
-               prefix: str) -> Dict[str, Tuple[Any, ParameterDescriptor]]:
-    """
-    Return a spec for a config section's fields: defaults from the YAML, ranges as checked.
-
-    Open bounds are not expressible in a descriptor; the section's own check still refuses
-    them when the node applies a value (see ``skate_ros.gait.params.with_changes``).
-    """
-    spec = {}
-    for name, (low, high, _, _, text) in ranges.items():
-        spec[f'{prefix}.{name}'] = (float(values[name]), descriptor(text, low, high))
-    return spec
+def message_class(msg_type: str) -> type:
+    """Return the message or service class of ``'pkg/msg/Name'`` (or ``'pkg/srv/Name'``)."""
+    package, kind, name = msg_type.split('/')
+    return getattr(importlib.import_module(f'{package}.{kind}'), name)
 
 
-def config_file_parameter() -> Tuple[str, ParameterDescriptor]:
-    """Return the spec of the read-only ``config_file`` parameter every node declares."""
-    return ('', descriptor('robot configuration YAML ("" = the package\'s '
-                           'config/skater.yaml)', read_only=True))
+def publisher(node: Node, topic: Topic):
+    """Create ``node``'s publisher of ``topic`` with its type and QoS."""
+    return node.create_publisher(message_class(topic.msg_type), topic.name,
+                                 QOS_PROFILES[topic.qos])
+
+
+def subscription(node: Node, topic: Topic, callback: Callable[[Any], None]):
+    """Subscribe ``node`` to ``topic`` with its type and QoS."""
+    return node.create_subscription(message_class(topic.msg_type), topic.name, callback,
+                                    QOS_PROFILES[topic.qos])
 
 
 def load_robot_for(node: Node, config_file: str) -> Robot:

@@ -2,42 +2,96 @@
 sim_node: the pybullet world in its own process, with ROS 2 sensors, /clock and a command.
 
 Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom, /imu/data,
-/left_foot/wrench, /right_foot/wrench, /clock and /diagnostics; follows /joint_trajectory.
-All physics lives in skate_ros.world; this file only moves numbers in and out.
+/left_foot/wrench, /right_foot/wrench, /clock and /diagnostics; follows /joint_trajectory;
+offers ``~/reset``, ``~/pause`` and ``~/step``. Its interface is
+skate_ros.interface.SIM_NODE. All physics lives in skate_ros.world; this file only moves
+numbers in and out.
 
 In lockstep (parameter ``lockstep``, on by default) it waits, once a controller answers
 each sample (gait_node does), for the trajectory stamped with its last sample before it
-steps on; see skate_ros.lockstep.
+steps on; see skate_ros.lockstep. ``~/reset`` first restarts the controller through its
+``std_srvs/Trigger`` service (``gait_reset_service``), then the world.
 """
 
-from dataclasses import replace
+from array import array
+from collections import deque
+import statistics
 import time
+from typing import Optional
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import TransformStamped, WrenchStamped
 from nav_msgs.msg import Odometry
+import numpy as np
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
-from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
+from skate_ros.config import ConfigError
+from skate_ros.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SIM_NODE, TF,
+                                 TRAJECTORY, TRUTH, WRENCHES)
 from skate_ros.lockstep import Lockstep
 from skate_ros.nodes import conversions as cv
-from skate_ros.nodes.params import (config_file_parameter, declare, descriptor,
-                                    load_robot_for)
+from skate_ros.nodes.overrides import with_physics_rate
+from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.spin import run
-from skate_ros.robot import SIDES
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.world import SkateWorld
 from std_srvs.srv import SetBool, Trigger
 from tf2_msgs.msg import TFMessage
-from trajectory_msgs.msg import JointTrajectory
+
+#: Wall time [s] ~/reset waits for the controller's reset before it resets the world alone.
+CONTROLLER_RESET_TIMEOUT_S = 2.0
+#: Lockstep round trips kept for /diagnostics (sample published → its answer in).
+ROUND_TRIPS_KEPT = 1000
 
 
-def _time(t: float) -> Time:
-    sec, nanosec = cv.stamp(t)
-    return Time(sec=sec, nanosec=nanosec)
+def _fill(target: array, values: np.ndarray) -> None:
+    """Copy ``values`` into the float64 array ``target`` of a message, in place."""
+    np.frombuffer(target, dtype=np.float64)[:] = values
+
+
+class _Outbox:
+    """
+    One message of each kind sim_node publishes, made once and filled in place per sample.
+
+    Every header shares one stamp object, so a sample's stamp is written once; covariances
+    and frame names are set here once; array fields are filled in bulk from numpy.
+    """
+
+    def __init__(self, joint_names) -> None:
+        self.stamp = Time()
+        n = len(joint_names)
+        self.clock = Clock(clock=self.stamp)
+        self.joints = JointState(name=list(joint_names))
+        self.joints.position = array('d', bytes(8 * n))
+        self.joints.velocity = array('d', bytes(8 * n))
+        self.joints.effort = array('d', bytes(8 * n))
+        self.joints.header.stamp = self.stamp
+        self.imu = Imu()
+        self.imu.header.stamp, self.imu.header.frame_id = self.stamp, IMU.frame
+        self.imu.orientation_covariance = cv.diagonal(cv.IMU_ORIENTATION_VARIANCE)
+        self.imu.angular_velocity_covariance = cv.diagonal(cv.IMU_GYRO_VARIANCE)
+        self.imu.linear_acceleration_covariance = cv.diagonal(cv.IMU_ACCEL_VARIANCE)
+        self.wrench = {}
+        for topic in WRENCHES:
+            w = WrenchStamped()
+            w.header.stamp, w.header.frame_id = self.stamp, topic.frame
+            self.wrench[topic.frame.split('_', 1)[0]] = w
+        self.odom = Odometry(child_frame_id='base_link')
+        self.odom.header.stamp, self.odom.header.frame_id = self.stamp, 'odom'
+        self.odom.pose.covariance = cv.diagonal(cv.ODOM_POSE_VARIANCE)
+        self.odom.twist.covariance = cv.diagonal(cv.ODOM_TWIST_VARIANCE)
+        tf = TransformStamped(child_frame_id='base_link')
+        tf.header.stamp, tf.header.frame_id = self.stamp, 'odom'
+        self.tf = TFMessage(transforms=[tf])
+        self.truth = Odometry(child_frame_id='base_link')
+        self.truth.header.stamp, self.truth.header.frame_id = self.stamp, 'odom'
+        self.truth.pose.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
+        self.truth.twist.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
 
 
 class SimNode(Node):
@@ -46,55 +100,49 @@ class SimNode(Node):
     def __init__(self) -> None:
         """Declare parameters, load the robot, and start the publishers and the timer."""
         super().__init__('sim_node')
-        p = declare(self, {
-            'config_file': config_file_parameter(),
-            'physics_rate_hz': (1000.0, descriptor("physics rate [Hz]; the YAML's if 0",
-                                                   0.0, 20000.0, read_only=True)),
-            'publish_rate_hz': (200.0, descriptor('sensor publish rate [Hz]', 1.0, 2000.0)),
-            'real_time_factor': (1.0, descriptor('sim seconds per wall second; 0 = as fast '
-                                                 'as possible', 0.0, 100.0)),
-            'gui': (False, descriptor('open the pybullet GUI', read_only=True)),
-            'publish_clock': (True, descriptor('publish sim time on /clock')),
-            'step_count': (10, descriptor('physics steps that ~/step advances', 1, 100000)),
-            'lockstep': (True, descriptor('wait for the answer to each sample of a controller '
-                                          'that answers every one (gait_node)')),
-            'lockstep_timeout_s': (0.25, descriptor('wall time [s] lockstep waits for an '
-                                                    'answer before it steps on without one',
-                                                    0.001, 10.0)),
-        })
+        p = declare(self, SIM_NODE.parameters)
         robot = load_robot_for(self, p['config_file'])
-        rate = p['physics_rate_hz']
-        if rate > 0 and rate != robot.config.world.physics_rate_hz:
-            self.get_logger().warn('physics_rate_hz overrides the YAML: '
-                                   f'{p["physics_rate_hz"]:g} Hz')
-            config = replace(robot.config, world=replace(robot.config.world,
-                                                         physics_rate_hz=p['physics_rate_hz']))
-            robot = replace(robot, config=config)
+        try:
+            robot = with_physics_rate(robot, p['physics_rate_hz'])
+        except ConfigError as err:
+            raise SystemExit(f'sim_node: {err}') from err
+        physics = robot.config.world.physics_rate_hz
+        if p['publish_rate_hz'] > physics:
+            raise SystemExit(f'sim_node: publish_rate_hz {p["publish_rate_hz"]:g} exceeds the '
+                             f'physics rate {physics:g} Hz')
         self.world = SkateWorld(robot, gui=p['gui'])
         # Sim time keeps running across ~/reset (the world restarts at 0): /clock never
         # jumps back, which would confuse every node on use_sim_time and the TF buffers.
         self.time_offset = 0.0
         self.follower = TrajectoryFollower(self.world.joint_targets)
         self.paused = False
+        self.resetting = False
         self.rejected = 0
         self.last_error = ''
+        self.round_trips = deque(maxlen=ROUND_TRIPS_KEPT)     # [s] wall
         self.lockstep = Lockstep(p['lockstep'], p['lockstep_timeout_s'],
                                  tolerance_s=0.5 * self.world.dt)
-        reliable = QoSProfile(depth=10)
-        self.pub_joints = self.create_publisher(JointState, 'joint_states', reliable)
-        self.pub_odom = self.create_publisher(Odometry, 'odom', reliable)
-        self.pub_truth = self.create_publisher(Odometry, 'ground_truth/odom', reliable)
-        self.pub_tf = self.create_publisher(TFMessage, '/tf', QoSProfile(depth=100))
-        self.pub_imu = self.create_publisher(Imu, 'imu/data', qos_profile_sensor_data)
-        self.pub_wrench = {s: self.create_publisher(WrenchStamped, f'{s}_foot/wrench', reliable)
-                           for s in SIDES}
-        self.pub_clock = self.create_publisher(Clock, '/clock', reliable)
-        self.pub_diag = self.create_publisher(DiagnosticArray, '/diagnostics', reliable)
-        self.create_subscription(JointTrajectory, 'joint_trajectory', self._on_trajectory,
-                                 reliable)
-        self.create_service(Trigger, '~/reset', self._on_reset)
-        self.create_service(SetBool, '~/pause', self._on_pause)
-        self.create_service(Trigger, '~/step', self._on_step)
+        self.out = _Outbox(self.world.joint_names)
+        self.publish_clock = bool(p['publish_clock'])
+        self.pub_joints = publisher(self, JOINT_STATES)
+        self.pub_odom = publisher(self, ODOM)
+        self.pub_truth = publisher(self, TRUTH)
+        self.pub_tf = publisher(self, TF)
+        self.pub_imu = publisher(self, IMU)
+        self.pub_wrench = {t.frame.split('_', 1)[0]: publisher(self, t) for t in WRENCHES}
+        self.pub_clock = publisher(self, CLOCK)
+        self.pub_diag = publisher(self, DIAGNOSTICS)
+        subscription(self, TRAJECTORY, self._on_trajectory)
+        # ~/reset awaits the controller's reset: it and what it waits on (the client's
+        # answer, its timeout) get groups of their own, or the node's default group, busy
+        # with the waiting service, would never run them.
+        self.reset_group = ReentrantCallbackGroup()
+        self.create_service(Trigger, SIM_NODE.service('~/reset').name, self._on_reset,
+                            callback_group=MutuallyExclusiveCallbackGroup())
+        self.create_service(SetBool, SIM_NODE.service('~/pause').name, self._on_pause)
+        self.create_service(Trigger, SIM_NODE.service('~/step').name, self._on_step)
+        self.reset_client = None
+        self._make_reset_client(p['gait_reset_service'])
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.timer = None
         self.wake = None
@@ -138,10 +186,21 @@ class SimNode(Node):
         if 'lockstep_timeout_s' in values:
             self.lockstep.timeout_s = float(values['lockstep_timeout_s'])
             self._make_wake_timer()
+        if 'publish_clock' in values:
+            self.publish_clock = bool(values['publish_clock'])
+        if 'gait_reset_service' in values:
+            self._make_reset_client(values['gait_reset_service'])
         return SetParametersResult(successful=True)
 
+    def _make_reset_client(self, name: str) -> None:
+        if self.reset_client is not None:
+            self.destroy_client(self.reset_client)
+        self.reset_client = (self.create_client(Trigger, name,
+                                                callback_group=self.reset_group)
+                             if name else None)
+
     # -- commands -------------------------------------------------------------------------
-    def _on_trajectory(self, msg: JointTrajectory) -> None:
+    def _on_trajectory(self, msg) -> None:
         now = self.now()
         start = cv.seconds(msg.header.stamp.sec, msg.header.stamp.nanosec) or now
         try:
@@ -156,7 +215,10 @@ class SimNode(Node):
                                     'good command', throttle_duration_sec=1.0)
             return
         self.follower.replace(plan, now)
-        if self.lockstep.answer(start) and not self.paused:
+        ls = self.lockstep
+        if ls.samples and not ls.answered and abs(ls.samples[-1][0] - start) <= ls.tolerance_s:
+            self.round_trips.append(time.monotonic() - ls.sample_wall)
+        if ls.answer(start) and not self.paused and not self.resetting:
             self._step_and_publish()
             self._restart_timer()
 
@@ -164,13 +226,44 @@ class SimNode(Node):
         """Return the simulation time [s] (monotonic across resets)."""
         return self.time_offset + self.world.time_s
 
-    def _on_reset(self, request, response):
-        self.time_offset += self.world.time_s
-        self.world.reset()
-        self.follower = TrajectoryFollower(self.world.joint_targets)
-        self.lockstep.disengage()
-        response.success, response.message = True, 'world reset to the standing pose'
+    async def _on_reset(self, request, response):
+        """Restart the controller (its ~/reset), then the world; sim time runs on."""
+        self.resetting = True
+        self.timer.cancel()
+        try:
+            note = await self._reset_controller()
+        finally:
+            self.time_offset += self.world.time_s
+            self.world.reset()
+            self.follower = TrajectoryFollower(self.world.joint_targets)
+            self.lockstep.disengage()
+            self.resetting = False
+            self.timer.reset()
+        response.success = True
+        response.message = f'world reset to the standing pose; {note}'
         return response
+
+    async def _reset_controller(self) -> str:
+        client = self.reset_client
+        if client is None:
+            return 'no controller reset (gait_reset_service "")'
+        if not client.service_is_ready():
+            return f'no controller reset: {client.srv_name} is not offered'
+        done = Future()
+        call = client.call_async(Trigger.Request())
+        call.add_done_callback(lambda f: done.done() or done.set_result(f.result()))
+        timer = self.create_timer(CONTROLLER_RESET_TIMEOUT_S,
+                                  lambda: done.done() or done.set_result(None),
+                                  callback_group=self.reset_group)
+        try:
+            answer: Optional[Trigger.Response] = await done
+        finally:
+            self.destroy_timer(timer)
+        if answer is None:
+            return (f'{client.srv_name} did not answer within '
+                    f'{CONTROLLER_RESET_TIMEOUT_S:g} s')
+        return f'{client.srv_name}: {answer.message}' if answer.success else \
+            f'{client.srv_name} refused: {answer.message}'
 
     def _on_pause(self, request, response):
         self.paused = bool(request.data)
@@ -195,6 +288,8 @@ class SimNode(Node):
         self.world.step(steps)
 
     def _tick(self) -> None:
+        if self.resetting:
+            return
         if self.paused:
             self._publish()
             return
@@ -218,71 +313,57 @@ class SimNode(Node):
             self.timer.reset()
 
     def _publish(self) -> None:
-        w = self.world
+        w, out = self.world, self.out
         now = self.now()
-        stamp = _time(now)
-        if self.get_parameter('publish_clock').value:
-            self.pub_clock.publish(Clock(clock=stamp))
+        out.stamp.sec, out.stamp.nanosec = cv.stamp(now)
+        if self.publish_clock:
+            self.pub_clock.publish(out.clock)
         js = w.joint_state()
-        msg = JointState()
-        msg.header.stamp = stamp
-        msg.name = list(js.names)
-        msg.position, msg.velocity, msg.effort = (js.positions.tolist(),
-                                                  js.velocities.tolist(), js.efforts.tolist())
-        self.pub_joints.publish(msg)
-        self._publish_odometry(stamp)
+        _fill(out.joints.position, js.positions)
+        _fill(out.joints.velocity, js.velocities)
+        _fill(out.joints.effort, js.efforts)
+        self.pub_joints.publish(out.joints)
+        self._publish_odometry()
         imu = w.imu()
-        m = Imu()
-        m.header.stamp, m.header.frame_id = stamp, 'imu_link'
+        m = out.imu
         (m.orientation.x, m.orientation.y, m.orientation.z,
          m.orientation.w) = imu.orientation.tolist()
         m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = \
             imu.angular_velocity.tolist()
         m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \
             imu.linear_acceleration.tolist()
-        m.orientation_covariance = cv.diagonal(cv.IMU_ORIENTATION_VARIANCE)
-        m.angular_velocity_covariance = cv.diagonal(cv.IMU_GYRO_VARIANCE)
-        m.linear_acceleration_covariance = cv.diagonal(cv.IMU_ACCEL_VARIANCE)
         self.pub_imu.publish(m)
         for side, foot in w.foot_states().items():
             force, torque = cv.wrench_in_foot(foot)
-            ws = WrenchStamped()
-            ws.header.stamp, ws.header.frame_id = stamp, f'{side}_foot_link'
-            ws.wrench.force.x, ws.wrench.force.y, ws.wrench.force.z = force.tolist()
-            ws.wrench.torque.x, ws.wrench.torque.y, ws.wrench.torque.z = torque.tolist()
-            self.pub_wrench[side].publish(ws)
+            ws = out.wrench[side].wrench
+            ws.force.x, ws.force.y, ws.force.z = force.tolist()
+            ws.torque.x, ws.torque.y, ws.torque.z = torque.tolist()
+            self.pub_wrench[side].publish(out.wrench[side])
         self.lockstep.published(now, time.monotonic())
 
-    def _publish_odometry(self, stamp: Time) -> None:
+    def _publish_odometry(self) -> None:
+        out = self.out
         odom = self.world.odometry()
-        msg = Odometry()
-        msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, 'odom', 'base_link'
-        msg.pose.pose.position.x, msg.pose.pose.position.y = odom.x, odom.y
         q = cv.yaw_quaternion(odom.yaw)
-        o = msg.pose.pose.orientation
+        m = out.odom
+        m.pose.pose.position.x, m.pose.pose.position.y = odom.x, odom.y
+        o = m.pose.pose.orientation
         o.x, o.y, o.z, o.w = q
-        msg.twist.twist.linear.x, msg.twist.twist.angular.z = odom.speed, odom.yaw_rate
-        msg.pose.covariance = cv.diagonal(cv.ODOM_POSE_VARIANCE)
-        msg.twist.covariance = cv.diagonal(cv.ODOM_TWIST_VARIANCE)
-        self.pub_odom.publish(msg)
-        tf = TransformStamped()
-        tf.header.stamp, tf.header.frame_id, tf.child_frame_id = stamp, 'odom', 'base_link'
-        tf.transform.translation.x, tf.transform.translation.y = odom.x, odom.y
-        r = tf.transform.rotation
+        m.twist.twist.linear.x, m.twist.twist.angular.z = odom.speed, odom.yaw_rate
+        self.pub_odom.publish(m)
+        tf = out.tf.transforms[0].transform
+        tf.translation.x, tf.translation.y = odom.x, odom.y
+        r = tf.rotation
         r.x, r.y, r.z, r.w = q
-        self.pub_tf.publish(TFMessage(transforms=[tf]))
+        self.pub_tf.publish(out.tf)
         t = self.world.torso_state()
-        truth = Odometry()
-        truth.header.stamp, truth.header.frame_id = stamp, 'odom'
-        truth.child_frame_id = 'base_link'
+        truth = out.truth
         pp, po = truth.pose.pose.position, truth.pose.pose.orientation
         pp.x, pp.y, pp.z = t.position.tolist()
         po.x, po.y, po.z, po.w = t.orientation.tolist()
         tl, ta = truth.twist.twist.linear, truth.twist.twist.angular
         tl.x, tl.y, tl.z = t.linear_velocity_body.tolist()
         ta.x, ta.y, ta.z = t.angular_velocity_body.tolist()
-        truth.pose.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
-        truth.twist.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
         self.pub_truth.publish(truth)
 
     def _publish_diagnostics(self) -> None:
@@ -290,14 +371,19 @@ class SimNode(Node):
         status.level = DiagnosticStatus.WARN if self.rejected else DiagnosticStatus.OK
         status.message = (f'{self.rejected} trajectories refused' if self.rejected
                           else 'running')
+        trips = sorted(self.round_trips)
+        median = f'{1e3 * statistics.median(trips):.2f}' if trips else 'nan'
+        p90 = f'{1e3 * trips[int(0.9 * (len(trips) - 1))]:.2f}' if trips else 'nan'
         status.values = [KeyValue(key='sim_time_s', value=f'{self.now():.3f}'),
                          KeyValue(key='rejected_trajectories', value=str(self.rejected)),
                          KeyValue(key='last_error', value=self.last_error),
                          KeyValue(key='paused', value=str(self.paused)),
                          KeyValue(key='lockstep_engaged', value=str(self.lockstep.engaged)),
-                         KeyValue(key='lockstep_timeouts', value=str(self.lockstep.timeouts))]
+                         KeyValue(key='lockstep_timeouts', value=str(self.lockstep.timeouts)),
+                         KeyValue(key='lockstep_round_trip_median_ms', value=median),
+                         KeyValue(key='lockstep_round_trip_p90_ms', value=p90)]
         arr = DiagnosticArray(status=[status])
-        arr.header.stamp = _time(self.now())
+        arr.header.stamp.sec, arr.header.stamp.nanosec = cv.stamp(self.now())
         self.pub_diag.publish(arr)
 
     def destroy_node(self) -> None:

@@ -1,0 +1,294 @@
+"""
+The ROS 2 interface of the three nodes, as plain data: parameters, topics and services.
+
+No rclpy here. The nodes declare their parameters and make their publishers,
+subscriptions and services from these descriptions, and ``skate ros-interface
+--markdown`` prints the README's tables from them, so the documentation cannot drift from
+the code. Topic names are as the nodes give them (relative names resolve in the node's
+namespace, ``/`` by default); QoS is one of :data:`QOS`; rates are of sim time unless
+they say wall.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Any, Dict, List, Mapping, Optional, Tuple
+
+from skate_ros.config import PHYSICS_RATE_RANGE_HZ
+from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
+
+#: QoS profiles the nodes use, by key: what each means on the wire.
+QOS: Dict[str, str] = {
+    'reliable': 'reliable, volatile, keep last 10',
+    'sensor_data': 'best effort, volatile, keep last 5 (qos_profile_sensor_data)',
+    'tf': 'reliable, volatile, keep last 100',
+}
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A node parameter: default, closed or open range, meaning (with units)."""
+
+    name: str
+    default: Any
+    description: str
+    low: Optional[float] = None
+    high: Optional[float] = None
+    low_open: bool = False
+    high_open: bool = False
+    read_only: bool = False
+
+    def range_text(self) -> str:
+        """Return the range as interval notation, or '' without one."""
+        if self.low is None or self.high is None:
+            return ''
+        lb = '(' if self.low_open else '['
+        hb = ')' if self.high_open else ']'
+        return f'{lb}{self.low:g}, {self.high:g}{hb}'
+
+
+@dataclass(frozen=True)
+class Topic:
+    """A topic a node publishes or subscribes to."""
+
+    name: str
+    msg_type: str       # e.g. 'sensor_msgs/msg/JointState'
+    qos: str            # a key of QOS
+    frame: str
+    rate: str
+    description: str
+
+    @property
+    def resolved(self) -> str:
+        """Return the name in the root namespace (``/joint_states``)."""
+        return self.name if self.name.startswith('/') else '/' + self.name
+
+
+@dataclass(frozen=True)
+class Service:
+    """A service a node offers (``~/`` names are inside the node's name) or calls."""
+
+    name: str
+    srv_type: str
+    description: str
+
+
+@dataclass(frozen=True)
+class NodeInterface:
+    """Everything one node offers and uses over ROS."""
+
+    name: str
+    summary: str
+    parameters: Tuple[Parameter, ...]
+    publishes: Tuple[Topic, ...]
+    subscribes: Tuple[Topic, ...]
+    services: Tuple[Service, ...] = ()
+    clients: Tuple[Service, ...] = ()
+
+    def parameter(self, name: str) -> Parameter:
+        """Return the parameter ``name``; KeyError if the node has none by that name."""
+        for p in self.parameters:
+            if p.name == name:
+                return p
+        raise KeyError(f'{self.name} has no parameter {name!r}')
+
+    def topic(self, name: str) -> Topic:
+        """Return the topic ``name`` (published or subscribed), as the node names it."""
+        for t in self.publishes + self.subscribes:
+            if t.name == name:
+                return t
+        raise KeyError(f'{self.name} has no topic {name!r}')
+
+    def service(self, name: str) -> Service:
+        """Return the service ``name`` that the node offers."""
+        for s in self.services:
+            if s.name == name:
+                return s
+        raise KeyError(f'{self.name} offers no service {name!r}')
+
+
+CONFIG_FILE = Parameter('config_file', '', 'robot configuration YAML ("": the package\'s '
+                        'config/skater.yaml)', read_only=True)
+SAMPLE_RATE = 'publish_rate_hz'
+
+# -- the sensor topics sim_node publishes and the controllers read ---------------------------
+JOINT_STATES = Topic('joint_states', 'sensor_msgs/msg/JointState', 'reliable', '',
+                     SAMPLE_RATE, '16 joints: position [rad], velocity [rad/s], effort [N·m]')
+ODOM = Topic('odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link', SAMPLE_RATE,
+             'wheel odometry (heading from the gyro)')
+TRUTH = Topic('ground_truth/odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link',
+              SAMPLE_RATE, "the simulator's true torso pose and body-frame twist")
+IMU = Topic('imu/data', 'sensor_msgs/msg/Imu', 'sensor_data', 'imu_link', SAMPLE_RATE,
+            'torso attitude, gyro, specific force (mean since the last sample)')
+WRENCHES = tuple(
+    Topic(f'{side}_foot/wrench', 'geometry_msgs/msg/WrenchStamped', 'reliable',
+          f'{side}_foot_link', SAMPLE_RATE,
+          "the skate's contact wrench about the ankle (mean since the last sample)")
+    for side in ('left', 'right'))
+TF = Topic('/tf', 'tf2_msgs/msg/TFMessage', 'tf', 'odom → base_link', SAMPLE_RATE,
+           'the odometry as a transform')
+CLOCK = Topic('/clock', 'rosgraph_msgs/msg/Clock', 'reliable', '', SAMPLE_RATE,
+              'sim time (monotonic across ~/reset), while publish_clock')
+DIAGNOSTICS = Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'reliable', '',
+                    '1 Hz', 'status: refused trajectories, lockstep; eq. (17) agreement')
+TRAJECTORY = Topic('joint_trajectory', 'trajectory_msgs/msg/JointTrajectory', 'reliable', '',
+                   'one per sample', '12 leg joints, joint_trajectory_controller semantics')
+GAIT_STEP = Topic('skate/gait_step', 'std_msgs/msg/UInt8', 'reliable', '', 'one per sample',
+                  'the gait step now, 1..6')
+EQ17 = Topic('skate/eq17', 'std_msgs/msg/Float64MultiArray', 'reliable', '', 'rate_hz',
+             "equation (17)'s terms, one labelled dimension per entry")
+
+SIM_NODE = NodeInterface(
+    name='sim_node',
+    summary='the pybullet world: sensors out, /joint_trajectory in, on the wall clock',
+    parameters=(
+        CONFIG_FILE,
+        Parameter('physics_rate_hz', 0.0,
+                  "physics rate [Hz]; 0: the robot configuration's world.physics_rate_hz, "
+                  f'else within its range [{PHYSICS_RATE_RANGE_HZ[0]:g}, '
+                  f'{PHYSICS_RATE_RANGE_HZ[1]:g}]', 0.0, PHYSICS_RATE_RANGE_HZ[1],
+                  read_only=True),
+        Parameter('publish_rate_hz', 200.0, 'sensor sample rate [Hz of sim time], at most the '
+                  'physics rate', 1.0, 2000.0),
+        Parameter('real_time_factor', 1.0, 'sim seconds per wall second; 0: as fast as '
+                  'possible', 0.0, 100.0),
+        Parameter('gui', False, 'open the pybullet GUI', read_only=True),
+        Parameter('publish_clock', True, 'publish sim time on /clock'),
+        Parameter('step_count', 10, 'physics steps that ~/step advances', 1, 100000),
+        Parameter('lockstep', True, 'wait for the answer to each sample of a controller that '
+                  'answers every one (gait_node)'),
+        Parameter('lockstep_timeout_s', 0.25, 'wall time [s] lockstep waits for an answer '
+                  'before it steps on without one', 0.001, 10.0),
+        Parameter('gait_reset_service', '/gait_node/reset', 'std_srvs/Trigger service that '
+                  '~/reset calls to restart the controller first ("": none)'),
+    ),
+    publishes=(JOINT_STATES, ODOM, TRUTH, IMU) + WRENCHES + (TF, CLOCK, DIAGNOSTICS),
+    subscribes=(TRAJECTORY,),
+    services=(
+        Service('~/reset', 'std_srvs/srv/Trigger', 'restart the controller '
+                '(gait_reset_service), then the world from standing; sim time runs on'),
+        Service('~/pause', 'std_srvs/srv/SetBool', 'pause (true) or run (false) the physics'),
+        Service('~/step', 'std_srvs/srv/Trigger', 'while paused, advance step_count steps'),
+    ),
+    clients=(Service('gait_reset_service', 'std_srvs/srv/Trigger',
+                     "the controller's reset, called by ~/reset"),),
+)
+
+
+def _section(prefix: str, ranges: Mapping[str, tuple], values: Any,
+             read_only: Tuple[str, ...] = ()) -> Tuple[Parameter, ...]:
+    out = []
+    for name, (low, high, low_open, high_open, text) in ranges.items():
+        out.append(Parameter(f'{prefix}.{name}', float(getattr(values, name)), text,
+                             low, high, low_open, high_open, name in read_only))
+    return tuple(out)
+
+
+#: gait_node's parameters that cannot change while it runs: the control period sets the
+#: gait's filters and the sample sync.
+GAIT_READ_ONLY = ('control_rate_hz',)
+
+
+def gait_node_interface(gait_params: Any = None, balance_params: Any = None) -> NodeInterface:
+    """
+    Return gait_node's interface; the gait.* and balance.* defaults are the given sections.
+
+    :param gait_params: a :class:`skate_ros.gait.params.GaitParams` (default: the
+        package's ``config/skater.yaml``).
+    :param balance_params: a :class:`skate_ros.gait.params.BalanceParams` (same default).
+    """
+    if gait_params is None or balance_params is None:
+        from skate_ros.gait.params import balance_params as read_b, gait_params as read_g
+        from skate_ros.robot import load_robot
+        raw = load_robot().config.raw
+        gait_params = gait_params or read_g(raw)
+        balance_params = balance_params or read_b(raw)
+    return NodeInterface(
+        name='gait_node',
+        summary='the six-step D gait with its balance loops, on each complete sensor sample',
+        parameters=(
+            CONFIG_FILE,
+            Parameter('enabled', True, 'skate (true), or stand still in the skating crouch '
+                      '(false)'),
+        ) + _section('gait', GAIT_RANGES, gait_params, GAIT_READ_ONLY)
+        + _section('balance', BALANCE_RANGES, balance_params),
+        publishes=(TRAJECTORY, GAIT_STEP),
+        subscribes=(IMU, JOINT_STATES, ODOM) + WRENCHES,
+        services=(Service('~/reset', 'std_srvs/srv/Trigger', 'start the gait again from '
+                          'standing: phase clock, crouch, start ramp, filters'),),
+    )
+
+
+MONITOR_NODE = NodeInterface(
+    name='monitor_node',
+    summary="equation (17)'s terms live and their agreement with the simulation",
+    parameters=(
+        CONFIG_FILE,
+        Parameter('rate_hz', 200.0, 'sampling rate of the estimators [Hz of sim time]', 1.0,
+                  2000.0, read_only=True),
+    ),
+    publishes=(EQ17, DIAGNOSTICS),
+    subscribes=(JOINT_STATES, IMU, TRUTH, GAIT_STEP) + WRENCHES,
+)
+
+
+def nodes() -> List[NodeInterface]:
+    """Return the three nodes' interfaces (gait_node's defaults from config/skater.yaml)."""
+    return [SIM_NODE, gait_node_interface(), MONITOR_NODE]
+
+
+# -- the README's tables -----------------------------------------------------------------------
+def _rate_text(topic: Topic, by: NodeInterface) -> str:
+    for p in by.parameters:
+        if p.name == topic.rate:
+            return f'{p.name} ({p.default:g} Hz)'
+    if topic.rate == 'one per sample':
+        return f'one per sample ({SIM_NODE.parameter(SAMPLE_RATE).default:g} Hz)'
+    return topic.rate
+
+
+def _default_text(value: Any) -> str:
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    if isinstance(value, str):
+        return f'`"{value}"`' if value == '' else f'`{value}`'
+    if isinstance(value, float) and math.isfinite(value):
+        return f'{value:g}'
+    return str(value)
+
+
+def markdown(interfaces: Optional[List[NodeInterface]] = None) -> str:
+    """Return the topic, service and parameter tables (GitHub markdown) of ``interfaces``."""
+    interfaces = interfaces or nodes()
+    topics: Dict[str, Dict[str, Any]] = {}
+    for node in interfaces:
+        for kind, group in (('pub', node.publishes), ('sub', node.subscribes)):
+            for t in group:
+                row = topics.setdefault(t.resolved, {'topic': t, 'pub': [], 'sub': [],
+                                                     'rate': ''})
+                row[kind].append(node.name)
+                if kind == 'pub' and not row['rate']:
+                    row['rate'] = _rate_text(t, node)
+    lines = ['| topic | type | published by | subscribed by | QoS | frame | rate | what |',
+             '|---|---|---|---|---|---|---|---|']
+    for name, row in topics.items():
+        t = row['topic']
+        lines.append(f'| `{name}` | `{t.msg_type}` | {", ".join(row["pub"]) or "(you)"} | '
+                     f'{", ".join(row["sub"]) or "(you)"} | {QOS[t.qos]} | '
+                     f'{t.frame or "-"} | {row["rate"]} | {t.description} |')
+    lines += ['', '| service | type | what |', '|---|---|---|']
+    for node in interfaces:
+        for s in node.services:
+            full = f'/{node.name}/{s.name[2:]}' if s.name.startswith('~/') else s.name
+            lines.append(f'| `{full}` | `{s.srv_type}` | {s.description} |')
+    lines += ['', '| node | parameter | default | range | meaning |', '|---|---|---|---|---|']
+    for node in interfaces:
+        for p in node.parameters:
+            meaning = p.description + (' (read-only)' if p.read_only else '')
+            lines.append(f'| {node.name} | `{p.name}` | {_default_text(p.default)} | '
+                         f'{p.range_text()} | {meaning} |')
+    return '\n'.join(lines) + '\n'
+
+
+def parameter_names(interface: NodeInterface) -> List[str]:
+    """Return the names of ``interface``'s parameters, in declaration order."""
+    return [p.name for p in interface.parameters]

@@ -1,0 +1,76 @@
+"""
+gait_node's /joint_trajectory points (skate_ros.trajectory.command_points), without rclpy.
+
+What sim_node's follower makes of them: the command itself at the trajectory's start, and
+between the points a motion that keeps the command's rates (no wiggle, no reversal). The
+points gait_node sent before (one position held over three points with non-zero rates)
+fail the same check.
+"""
+
+import numpy as np
+import pytest
+
+from skate_ros.trajectory import command_points, TrajectoryFollower, validate
+
+ORDER = ('a', 'b', 'c')
+POSITIONS = (0.2, -0.4, 1.0)        # rad
+RATES = (0.8, -1.5, 0.0)            # rad/s
+PERIOD = 0.005                       # s, the gait's control period at 200 Hz
+START = 3.0                          # s, the trajectory's stamp
+
+
+def follow(points, times):
+    """Return the follower's (positions, rates) at ``START + times`` for ``points``."""
+    follower = TrajectoryFollower(np.zeros(3))
+    follower.replace(validate(ORDER, points, ORDER, START), START)
+    samples = [follower.sample(START + t) for t in times]
+    return np.array([s[0] for s in samples]), np.array([s[1] for s in samples])
+
+
+def wiggle(points, span_s):
+    """Return the largest rate reversal [rad/s] and overshoot [rad] over ``span_s``."""
+    times = np.linspace(0.0, span_s, 401)[:-1]
+    pos, vel = follow(points, times)
+    rates = np.asarray(RATES)
+    reversal = float(np.max(np.maximum(-vel * np.sign(rates), 0.0)))
+    straight = np.asarray(POSITIONS) + np.outer(times, rates)
+    return reversal, float(np.max(np.abs(pos - straight)))
+
+
+def test_the_first_point_is_the_command_itself():
+    points = command_points(POSITIONS, RATES, PERIOD)
+    assert points[0] == (list(POSITIONS), list(RATES), 0.0)
+    pos, vel = follow(points, [0.0])
+    np.testing.assert_allclose(pos[0], POSITIONS, atol=1e-12)
+    np.testing.assert_allclose(vel[0], RATES, atol=1e-9)
+
+
+@pytest.mark.parametrize('periods', [1, 2, 3])
+def test_the_follower_moves_straight_along_the_command_between_the_points(periods):
+    points = command_points(POSITIONS, RATES, PERIOD, periods)
+    assert [t for _, _, t in points] == pytest.approx([k * PERIOD for k in range(periods + 1)])
+    reversal, overshoot = wiggle(points, periods * PERIOD)
+    assert reversal == pytest.approx(0.0, abs=1e-9)
+    assert overshoot < 1e-9
+
+
+def test_after_the_last_point_the_command_is_held():
+    points = command_points(POSITIONS, RATES, PERIOD, 1)
+    pos, vel = follow(points, [2 * PERIOD, 5 * PERIOD])
+    np.testing.assert_allclose(pos, [points[-1][0]] * 2)
+    np.testing.assert_allclose(vel, 0.0)
+
+
+def test_the_points_sent_before_wiggled():
+    """Three points holding one position with non-zero rates: the check sees the wiggle."""
+    held = [(list(POSITIONS), list(RATES), k * PERIOD) for k in range(3)]
+    reversal, overshoot = wiggle(held, 2 * PERIOD)
+    assert reversal > 0.1 * max(abs(r) for r in RATES)
+    assert overshoot > 1e-4
+
+
+def test_bad_arguments_are_refused():
+    with pytest.raises(ValueError, match='period'):
+        command_points(POSITIONS, RATES, 0.0)
+    with pytest.raises(ValueError, match='velocities'):
+        command_points(POSITIONS, RATES[:2], PERIOD)

@@ -1,0 +1,166 @@
+"""
+gait_node's logic without rclpy (skate_ros.nodes.gait_loop): samples, restart, live tuning.
+
+Fed the same readouts, a loop restarted after a run answers exactly as a fresh one does
+(phase clock, crouch, ramp and filters all start again); a gait retuned live answers as one
+built with the new values does, for the values gait_node once accepted without applying
+(the tilt loop's gains and filter, the load-sharing loop's); values out of range, out of
+the legs' reach or read-only are refused and change nothing.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from skate_ros.config import ConfigError
+from skate_ros.gait.params import with_changes
+from skate_ros.gait.skating import DShapeGait
+from skate_ros.nodes.gait_loop import GaitLoop, PERIODS_AHEAD, retune, SOURCES
+from skate_ros.readouts import ImuSample
+from skate_ros.robot import load_robot
+from skate_ros.world import SkateWorld
+
+FORCES = {'left': 30.0, 'right': 12.0}     # vertical contact forces [N], unequal
+SPEED = 0.3                                 # m/s
+
+
+@pytest.fixture(scope='module')
+def robot():
+    return load_robot()
+
+
+@pytest.fixture(scope='module')
+def joints(robot):
+    with SkateWorld(robot) as w:
+        return w.joint_state()
+
+
+def imu_at(t):
+    """Return an IMU sample whose roll sways 0.08 rad at 3 Hz and pitch tilts 0.05 rad."""
+    roll, pitch = 0.08 * math.sin(2 * math.pi * 3.0 * t), 0.05
+    cr, sr, cp, sp = math.cos(roll / 2), math.sin(roll / 2), math.cos(pitch / 2), \
+        math.sin(pitch / 2)
+    q = np.array([sr * cp, cr * sp, -sr * sp, cr * cp])
+    return ImuSample(stamp_s=t, orientation=q, angular_velocity=np.zeros(3),
+                     linear_acceleration=np.array([0.0, 0.0, 9.81]), accel_window_s=0.0)
+
+
+def feed(loop, joints, stamps):
+    """Feed one complete sample per stamp; return the commanded positions, one row each."""
+    out = []
+    for t in stamps:
+        for source in SOURCES:
+            what = loop.on_stamp(source, t)
+        assert what is not None, 'a complete sample must be answered'
+        if what:
+            loop.compute(t, imu_at(t), joints, FORCES, SPEED)
+        out.append(loop.command.positions.copy())
+    return np.array(out)
+
+
+def stamps(start, seconds, dt):
+    return start + dt * np.arange(int(round(seconds / dt)))
+
+
+# -- samples and answers -------------------------------------------------------------------
+def test_a_complete_sample_is_answered_and_its_points_continue_the_command(robot, joints):
+    loop = GaitLoop(DShapeGait(robot))
+    for source in SOURCES[:-1]:
+        assert loop.on_stamp(source, 1.0) is None
+    assert loop.on_stamp(SOURCES[-1], 1.0) is True
+    cmd = loop.compute(1.0, imu_at(1.0), joints, FORCES, SPEED)
+    assert len(loop.points) == PERIODS_AHEAD + 1
+    pos, vel, t0 = loop.points[0]
+    assert t0 == 0.0
+    np.testing.assert_array_equal(pos, cmd.positions)
+    np.testing.assert_array_equal(vel, cmd.velocities)
+    assert loop.on_stamp(SOURCES[0], 1.0) is None, 'a repeated sample is not new'
+
+
+# -- ~/reset -------------------------------------------------------------------------------
+def test_a_restarted_loop_answers_as_a_fresh_one(robot, joints):
+    """After 3 s of skating, restart: crouch, ramp, phase and filters all start again."""
+    dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
+    used = GaitLoop(DShapeGait(robot))
+    feed(used, joints, stamps(0.0, 3.0, dt))
+    used.restart()
+    after = feed(used, joints, stamps(10.0, 1.5, dt))
+    fresh = feed(GaitLoop(DShapeGait(robot)), joints, stamps(10.0, 1.5, dt))
+    np.testing.assert_array_equal(after, fresh)
+
+
+def test_a_loop_that_runs_on_does_not_start_again(robot, joints):
+    """What restart changes: without it the gait carries on crouched, mid-stroke."""
+    dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
+    used = GaitLoop(DShapeGait(robot))
+    feed(used, joints, stamps(0.0, 3.0, dt))
+    on = feed(used, joints, stamps(10.0, 0.1, dt))
+    fresh = feed(GaitLoop(DShapeGait(robot)), joints, stamps(10.0, 0.1, dt))
+    assert np.max(np.abs(on - fresh)) > 0.05
+
+
+def test_restart_keeps_the_gait_disabled(robot, joints):
+    gait = DShapeGait(robot)
+    gait.enabled = False
+    loop = GaitLoop(gait)
+    loop.restart()
+    assert gait.enabled is False
+
+
+# -- live tuning ---------------------------------------------------------------------------
+LIVE_CHANGES = [
+    {'balance.tilt_gain': 1.2},
+    {'balance.single_support_roll_gain': -0.5},
+    {'balance.tilt_filter_hz': 2.0},
+    {'balance.load_share_gain': 0.5},
+    {'balance.load_share_gain': 0.5, 'balance.load_share_limit_m': 0.002},
+    {'gait.push_width_m': 0.05, 'balance.capture_gain': 0.5},
+]
+
+
+@pytest.mark.parametrize('changes', LIVE_CHANGES, ids=lambda c: ','.join(c))
+def test_a_gait_retuned_live_answers_as_one_built_with_the_values(robot, joints, changes):
+    dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
+    tuned = DShapeGait(robot)
+    g = {k[5:]: v for k, v in changes.items() if k.startswith('gait.')}
+    b = {k[8:]: v for k, v in changes.items() if k.startswith('balance.')}
+    built = DShapeGait(robot, with_changes(tuned.params, **g), with_changes(tuned.balance, **b))
+    loop = GaitLoop(tuned)      # the loop resets the gait: tune it after, as the node does
+    retune(tuned, changes)
+    times = stamps(0.0, 3.0, dt)
+    a = feed(loop, joints, times)
+    b = feed(GaitLoop(built), joints, times)
+    c = feed(GaitLoop(DShapeGait(robot)), joints, times)
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
+    assert np.max(np.abs(a - c)) > 1e-4, f'{changes} changed nothing'
+
+
+def test_a_live_change_keeps_the_loops_state(robot, joints):
+    """The tilt filter and the load-sharing integrator carry on (clamped to a new limit)."""
+    dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
+    gait = DShapeGait(robot)
+    retune(gait, {'balance.load_share_gain': 1.0})
+    loop = GaitLoop(gait)
+    feed(loop, joints, stamps(0.0, 1.0, dt))
+    filtered, delta = gait.tilt.filter.value.copy(), gait.load.delta
+    assert abs(delta) > 1e-4
+    retune(gait, {'balance.tilt_filter_hz': 5.0, 'balance.load_share_limit_m': 1e-4})
+    np.testing.assert_array_equal(gait.tilt.filter.value, filtered)
+    assert gait.load.delta == pytest.approx(math.copysign(1e-4, delta))
+
+
+@pytest.mark.parametrize('changes, words', [
+    ({'balance.tilt_gain': 5.0}, 'balance.tilt_gain'),
+    ({'balance.tilt_filter_hz': 0.0}, 'balance.tilt_filter_hz'),
+    ({'gait.splay_min_rad': 1.0}, 'splay_min_rad'),
+    ({'gait.push_width_m': 0.15, 'gait.hip_height_m': 0.3}, 'beyond the leg'),
+    ({'gait.control_rate_hz': 100.0}, 'read-only'),
+    ({'balance.no_such_gain': 1.0}, 'no_such_gain'),
+])
+def test_a_refused_change_says_why_and_changes_nothing(robot, changes, words):
+    gait = DShapeGait(robot)
+    params, balance, tilt, load = gait.params, gait.balance, gait.tilt, gait.load
+    with pytest.raises(ConfigError, match=words):
+        retune(gait, changes)
+    assert (gait.params, gait.balance, gait.tilt, gait.load) == (params, balance, tilt, load)
