@@ -79,23 +79,28 @@ def test_best_yaml_is_a_config_skate_run_takes(study, capsys):
     assert summary['distance_m'] > float(start['distance_m']) + 0.05
 
 
-def test_the_same_seed_gives_the_same_study_and_resume_finishes_it(
-        study, bad_start, tmp_path):
-    """A 1-generation study repeats the 2-generation one's start; resumed, it is the same."""
+def test_resume_runs_what_a_stop_lost_and_the_same_seed_gives_the_same_study(
+        study, tmp_path):
+    """
+    A study stopped after 5 runs, resumed, takes those 5 and runs the rest to the same study.
+
+    The runs made again (new worker processes, the search replayed from its seed) equal
+    the first study's value for value.
+    """
     out = tmp_path / 'b'
-    assert main(['tune', '--config', str(bad_start), *BUDGET, '--generations', '1',
-                 '--out', str(out), '--json']) == 0
-    full = _rows(study / 'evaluations.csv')
-    assert _rows(out / 'evaluations.csv') == [r for r in full if int(r['generation']) <= 1]
-    # Cut the record as a stop would: the last run lost, the one before it half written.
+    out.mkdir()
+    for name in ('study.json', 'evaluations.csv'):
+        (out / name).write_bytes((study / name).read_bytes())
+    # Cut the record as a stop would: 5 runs kept, the 6th half written.
     path = out / 'evaluations.csv'
     lines = path.read_text().splitlines()
-    path.write_text('\n'.join(lines[:-2] + [lines[-2][:25]]))
-    assert main(['tune', '--out', str(out), '--resume', '--generations', '2',
-                 '--workers', '2', '--json']) == 0
-    assert _rows(path) == full
+    path.write_text('\n'.join(lines[:6] + [lines[6][:25]]))
+    assert main(['tune', '--out', str(out), '--resume', '--workers', '2', '--json']) == 0
+    assert _rows(path) == _rows(study / 'evaluations.csv')
     result = json.loads((out / 'result.json').read_text())
-    assert (result['runs_reused'], result['runs_evaluated']) == (8, 10)
+    assert (result['runs_reused'], result['runs_evaluated']) == (5, 13)
+    assert (out / 'best.yaml').read_text().splitlines()[1:] == \
+        (study / 'best.yaml').read_text().splitlines()[1:]
 
 
 def test_resume_keeps_the_studys_settings(study, capsys):
