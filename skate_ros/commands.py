@@ -122,7 +122,7 @@ def format_summary(s: dict) -> str:
 def add_model_parser(sub: argparse._SubParsersAction) -> None:
     """Register ``skate model``."""
     p = sub.add_parser('model', help="equation (17)'s terms for given inputs",
-                       description="Compute the paper's A, B, C and ÿ (MODEL.md) and the "
+                       description="Compute the paper's A, B, C and ÿ (docs/equation17.md), the "
                                    'intermediate forces; constants default to the robot.')
     p.add_argument('--config', metavar='PATH', default=None, help='robot configuration YAML')
     for flag, unit in (('--fp', 'pushing force [N]'), ('--alpha-deg', 'α [deg]'),
@@ -166,7 +166,7 @@ def cmd_model(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(out))
     else:
-        print('equation (17), as MODEL.md reads it: ÿ = A + B·θ̈ − C')
+        print('equation (17), as docs/equation17.md reads it: ÿ = A + B·θ̈ − C')
         for k in ('A', 'B', 'B_theta_ddot', 'C', 'y_ddot'):
             print(f'  {k:<13} {out[k]: .6g}')
         for k in ('N_s', 'F_r', 'F_fs', 'MO_t', 'N_p', 'F_fp'):

@@ -1,5 +1,5 @@
 """
-The paper's analytic figures 4 and 5, rebuilt from equation (17) as MODEL.md reads it.
+The paper's analytic figures 4 and 5, rebuilt from equation (17) as docs/equation17.md reads it.
 
 Uses matplotlib's non-interactive Agg backend, so it runs headless.  Units are
 SI and angles are in radians; the paper's Y (travel) is ROS x, so its ÿ is the
@@ -54,13 +54,13 @@ def fig4_a_over_alpha(
     and the pushing force ``f_p`` in N; ``consts.mu_f`` is replaced by each
     of ``mu_values``.  Each curve's maximum is marked: at α = π/2 for
     μ_f ≤ 0.5, and for μ_f > 0.5 at the two α where sin α = 1/(2μ_f).  The
-    range α > π/2, outside MODEL.md's [0, π/2], is shaded.  Writes a PNG to
+    range α > π/2, outside the model's [0, π/2], is shaded.  Writes a PNG to
     ``path`` (parent folders created) and returns it as a Path.
     """
     alpha = np.linspace(0.0, math.pi, 721)
     fig, ax = plt.subplots(figsize=(10.5, 5.5))
     ax.axvspan(math.pi / 2, math.pi, color='0.93', zorder=0,
-               label='α > π/2\n(outside the MODEL.md range)')
+               label='α > π/2\n(outside the range of the model)')
     for mu_f in mu_values:
         c = replace(consts, mu_f=float(mu_f))
         a = paper_terms(c, f_p, alpha, math.pi / 2, 0.0).A

@@ -1,5 +1,5 @@
 """
-Equation (17) of the skating-biped paper, as MODEL.md reads it, and a consistent model beside it.
+Equation (17) of the skating-biped paper as docs/equation17.md reads it, and a consistent model.
 
 Plain numpy; no ROS, no pybullet.  Every function is vectorised over numpy
 broadcasting: the force and angle arguments may be floats or arrays of any
@@ -10,19 +10,20 @@ Frames: the paper's Y axis (the direction of travel) is the ROS / REP 103
 **y**.  The symbol ``y_ddot`` (the paper's ÿ) is therefore the robot's
 acceleration along ROS x, in m/s².
 
-Paper symbols (MODEL.md, 'Symbols and units'):
+Paper symbols (docs/equation17.md):
 
 * ``f_p`` -- F_p, magnitude of the horizontal ground reaction force on the
   pushing skate, N.
 * ``alpha`` -- α, angle in the ground plane between that force and the pushing
-  skate's long axis, rad (MODEL.md: in [0, π/2]).
+  skate's long axis, rad (in [0, π/2]).
 * ``beta`` -- β, angle in the ground plane between the pushing skate's long
-  axis and the direction of travel, rad (MODEL.md: in [0, π/2]).
+  axis and the direction of travel, rad (in [0, π/2]).
 * ``theta_ddot`` -- θ̈, mean angular acceleration of the stationary skate's
   wheels, rad/s², positive when rolling forward.
 
-MODEL.md is the specification: where it and the paper disagree (the paper's
-typos in (19) and the leading minus of (20)), MODEL.md is followed.
+The project's reading (docs/equation17.md) is the specification: where the printed
+paper disagrees with itself (the typos in (19) and the leading minus of (20)), that
+reading is followed.
 """
 
 from dataclasses import dataclass, fields
@@ -148,9 +149,9 @@ def paper_terms(
     Inputs: ``f_p`` F_p in N, ``alpha`` α and ``beta`` β in rad,
     ``theta_ddot`` θ̈ in rad/s² (see the module docstring); they broadcast.
 
-    Closed forms, as MODEL.md fixes them (n = ``consts.wheels_per_skate``,
+    Closed forms, as docs/equation17.md fixes them (n = ``consts.wheels_per_skate``,
     the paper's "2" of equation (6), "because we have two wheels on each
-    foot"; with the default n = 2 these are MODEL.md's formulas verbatim)::
+    foot"; with the default n = 2 these are that reading's formulas verbatim)::
 
         A = F_p·(sin α − μ_f·sin²α) / M_t                    (18)
         B = n·I / (M_t·r)                                    (19)
@@ -240,7 +241,7 @@ def consistent_y_ddot(
     """
     Compute ÿ (m/s², along ROS x) from a physically consistent rolling model.
 
-    The model that MODEL.md's last section asks for beside the paper's::
+    The physically consistent model beside the paper's (docs/equation17.md)::
 
         ÿ = (F_p·cos(β − α) − C_rr·M_t·g) / (M_t + 2·n·I/r²)
 

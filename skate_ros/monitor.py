@@ -1,7 +1,7 @@
 """
 The monitor's estimators: equation (17)'s inputs and terms, live, from the robot's readouts.
 
-Per sample, as ``../shared/MODEL.md`` defines them (REP 103: travel is odom x):
+Per sample, as docs/equation17.md defines them (REP 103: travel is odom x):
 
 * **which foot pushes**: the gait's step: 1-2 right, 4-5 left; 3 and 6 none (F_p = 0).
 * **F_p** [N]: magnitude of the horizontal contact force on the pushing skate.

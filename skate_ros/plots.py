@@ -27,7 +27,7 @@ GAIT_STEP_PNG = 'gait_step.png'
 EQ17_PNG = 'eq17.png'
 BALANCE_PNG = 'balance.png'
 
-#: The six steps (MODEL.md, issue 3): the right skate pushes in 1-3, the left in 4-6.
+#: The six steps (docs/gait.md): the right skate pushes in 1-3, the left in 4-6.
 STEP_NAMES = {1: 'R pushed out', 2: 'R pushing', 3: 'R air return',
               4: 'L pushed out', 5: 'L pushing', 6: 'L air return'}
 #: Step colours: blues for the right skate, reds for the left; pale while in the air.

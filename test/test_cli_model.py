@@ -1,7 +1,7 @@
 """
 Tests of ``skate model``, run in-process through ``skate_ros.cli.main``.
 
-MODEL.md's sanity figures from flags, the robot's constants as defaults (``--config``
+The sanity figures (docs/equation17.md) from flags, the robot's constants as defaults (``--config``
 included), and refusal of bad input: non-numbers (argparse, exit 2), non-positive mass,
 radius and μ_f, and NaN or infinite values (exit 2 and a message naming the field).
 """
@@ -43,10 +43,10 @@ def refused(capsys, *argv: str) -> str:
     return err
 
 
-# -- MODEL.md's sanity figures ---------------------------------------------------------------
+# -- the sanity figures ---------------------------------------------------------
 
 def test_sanity_figures_of_model_md(capsys):
-    """M_t 3 kg, μ_f 0.2, ...: A 8.000, B 6.667e-5, C 5.788, ÿ 2.212 (MODEL.md's rounding)."""
+    """M_t 3 kg, μ_f 0.2, ...: A 8.000, B 6.667e-5, C 5.788, ÿ 2.212 (the reading's rounding)."""
     d = model_json(capsys, *SANITY)
     assert set(TERMS) <= set(d)
     assert d['A'] == pytest.approx(8.000, abs=5e-4)
@@ -57,7 +57,7 @@ def test_sanity_figures_of_model_md(capsys):
 
 
 def test_sanity_intermediate_forces_are_equations_3_to_9(capsys):
-    """The intermediate forces, by hand from MODEL.md (3)-(9), and ÿ from the balance (11)."""
+    """The intermediate forces, by hand from (3)-(9), and ÿ from the balance (11)."""
     d = model_json(capsys, *SANITY)
     m, g, mu, crr, f_p = 3.0, 9.81, 0.2, 0.01, 30.0
     n_s = m * g

@@ -8,7 +8,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 PAGES = [ROOT / 'README.md'] + sorted((ROOT / 'docs').glob('*.md'))
 #: Files that still refer to ../shared/, each to be fixed by its owner (issue 12).
-KNOWN_SHARED_REFERENCES = {'skate_ros/monitor.py'}
+KNOWN_SHARED_REFERENCES = set()
 
 
 def _links(page: Path):

@@ -79,9 +79,6 @@ def _swaying_readouts(robot, gait):
     return out
 
 
-@pytest.mark.xfail(strict=True, reason='issue 11: the touchdown landing offset drops to 0 '
-                   'in one tick at the role swap (skating.py), a sideways step of the '
-                   'returning skate of about 1.5 mm here, 14 mm at 0.1 m/s')
 def test_planned_feet_do_not_jump_when_the_skates_swap_roles(robot):
     """
     Where the skates are planned relative to the CoM is continuous across strokes.

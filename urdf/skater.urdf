@@ -4,7 +4,7 @@
      Frames follow REP 103 (x forward, y left, z up). base_link is the torso and the
      free-floating base; its inertial origin is its frame origin.
      Each foot carries two passive wheels on its long axis (an inline skate).
-     Wheel collision: a sphere of the wheel radius (see README, "Wheel contact"): it
+     Wheel collision: a sphere of the wheel radius (see docs/contact.md): it
      touches the floor at the same point as the disc while the skate is upright, and
      gives Bullet one clean contact where a cylinder chatters. Mass properties are the
      disc's: I = m r^2 / 2 about the axle. -->

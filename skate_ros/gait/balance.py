@@ -1,7 +1,7 @@
 """
 Balance from what a real robot senses: IMU attitude, joint encoders, foot contact forces.
 
-The loops, each small (see the README's "The gait and how it keeps its balance"):
+The loops, each small (docs/balance.md explains them):
 
 * **Tilt** (IMU): the feet's targets are planned in a level frame (z up, x along the
   torso's heading) and mapped into the torso frame through a share ``tilt_gain`` of the

@@ -17,7 +17,7 @@ import numpy as np
 from skate_ros.config import ConfigError
 from skate_ros.gait.balance import (capture_offset, lever_share, LoadSharing, LowPass,
                                     roll_pitch_yaw, TiltCompensation)
-from skate_ros.gait.kinematics import LegKinematics, UnreachableError
+from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
 from skate_ros.gait.paths import d_offset, push_splay, smoothstep
@@ -26,6 +26,7 @@ from skate_ros.readouts import ImuSample, JointReadout
 from skate_ros.robot import Robot, SIDES
 
 SIGN = {'left': 1.0, 'right': -1.0}
+LANDING_BLEND = 0.3     # share of the push over which a landing offset fades
 
 
 class GaitCommand(NamedTuple):
@@ -87,6 +88,7 @@ class DShapeGait:
         self._speed_scale = 1.0
         self._splay = 0.0
         self._landing = 0.0
+        self._landed = 0.0
         self._q_prev = None
         self._names_seen = None
         self.last_legs = None       # the leg frames of the last tick's encoders
@@ -202,6 +204,10 @@ class DShapeGait:
         if ph.stroke != self._stroke:
             self._stroke = ph.stroke
             self.load.hand_over()
+            # The skate that just landed, now stationary, starts where it touched down:
+            # its landing offset is carried into this stroke and blended out.
+            self._landed = self._landing
+            self._landing = 0.0
         return ph, scale
 
     def _sense(self, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
@@ -215,12 +221,11 @@ class DShapeGait:
         the CoM's motion over the stationary skate only its sideways part is used.
         """
         roll, pitch, yaw = roll_pitch_yaw(imu.orientation)
-        r_plan = self.tilt.update(roll, pitch, ph.in_air)
-        (p00, p01, p02), (p10, p11, p12), _ = self.tilt.rows
+        (p00, p01, p02), (p10, p11, p12), _ = self.tilt.update_rows(roll, pitch, ph.in_air)
         legs = self.last_legs = self.kin.frames(*self.leg_angles(joints))
-        cx, cy, cz = legs.com.tolist()
+        cx, cy, cz = legs.com
         stat = ph.stationary
-        ax, ay, az = legs.ankle(stat).tolist()
+        ax, ay, az = legs.ankles[SIDE_INDEX[stat]]
         com_x = self.com_filter_x(p00 * cx + p01 * cy + p02 * cz)
         com_y = self.com_filter_y(p10 * cx + p11 * cy + p12 * cz)
         # CoM velocity over the stationary skate (plan frame), for landing and steering.
@@ -243,8 +248,8 @@ class DShapeGait:
         self._est_prev = (stat, rel_y)
         tau = math.sqrt(max(-rel_z, 0.05) / self.robot.gravity_mps2)
         self._capture_inside = -SIGN[stat] * (rel_y + tau * vel_est_y)
-        return _Sensed(roll=roll, yaw=yaw, plan_rows=self.tilt.rows, plan=r_plan,
-                       com=(com_x, com_y), com_vel_y=com_vel_y)
+        return _Sensed(roll=roll, yaw=yaw, plan_rows=self.tilt.rows, com=(com_x, com_y),
+                       com_vel_y=com_vel_y)
 
     def leg_angles(self, joints: JointReadout) -> Tuple[np.ndarray, np.ndarray]:
         """Return the left and right legs' six encoder angles [rad], read by name."""
@@ -285,15 +290,17 @@ class DShapeGait:
         stat, push = ph.stationary, ph.pushing
         s_sign = SIGN[stat]
         offset = d_offset(p, ph.ground_phase, ph.air_phase, ph.in_air, scale)
-        # Lateral places [m] of the skates relative to the CoM, level frame.
-        y_stat = s_sign * (p.stance_width_m / 2.0 - c_target)
-        y_push_home = y_stat - s_sign * p.stance_width_m
+        # Lateral places [m] of the skates relative to the CoM, level frame. The stationary
+        # skate's landing offset fades over the first LANDING_BLEND of the push.
+        carried = self._landed * (1.0 - smoothstep(ph.ground_phase / LANDING_BLEND)) \
+            if not ph.in_air else 0.0
+        y_home = s_sign * (p.stance_width_m / 2.0 - c_target)
+        y_stat = y_home + s_sign * carried
+        y_push_home = y_home - s_sign * p.stance_width_m
         if ph.in_air:
             lat_speed = -s_sign * sense.com_vel_y  # toward the pushing side, > 0
             cap = capture_offset(lat_speed, p.hip_height_m, self.robot.gravity_mps2)
             self._landing = b.capture_gain * cap * smoothstep(ph.air_phase / 0.5) * scale
-        else:
-            self._landing = 0.0
         y_push = y_push_home - s_sign * (offset.out + self._landing)
         if not ph.in_air:
             self._splay = push_splay(p, offset, speed_mps) * scale
@@ -378,6 +385,5 @@ class _Sensed(NamedTuple):
     roll: float                  # the IMU's torso roll [rad]
     yaw: float                   # the IMU's heading [rad]
     plan_rows: tuple             # torso → plan frame (tilt loop), 3×3 as rows
-    plan: np.ndarray             # the same as an array
     com: Tuple[float, float]     # CoM in the plan frame, x and y, low-passed [m]
     com_vel_y: float             # lateral CoM velocity over the stationary skate [m/s]
