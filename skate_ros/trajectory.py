@@ -31,6 +31,9 @@ class Trajectory:
 
 
 Point = Tuple[Sequence[float], Sequence[float], float]
+#: A ROS time's resolution [s]: a trajectory stamped with the time of a sample starts then,
+#: though its stamp, in whole nanoseconds, may read up to this much later.
+STAMP_RESOLUTION_S = 1e-9
 
 
 def command_points(positions: Sequence[float], velocities: Sequence[float], period_s: float,
@@ -134,6 +137,8 @@ class TrajectoryFollower:
             return self.hold.copy(), np.zeros_like(self.hold)
         t = now_s - tr.start_s
         times = tr.times
+        if times[0] - STAMP_RESOLUTION_S <= t < times[0]:
+            t = times[0]    # the start, as a stamp (whole nanoseconds) can say it
         if t >= times[-1]:
             self.hold = tr.positions[-1].copy()
             return tr.positions[-1].copy(), np.zeros_like(self.hold)

@@ -74,3 +74,25 @@ def test_bad_arguments_are_refused():
         command_points(POSITIONS, RATES, 0.0)
     with pytest.raises(ValueError, match='velocities'):
         command_points(POSITIONS, RATES[:2], PERIOD)
+
+
+def test_a_trajectory_stamped_with_the_sample_s_time_starts_with_the_command():
+    """
+    Stamped in whole nanoseconds, the start may read a little after the sample's time.
+
+    Sampled at the sample's time the follower must still give the command, its rates
+    included (it gave zero rates, as if before the first point, for 0.4 % of the samples
+    of a 200 Hz run, and over ROS the skater then drifted off and fell).
+    """
+    points = command_points(POSITIONS, RATES, PERIOD)
+    late = 0
+    for k in range(1, 4001):
+        sample_s = k * 5 * 0.001                          # the world's time, 5 ms steps
+        stamp_s = round(sample_s * 1e9) * 1e-9            # as a ROS stamp carries it
+        late += stamp_s > sample_s
+        follower = TrajectoryFollower(np.zeros(3))
+        follower.replace(validate(ORDER, points, ORDER, stamp_s), sample_s)
+        pos, vel = follower.sample(sample_s)
+        np.testing.assert_allclose(pos, POSITIONS, atol=1e-9)
+        np.testing.assert_allclose(vel, RATES, atol=1e-6)
+    assert late > 0, 'no stamp read later than its sample: the test shows nothing'
