@@ -20,6 +20,9 @@ def add_run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument('--config', metavar='PATH', default=None, help='robot configuration YAML')
     p.add_argument('--duration', type=float, default=20.0, metavar='S',
                    help='simulated seconds (default 20)')
+    p.add_argument('--speed', type=float, default=None, metavar='V',
+                   help="forward speed the strokes hold [m/s] (default: the YAML's "
+                        'gait.target_speed_mps)')
     p.add_argument('--seed', type=int, default=0,
                    help='seed of the small initial perturbation (0: none)')
     p.add_argument('--gui', action='store_true', help='show the pybullet GUI')
@@ -52,7 +55,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     progress = _progress_bar if (sys.stderr.isatty() and not args.json) else None
     summary, record = run_skating(RunOptions(duration_s=duration, seed=args.seed,
                                              scenario=args.scenario, gui=args.gui,
-                                             stop_on_fall=args.scenario != 'paper'),
+                                             stop_on_fall=args.scenario != 'paper',
+                                             target_speed_mps=args.speed),
                                   robot, progress)
     if args.out:
         bal = robot.config.raw.get('balance', {})
@@ -100,6 +104,8 @@ def format_summary(s: dict) -> str:
         f'(lateral {s["lateral_m"]:+.3f} m)',
         f'  mean speed      {s["mean_speed_mps"]:.3f} m/s   Froude {s["froude"]:.4f}   '
         f'last 5 s {s["sustained_speed_mps"]:.3f} m/s',
+        f'  speed loop      target {s["target_speed_mps"]:.2f} m/s, steady-state error '
+        f'{num(s["speed_error_mps"])} m/s (mean |v - target| over the last 10 s)',
         f'  pushes          F_p / N of the pushing skate {s["push_friction_use"]:.2f} '
         f'(median; the grip caps it at μ_f)',
         f'  cycles          {s["cycles"]}   air fraction {s["air_fraction"]:.3f}   '

@@ -33,9 +33,11 @@ class RunOptions:
     gui: bool = False
     frames: Optional[int] = None      # record this many evenly spaced frames (paper: 100)
     stop_on_fall: bool = True
+    target_speed_mps: Optional[float] = None   # the speed loop's target; None: the YAML's
 
 
 SUSTAINED_WINDOW_S = 5.0   # sustained_speed_mps: the mean speed over the run's last 5 s
+STEADY_WINDOW_S = 10.0     # speed_error_mps: over the run's last 10 s
 
 
 class RunRecord:
@@ -129,6 +131,9 @@ class SkateRun:
         self.options = options
         self.robot = robot or load_robot()
         self.gait = DShapeGait(self.robot)
+        if options.target_speed_mps is not None:
+            self.gait = DShapeGait(self.robot, with_changes(
+                self.gait.params, '--speed', target_speed_mps=options.target_speed_mps))
         if options.scenario == 'paper':
             # The paper: 5 s in which the six steps run twice, sampled at 100 frames. The
             # strokes get longer; the air return keeps its configured duration.
@@ -282,12 +287,14 @@ class SkateRun:
             'scenario': self.options.scenario,
             'seed': self.options.seed,
             'sim_time_s': sim,
+            'target_speed_mps': self.gait.params.target_speed_mps,
             'distance_m': distance,
             'lateral_m': float(torso.position[1]),
             'mean_speed_mps': speed,
             'final_speed_mps': float(torso.linear_velocity[0]),
             'froude': speed * speed / (g * self.robot.leg_length_m),
             'sustained_speed_mps': self._sustained_speed(SUSTAINED_WINDOW_S),
+            'speed_error_mps': self._speed_error(),
             'push_friction_use': self._push_friction_use(),
             'cycles': int(sim // self.gait.params.cycle_period_s),
             'fell': self.fell_at is not None,
@@ -310,6 +317,19 @@ class SkateRun:
         k = int(np.searchsorted(t, t[-1] - window_s))
         k = min(k, len(t) - 2)
         return float((x[-1] - x[k]) / (t[-1] - t[k]))
+
+    def _speed_error(self) -> Optional[float]:
+        """
+        Return the steady-state speed error [m/s]: the mean of |v_x − target|.
+
+        Over the run's last STEADY_WINDOW_S (the torso's forward velocity, ground truth), or
+        its second half if it is shorter; None for a run shorter than 2 s.
+        """
+        t, v = self.record.array('time_s'), self.record.array('vx_mps')
+        if len(t) < 2 or t[-1] < 2.0:
+            return None
+        keep = t >= t[-1] - min(STEADY_WINDOW_S, t[-1] / 2.0)
+        return float(np.mean(np.abs(v[keep] - self.gait.params.target_speed_mps)))
 
     def _push_friction_use(self) -> float:
         """

@@ -32,6 +32,12 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'crouch_time_s': (0.0, 30.0, False, False, 'time to crouch from standing to hip_height_m'),
     'push_scale_at_rest': (0.0, 1.0, True, False, "a stroke's D at rest, share of full size"),
     'push_full_speed_mps': (0.0, 5.0, False, False, 'speed from which a stroke is full size'),
+    'target_speed_mps': (0.0, 3.0, False, False,
+                         'forward speed the strokes hold [m/s] (above it the skater glides)'),
+    'speed_band_mps': (0.0, 2.0, True, False,
+                       'speed error at which the effort changes fastest [m/s]'),
+    'speed_effort_rate': (0.0, 10.0, False, False,
+                          'fastest change of the strokes effort (0..1) [1/s]'),
 }
 BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
@@ -76,6 +82,9 @@ class GaitParams:
     crouch_time_s: float
     push_scale_at_rest: float
     push_full_speed_mps: float
+    target_speed_mps: float
+    speed_band_mps: float
+    speed_effort_rate: float
 
     @property
     def cycle_period_s(self) -> float:

@@ -89,6 +89,7 @@ class DShapeGait:
         self._splay = 0.0
         self._landing = 0.0
         self._landed = 0.0
+        self._effort = self._stroke_effort = 1.0
         self._q_prev = None
         self._names_seen = None
         self.last_legs = None       # the leg frames of the last tick's encoders
@@ -159,6 +160,10 @@ class DShapeGait:
         """
         dt = self._tick_period(time_s)
         ph, scale = self._phase(time_s, speed_mps)
+        if scale == 0.0:
+            # A glide (above the target speed, or disabled): both skates stay down and the
+            # balance loops run as in double support, though the clock runs on.
+            ph = ph._replace(in_air=False, ground_phase=1.0, air_phase=0.0)
         sense = self._sense(imu, joints, ph, dt)
         c_target = self._plan_com(ph, scale)
         feet, yaws, splay, delta = self._place_feet(time_s, ph, scale, sense, c_target,
@@ -188,7 +193,10 @@ class DShapeGait:
 
         From rest the strokes grow over ``start_ramp_s``; each stroke's D is sized at its
         start from the measured speed (full-size pushes from rest bounced the skater off
-        its skates); a disabled gait keeps the D at 0.
+        its skates), times the speed loop's effort (0..1) latched at the stroke's start: the
+        effort integrates the speed error against ``target_speed_mps``, at most
+        ``speed_effort_rate`` per second (reached at an error of ``speed_band_mps``); at 0
+        the skater glides. A disabled gait keeps the D at 0.
         """
         p = self.params
         ph = self._advance_clock(time_s)
@@ -198,7 +206,14 @@ class DShapeGait:
             grow = smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps) \
                 if p.push_full_speed_mps > 0 else 1.0
             self._speed_scale = p.push_scale_at_rest + (1.0 - p.push_scale_at_rest) * grow
-        scale *= self._speed_scale
+            self._stroke_effort = self._effort
+        # The speed loop: the strokes' effort (0..1) integrates the speed error, at most
+        # speed_effort_rate per second either way, so the D grows and shrinks smoothly;
+        # at 0 the skater glides on both skates.
+        error = p.target_speed_mps - speed_mps
+        rate = min(max(error / p.speed_band_mps, -1.0), 1.0) * p.speed_effort_rate
+        self._effort = min(max(self._effort + rate * self.dt, 0.0), 1.0)
+        scale *= self._speed_scale * self._stroke_effort
         if not self.enabled:
             scale = 0.0
         if ph.stroke != self._stroke:
