@@ -58,3 +58,25 @@ def test_summary_reports_the_target(capsys):
     s = json.loads(capsys.readouterr().out)
     assert s['target_speed_mps'] == 0.3
     assert s['speed_error_mps'] is not None and s['speed_error_mps'] >= 0.0
+
+
+def test_asked_to_stop_it_glides_to_a_stop_standing():
+    """At 0.5 m/s, asked for 0, it is below 0.05 m/s within 6 s and has not fallen."""
+    from skate_ros.gait.params import with_changes
+    from skate_ros.runner import SkateRun
+    run = SkateRun(RunOptions(duration_s=22.0, seed=2, target_speed_mps=0.5))
+    try:
+        run.start()
+        world, gait = run.world, run.gait
+        while run.tick() and world.time_s < 14.0:
+            pass
+        assert world.torso_state().linear_velocity[0] > 0.35       # it was skating
+        gait.params = with_changes(gait.params, 'test', target_speed_mps=0.0)
+        while run.tick() and world.time_s < 20.0:
+            pass
+        assert run.fell_at is None
+        assert abs(world.torso_state().linear_velocity[0]) < 0.05
+        feet = world.foot_states()
+        assert feet['left'].contacts > 0 and feet['right'].contacts > 0   # both skates down
+    finally:
+        run.close()
