@@ -44,8 +44,8 @@ def push_survived(impulse_ns: float, at_s: float = 6.0, duration_s: float = 20.0
 
 
 def _seeded(args: tuple) -> dict:
-    seed, duration = args
-    return run_skating(RunOptions(duration_s=duration, seed=seed))[0]
+    seed, duration, speed = args
+    return run_skating(RunOptions(duration_s=duration, seed=seed, target_speed_mps=speed))[0]
 
 
 def main() -> None:
@@ -58,10 +58,13 @@ def main() -> None:
                     default=[6.0, 6.1, 6.2, 6.3, 6.4, 6.5, 6.6],
                     help='when to push [s] (default: 0.1 s apart over one 0.7 s stroke)')
     ap.add_argument('--jobs', type=int, default=1, help='runs at once (processes)')
+    ap.add_argument('--speed', type=float, default=None,
+                    help="the speed loop's target [m/s] (default: the YAML's)")
     a = ap.parse_args()
     pool = Pool(a.jobs)
     runs = []
-    for seed, s in enumerate(pool.imap(_seeded, [(k, a.duration) for k in range(a.seeds)])):
+    jobs = [(k, a.duration, a.speed) for k in range(a.seeds)]
+    for seed, s in enumerate(pool.imap(_seeded, jobs)):
         runs.append(s)
         print(f'seed {seed:2d}: {s["distance_m"]:6.2f} m, mean {s["mean_speed_mps"]:.3f} m/s, '
               f'Froude {s["froude"]:.4f}, last 5 s {s["sustained_speed_mps"]:.3f} m/s, '
@@ -113,14 +116,19 @@ def main() -> None:
             {'what': 'cost of transport (positive joint work / (M g distance))',
              'measured': f'{np.mean(cot):.3f}' if cot else 'n/a', 'goal': '-'}]
     n_push = len(a.push_times) * 2
-    rows += [{'what': f'sideways push, 0.1 s, at {len(a.push_times)} times over a stroke, '
-                      f'both ways ({n_push} pushes): survived everywhere',
-              'measured': f'{every:g} N s', 'goal': '0.5 N s'},
-             {'what': f'survived of {n_push} pushes at ' + ' / '.join(
-                 f'{j:g}' for j in sorted(rates)) + ' N s',
-              'measured': ' / '.join(str(sum(rates[j])) for j in sorted(rates)),
-              'goal': str(n_push)}]
-    print(f'wrote {record("gait", rows, "python3 bench/bench_gait.py " + " ".join(sys.argv[1:]))}')
+    if rates:
+        rows += [{'what': f'sideways push, 0.1 s, at {len(a.push_times)} times over a stroke, '
+                          f'both ways ({n_push} pushes): survived everywhere',
+                  'measured': f'{every:g} N s', 'goal': '0.5 N s'},
+                 {'what': f'survived of {n_push} pushes at ' + ' / '.join(
+                     f'{j:g}' for j in sorted(rates)) + ' N s',
+                  'measured': ' / '.join(str(sum(rates[j])) for j in sorted(rates)),
+                  'goal': str(n_push)}]
+    # One section per kind of run: the default 20 s runs are 'gait'.
+    section = 'gait' if a.duration == 20.0 and a.speed is None else (
+        f'gait-{a.duration:g}s' + ('' if a.speed is None else f'-{a.speed:g}mps'))
+    command = 'python3 bench/bench_gait.py ' + ' '.join(sys.argv[1:])
+    print(f'wrote {record(section, rows, command)}')
 
 
 if __name__ == '__main__':
