@@ -9,8 +9,10 @@ namespace, ``/`` by default); QoS is one of :data:`QOS`; rates are of sim time u
 they say wall.
 """
 
+import argparse
 from dataclasses import dataclass
 import math
+from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 from skate_ros.config import PHYSICS_RATE_RANGE_HZ
@@ -289,6 +291,61 @@ def markdown(interfaces: Optional[List[NodeInterface]] = None) -> str:
     return '\n'.join(lines) + '\n'
 
 
-def parameter_names(interface: NodeInterface) -> List[str]:
-    """Return the names of ``interface``'s parameters, in declaration order."""
-    return [p.name for p in interface.parameters]
+def text(interfaces: Optional[List[NodeInterface]] = None) -> str:
+    """Return the interfaces as plain text: per node, its topics, services, parameters."""
+    lines = []
+    for node in interfaces or nodes():
+        lines.append(f'{node.name}: {node.summary}')
+        for kind, group in (('publishes', node.publishes), ('subscribes', node.subscribes)):
+            for t in group:
+                lines.append(f'  {kind:<10} {t.resolved:<20} {t.msg_type} ({t.qos})')
+        for s in node.services:
+            lines.append(f'  {"offers":<10} {s.name:<20} {s.srv_type}')
+        for p in node.parameters:
+            flags = ' read-only' if p.read_only else ''
+            lines.append(f'  {"parameter":<10} {p.name:<20} {_default_text(p.default)} '
+                         f'{p.range_text()}{flags}'.rstrip())
+    return '\n'.join(lines) + '\n'
+
+
+# -- README.md's block ---------------------------------------------------------------------------
+BEGIN = '<!-- ros-interface:begin -->'
+END = '<!-- ros-interface:end -->'
+
+
+def readme_block(readme: str) -> str:
+    """Return what a README holds between :data:`BEGIN` and :data:`END` (their lines apart)."""
+    try:
+        head, rest = readme.split(BEGIN + '\n', 1)
+        block, _ = rest.split(END, 1)
+    except ValueError:
+        raise ValueError(f'the README has no {BEGIN} ... {END} block') from None
+    return block
+
+
+def with_tables(readme: str, tables: str) -> str:
+    """Return ``readme`` with its ros-interface block replaced by ``tables``."""
+    old = readme_block(readme)
+    return readme.replace(BEGIN + '\n' + old + END, BEGIN + '\n' + tables + END, 1)
+
+
+def add_ros_interface_parser(sub: argparse._SubParsersAction) -> None:
+    """Register ``skate ros-interface`` (see skate_ros.cli)."""
+    p = sub.add_parser('ros-interface', help="the ROS 2 nodes' topics, services, parameters",
+                       description="Print the ROS 2 nodes' topics, services and parameters, "
+                                   'as the nodes declare them (no ROS needed).')
+    p.add_argument('--markdown', action='store_true',
+                   help="print the README's tables (GitHub markdown)")
+    p.add_argument('--update', metavar='README', default=None,
+                   help=f'rewrite the tables between {BEGIN} and {END} in this file')
+    p.set_defaults(func=_cmd_ros_interface)
+
+
+def _cmd_ros_interface(args: argparse.Namespace) -> int:
+    if args.update:
+        path = Path(args.update)
+        path.write_text(with_tables(path.read_text(encoding='utf-8'), markdown()),
+                        encoding='utf-8')
+        return 0
+    print(markdown() if args.markdown else text(), end='')
+    return 0
