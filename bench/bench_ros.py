@@ -1,105 +1,258 @@
 """
-Benchmark the ROS 2 nodes (needs ROS 2 Jazzy sourced): /joint_states rate, launch RTF.
+Benchmark the ROS 2 nodes (needs ROS 2 Jazzy sourced); wall-clock figures, not tests.
 
-1. sim_node alone at ``publish_rate_hz`` 500 with 1 kHz physics paced to the wall clock:
+1. sim_node alone, ``publish_rate_hz`` 500 with 1 kHz physics, paced (real_time_factor 1):
    the mean rate of /joint_states and the standard deviation of its period (wall time).
-2. sim_node + gait_node + monitor_node with ``real_time_factor`` 0 (as fast as possible):
-   the real-time factor reached (sim seconds on /clock per wall second), against
-   ``skate run``'s in-process loop in the same run.
+2. sim_node + gait_node + monitor_node in lockstep, each in its process, at
+   ``real_time_factor`` 1 and 0: /clock sim seconds per wall second over the window, the
+   lockstep round trip (sim_node's /diagnostics: a sample published to its answer in),
+   and how far the true torso went in sim time, against ``skate run`` over the same sim
+   time.
+3. The same three nodes in one process, one executor (skate_ros.nodes.all_nodes).
 
-Run from the repository: ``python3 bench/bench_ros.py --seconds 10``.
+Run from the repository, ROS 2 sourced: ``python3 bench/bench_ros.py [--seconds 30]``.
+It prints the figures and writes them to the ``ros`` section of bench/RESULTS.md.
 """
 
 import argparse
+import os
+from pathlib import Path
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
 
 try:
+    from diagnostic_msgs.msg import DiagnosticArray
+    from nav_msgs.msg import Odometry
     import rclpy
+    from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
+    from rclpy.qos import QoSProfile
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import JointState
 except ImportError:  # pragma: no cover - depends on the machine
     sys.exit('bench_ros: ROS 2 Jazzy (rclpy) is not sourced here')
 
-from skate_ros.runner import run_skating, RunOptions
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / 'bench'))
+
+import results  # noqa: E402, I100
+from skate_ros.runner import run_skating, RunOptions  # noqa: E402
+
+SETTLE_S = 3.0      # wall seconds after the first /clock before a window opens
 
 
 def _start(module: str, *params: str) -> subprocess.Popen:
+    """Start ``skate_ros.nodes.<module>`` with ``-p`` parameters, from this checkout."""
+    env = dict(os.environ)
+    env['PYTHONPATH'] = os.pathsep.join([str(ROOT), env.get('PYTHONPATH', '')])
     args = [sys.executable, '-m', f'skate_ros.nodes.{module}', '--ros-args']
     for p in params:
         args += ['-p', p]
-    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return subprocess.Popen(args, env=env, stdin=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
 
 
 def _stop(procs) -> list:
+    """SIGINT each process, wait; return the exit codes."""
     for p in procs:
         p.send_signal(signal.SIGINT)
-    return [p.wait(timeout=20) for p in procs]
+    codes = []
+    for p in procs:
+        try:
+            codes.append(p.wait(timeout=30))
+        except subprocess.TimeoutExpired:
+            p.kill()
+            codes.append('killed')
+    return codes
 
 
-def joint_state_rate(node: Node, seconds: float) -> tuple:
-    """Return (mean rate [Hz], period std [ms], samples) of /joint_states over ``seconds``."""
-    stamps = []
-    sub = node.create_subscription(JointState, 'joint_states',
-                                   lambda m: stamps.append(time.perf_counter()), 50)
-    end = time.perf_counter() + 3.0
-    while time.perf_counter() < end:  # let it settle
-        rclpy.spin_once(node, timeout_sec=0.1)
-    stamps.clear()
-    end = time.perf_counter() + seconds
-    while time.perf_counter() < end:
-        rclpy.spin_once(node, timeout_sec=0.1)
-    node.destroy_subscription(sub)
+class Probe(Node):
+    """Listens on /clock, /joint_states, /ground_truth/odom and /diagnostics (wall times)."""
+
+    def __init__(self) -> None:
+        """Subscribe; spin on a thread of its own."""
+        super().__init__('bench_ros_probe')
+        self.lock = threading.Lock()
+        self.clear()
+        qos = QoSProfile(depth=50)
+        self.create_subscription(Clock, '/clock', self._on_clock, qos)
+        self.create_subscription(JointState, '/joint_states', self._on_joints, qos)
+        self.create_subscription(Odometry, '/ground_truth/odom', self._on_truth, qos)
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, qos)
+        self.executor_ = SingleThreadedExecutor()
+        self.executor_.add_node(self)
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def clear(self) -> None:
+        """Forget everything heard so far."""
+        with self.lock:
+            self.clock = []         # (wall, sim)
+            self.joints = []        # wall
+            self.truth = []         # (sim, x, z)
+            self.diag = {}
+
+    def _spin(self) -> None:
+        while not self.stop.is_set():
+            self.executor_.spin_once(timeout_sec=0.05)
+
+    def close(self) -> None:
+        """Stop spinning and destroy the node."""
+        self.stop.set()
+        self.thread.join(timeout=5)
+        self.executor_.shutdown()
+        self.destroy_node()
+
+    def _on_clock(self, m) -> None:
+        with self.lock:
+            self.clock.append((time.perf_counter(), m.clock.sec + m.clock.nanosec * 1e-9))
+
+    def _on_joints(self, m) -> None:
+        with self.lock:
+            self.joints.append(time.perf_counter())
+
+    def _on_truth(self, m) -> None:
+        p = m.pose.pose.position
+        with self.lock:
+            self.truth.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, p.x, p.z))
+
+    def _on_diag(self, m) -> None:
+        for s in m.status:
+            if s.name == 'skate_ros: sim_node':
+                with self.lock:
+                    self.diag = {kv.key: kv.value for kv in s.values}
+
+    def wait_for_clock(self, timeout_s: float = 60.0) -> None:
+        """Wait until /clock comes, then SETTLE_S more."""
+        end = time.perf_counter() + timeout_s
+        while not self.clock:
+            if time.perf_counter() > end:
+                raise RuntimeError('no /clock: did the nodes start?')
+            time.sleep(0.05)
+        time.sleep(SETTLE_S)
+
+
+def joint_state_rate(probe: Probe, seconds: float) -> tuple:
+    """Return (mean rate [Hz], period std [ms], messages) of /joint_states over ``seconds``."""
+    probe.wait_for_clock()
+    with probe.lock:
+        probe.joints = []
+    time.sleep(seconds)
+    with probe.lock:
+        stamps = list(probe.joints)
     periods = np.diff(stamps)
     return 1.0 / periods.mean(), periods.std() * 1e3, len(stamps)
 
 
-def launch_rtf(node: Node, seconds: float) -> float:
-    """Return sim seconds per wall second on /clock over ``seconds`` of wall time."""
-    clock = []
-    sub = node.create_subscription(
-        Clock, '/clock', lambda m: clock.append(m.clock.sec + m.clock.nanosec * 1e-9), 10)
-    end = time.perf_counter() + 3.0
-    while time.perf_counter() < end or not clock:
-        rclpy.spin_once(node, timeout_sec=0.1)
-    t0, c0 = time.perf_counter(), clock[-1]
-    while time.perf_counter() < t0 + seconds:
-        rclpy.spin_once(node, timeout_sec=0.1)
-    node.destroy_subscription(sub)
-    return (clock[-1] - c0) / (time.perf_counter() - t0)
+def loop_figures(probe: Probe, seconds: float) -> dict:
+    """Return the real-time factor, round trip and distance over a ``seconds`` window."""
+    probe.wait_for_clock()
+    with probe.lock:
+        w0, s0 = probe.clock[-1]
+    time.sleep(seconds)
+    with probe.lock:
+        w1, s1 = probe.clock[-1]
+        truth = list(probe.truth)
+        diag = dict(probe.diag)
+    start = truth[0]
+    return {
+        'rtf': (s1 - s0) / (w1 - w0),
+        'sim_s': truth[-1][0] - start[0],
+        'distance_m': truth[-1][1] - start[1],
+        'lowest_m': min(z for _, _, z in truth),
+        'round_trip_ms': (diag.get('lockstep_round_trip_median_ms', 'nan'),
+                          diag.get('lockstep_round_trip_p90_ms', 'nan')),
+        'timeouts': diag.get('lockstep_timeouts', '?'),
+        'engaged': diag.get('lockstep_engaged', '?'),
+    }
+
+
+def run_loop(probe: Probe, seconds: float, rtf: float, one_process: bool) -> dict:
+    """Start the three nodes (rtf, lockstep), measure a window, stop them."""
+    probe.clear()
+    rtf_p = f'real_time_factor:={rtf:.1f}'
+    if one_process:
+        procs = [_start('all_nodes', 'use_sim_time:=true', 'sim_node:use_sim_time:=false',
+                        f'sim_node:{rtf_p}')]
+    else:
+        procs = [_start('sim_node', rtf_p),
+                 _start('gait_node', 'use_sim_time:=true'),
+                 _start('monitor_node', 'use_sim_time:=true')]
+    try:
+        figures = loop_figures(probe, seconds)
+    finally:
+        figures['exit'] = _stop(procs)
+    return figures
 
 
 def main() -> None:
-    """Run both measurements and print them."""
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument('--seconds', type=float, default=10.0)
+    """Run the measurements, print them and record them in bench/RESULTS.md."""
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--seconds', type=float, default=30.0, help='window [s wall] (30)')
+    ap.add_argument('--no-record', action='store_true', help='do not write RESULTS.md')
     a = ap.parse_args()
     rclpy.init()
-    node = Node('bench_ros')
+    probe = Probe()
+    rows = []
     try:
         sim = _start('sim_node', 'publish_rate_hz:=500.0', 'physics_rate_hz:=1000.0',
-                     'real_time_factor:=1.0')
-        rate, std_ms, n = joint_state_rate(node, a.seconds)
-        codes = _stop([sim])
-        print(f'/joint_states at publish_rate_hz 500, 1 kHz physics, paced: mean {rate:.1f} Hz, '
-              f'period std {std_ms:.3f} ms over {n} messages (exit {codes})', flush=True)
-        procs = [_start('sim_node', 'real_time_factor:=0.0'),
-                 _start('gait_node', 'use_sim_time:=true'),
-                 _start('monitor_node', 'use_sim_time:=true')]
-        rtf = launch_rtf(node, a.seconds)
-        codes = _stop(procs)
-        print(f'three nodes, real_time_factor 0: real-time factor {rtf:.2f} (exit {codes})',
-              flush=True)
-        summary, _ = run_skating(RunOptions(duration_s=a.seconds))
-        print(f'skate run in-process: real-time factor {summary["real_time_factor"]:.2f}')
+                     'real_time_factor:=1.0', 'lockstep:=false')
+        try:
+            rate, std_ms, n = joint_state_rate(probe, a.seconds)
+        finally:
+            codes = _stop([sim])
+        print(f'/joint_states at publish_rate_hz 500, 1 kHz physics, paced: {rate:.1f} Hz, '
+              f'period sigma {std_ms:.3f} ms over {n} messages (exit {codes})', flush=True)
+        rows.append({'what': '/joint_states at 500 Hz, 1 kHz physics, paced (sim_node alone)',
+                     'measured': f'{rate:.1f} Hz, period sigma {std_ms:.2f} ms',
+                     'goal': '500 Hz +- 2 %, sigma < 0.5 ms'})
+        loops = {}
+        for one in (False, True):
+            for rtf in (1.0, 0.0):
+                f = run_loop(probe, a.seconds, rtf, one)
+                where = 'one process, one executor' if one else 'three processes'
+                loops[(one, rtf)] = f
+                rt = f['round_trip_ms']
+                print(f'{where}, real_time_factor {rtf:g}: {f["rtf"]:.3f} sim s per wall s; '
+                      f'lockstep round trip median {rt[0]} ms, p90 {rt[1]} ms, '
+                      f'{f["timeouts"]} timeouts; {f["distance_m"]:.2f} m in '
+                      f'{f["sim_s"]:.1f} s of sim time, lowest torso {f["lowest_m"]:.3f} m '
+                      f'(exit {f["exit"]})', flush=True)
+                goal = '>= 0.95' if rtf else '>= 1.5'
+                rows.append({'what': f'{where}, real_time_factor {rtf:g}, lockstep: /clock '
+                                     f'sim s per wall s over {a.seconds:g} s',
+                             'measured': f'{f["rtf"]:.3f} (round trip median {rt[0]} ms, '
+                                         f'p90 {rt[1]} ms; {f["timeouts"]} timeouts)',
+                             'goal': goal})
+        fast = loops[(False, 0.0)]
+        summary, _ = run_skating(RunOptions(duration_s=fast['sim_s']))
+        print(f'skate run in-process over {fast["sim_s"]:.1f} s: {summary["distance_m"]:.2f} m, '
+              f'real-time factor {summary["real_time_factor"]:.2f}', flush=True)
+        rows.append({'what': f'distance in the first {fast["sim_s"]:.1f} s of sim time: three '
+                             'processes at real_time_factor 0 vs skate run',
+                     'measured': f'{fast["distance_m"]:.2f} m vs {summary["distance_m"]:.2f} m',
+                     'goal': 'as far'})
+        rows.append({'what': 'skate run in-process: real-time factor',
+                     'measured': f'{summary["real_time_factor"]:.2f}', 'goal': '-'})
     finally:
-        node.destroy_node()
+        probe.close()
         rclpy.try_shutdown()
+    if not a.no_record:
+        command = 'python3 bench/bench_ros.py' + (
+            f' --seconds {a.seconds:g}' if a.seconds != 30.0 else '')
+        path = results.record('ros', rows, command, note=(
+            'Needs ROS 2 Jazzy sourced (Cyclone DDS on loopback). Round trip: sim_node '
+            'publishing a sample to its answer arriving (its /diagnostics). One run per '
+            'row, on a machine shared with other jobs.'))
+        print(f'recorded in {path}')
 
 
 if __name__ == '__main__':
