@@ -13,6 +13,8 @@
 
   <!-- ROS 2 nodes (sim_node, gait_node, monitor_node) and their messages -->
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
@@ -36,8 +38,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <!--
-    pybullet has no rosdep key: install it with pip before building,
-      pip install pybullet==3.2.7
+    pybullet and cma (skate tune) have no rosdep key: install them with pip before building,
+      pip install pybullet==3.2.7 cma==4.6.0
     (Ubuntu 24.04 marks its Python as externally managed: use pip's break-system-packages
     option, or a virtual environment made with system site packages.)
   -->
