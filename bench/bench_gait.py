@@ -126,7 +126,8 @@ def main() -> None:
                   'goal': str(n_push)}]
     # One section per kind of run: the default 20 s runs are 'gait'.
     section = 'gait' if a.duration == 20.0 and a.speed is None else (
-        f'gait-{a.duration:g}s' + ('' if a.speed is None else f'-{a.speed:g}mps'))
+        f'gait-{a.duration:g}s' + ('' if a.speed is None else f'-{a.speed:g}mps')
+    ).replace('.', '_')
     command = 'python3 bench/bench_gait.py ' + ' '.join(sys.argv[1:])
     print(f'wrote {record(section, rows, command)}')
 
