@@ -11,7 +11,7 @@ holds the last point. A new trajectory replaces what is left of the old one.
 
 from dataclasses import dataclass
 import math
-from typing import List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -72,6 +72,48 @@ def validate(names: Sequence[str], points: Sequence[Point],
     :raises TrajectoryError: naming unknown, missing or repeated joints, wrong array
         lengths, NaN or infinite values, or times that do not increase.
     """
+    fast = _validate_fast(names, points, order, start_s)
+    if fast is not None:
+        return fast
+    return _validate(names, points, order, start_s)
+
+
+#: Joint orders already checked: (names, order) → the index that reorders names into order.
+_INDEX_CACHE: Dict[Tuple[Tuple[str, ...], Tuple[str, ...]], List[int]] = {}
+
+
+def _validate_fast(names: Sequence[str], points: Sequence[Point], order: Sequence[str],
+                   start_s: float) -> Optional[Trajectory]:
+    """
+    Return the trajectory if it is good, checked in bulk; None to check it point by point.
+
+    A controller sends the same joint order again and again: its check is kept. The
+    points are checked as one array; anything wrong is left to :func:`_validate`, which
+    says what.
+    """
+    key = (tuple(names), tuple(order))
+    index = _INDEX_CACHE.get(key)
+    if index is None or not points or not math.isfinite(start_s):
+        return None
+    n = len(index)
+    with_vel = len(points[0][1]) > 0
+    if any(len(p) != n or len(v) != (n if with_vel else 0) for p, v, _ in points):
+        return None
+    times = [t for _, _, t in points]
+    if not all(math.isfinite(t) for t in times) or times[0] < 0 or \
+            any(b <= a for a, b in zip(times, times[1:])):
+        return None
+    pos = np.array([p for p, _, _ in points], dtype=float)
+    vel = np.array([v for _, v, _ in points], dtype=float) if with_vel else None
+    if not np.isfinite(pos).all() or (vel is not None and not np.isfinite(vel).all()):
+        return None
+    return Trajectory(times=np.array(times, dtype=float), positions=pos[:, index],
+                      velocities=vel[:, index] if vel is not None else None,
+                      start_s=float(start_s))
+
+
+def _validate(names: Sequence[str], points: Sequence[Point],
+              order: Sequence[str], start_s: float) -> Trajectory:
     names = list(names)
     unknown = sorted(set(names) - set(order))
     missing = [n for n in order if n not in names]
@@ -87,6 +129,8 @@ def validate(names: Sequence[str], points: Sequence[Point],
     if not math.isfinite(start_s):
         raise TrajectoryError(f'start time must be finite, got {start_s!r}')
     index = [names.index(n) for n in order]
+    if len(_INDEX_CACHE) < 16:
+        _INDEX_CACHE[(tuple(names), tuple(order))] = index
     times, pos, vel = [], [], []
     with_vel = len(points[0][1]) > 0
     for k, (p, v, t) in enumerate(points):

@@ -10,7 +10,7 @@ fail the same check.
 import numpy as np
 import pytest
 
-from skate_ros.trajectory import command_points, TrajectoryFollower, validate
+from skate_ros.trajectory import command_points, TrajectoryError, TrajectoryFollower, validate
 
 ORDER = ('a', 'b', 'c')
 POSITIONS = (0.2, -0.4, 1.0)        # rad
@@ -96,3 +96,25 @@ def test_a_trajectory_stamped_with_the_sample_s_time_starts_with_the_command():
         np.testing.assert_allclose(pos, POSITIONS, atol=1e-9)
         np.testing.assert_allclose(vel, RATES, atol=1e-6)
     assert late > 0, 'no stamp read later than its sample: the test shows nothing'
+
+
+def test_a_joint_order_seen_before_is_checked_in_bulk_with_the_same_verdicts():
+    """The second time a joint order comes, the same trajectory and the same refusals."""
+    names = ('c', 'a', 'b')
+    points = command_points((1.0, 2.0, 3.0), (0.1, 0.2, 0.3), PERIOD, 2)
+    first = validate(names, points, ORDER, START)
+    again = validate(names, points, ORDER, START)
+    np.testing.assert_array_equal(first.positions, again.positions)
+    np.testing.assert_array_equal(again.positions[0], (2.0, 3.0, 1.0))
+    np.testing.assert_array_equal(again.velocities[0], (0.2, 0.3, 0.1))
+    np.testing.assert_array_equal(first.times, again.times)
+    (p0, v0, t0), (p1, v1, t1) = points[:2]
+    bad = [
+        ([(p0, v0, t0), ([1.0, float('nan'), 3.0], v1, t1)], 'non-finite position'),
+        ([(p0, v0, t0), (p1, [0.1, 0.2], t1)], '2 velocities'),
+        ([(p1, v1, t1), (p0, v0, t0)], 'does not increase'),
+        ([(p0, (), t0), (p1, v1, t1)], 'or none'),
+    ]
+    for pts, words in bad:
+        with pytest.raises(TrajectoryError, match=words):
+            validate(names, pts, ORDER, START)
