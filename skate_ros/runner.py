@@ -18,6 +18,7 @@ from skate_ros.gait.params import with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.monitor import Eq17Monitor
 from skate_ros.robot import load_robot, Robot
+from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
 
 SCENARIOS = ('default', 'paper')
@@ -155,6 +156,8 @@ class SkateRun:
         self.monitor = Eq17Monitor(self.robot, 1.0 / self.gait.params.control_rate_hz,
                                    kin=self.kin)
         self.joint_names = tuple(self.world.joint_names)
+        # With the GUI: a camera that follows, the trail and heading drawn, real time.
+        self.view = FollowView(self.world.client_id) if options.gui else None
         self._hips = {side: self.kin.hip[side].tolist() for side in self.kin.hip}
         self.record = RunRecord()
         self.n_ticks = 0
@@ -235,6 +238,8 @@ class SkateRun:
         w.step(self.steps_per_tick)
         self.tick_index += 1
         self._wall += time.perf_counter() - t0
+        if self.view is not None:
+            self.view.update(w.time_s, torso.position, 0.0)
         return not self.done
 
     def finish(self) -> dict:

@@ -222,6 +222,11 @@ class SkateWorld:
                     velocityGain=kd, force=f, maxVelocity=vmax, physicsClientId=c)
 
     @property
+    def client_id(self) -> int:
+        """Return the world's pybullet client id (for a viewer; -1 once closed)."""
+        return self._cid
+
+    @property
     def joint_targets(self) -> np.ndarray:
         """Return the leg servos' current position targets [rad], leg joint order."""
         return self._targets.copy()
