@@ -244,6 +244,8 @@ class DShapeGait:
         com_x = self.com_filter_x(p00 * cx + p01 * cy + p02 * cz)
         com_y = self.com_filter_y(p10 * cx + p11 * cy + p12 * cz)
         # CoM velocity over the stationary skate (plan frame), for landing and steering.
+        # Not the capture estimate's below (measured attitude, unfiltered CoM): with that
+        # one for landing and steering too, 20 of 20 seeded 20 s runs fell.
         rel_plan_y = com_y - (p10 * ax + p11 * ay + p12 * az)
         prev_side, prev = self._com_prev
         if prev_side != stat:
