@@ -16,6 +16,7 @@ Skipped with the reason where rclpy, launch_testing or launch_ros is not install
 
 import math
 import os
+import re
 import time
 import unittest
 
@@ -35,7 +36,7 @@ from builtin_interfaces.msg import Duration  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
 import launch  # noqa: E402
-from launch.actions import IncludeLaunchDescription  # noqa: E402
+from launch.actions import IncludeLaunchDescription, SetEnvironmentVariable  # noqa: E402
 from launch.launch_description_sources import PythonLaunchDescriptionSource  # noqa: E402
 import launch_testing  # noqa: E402
 import launch_testing.actions  # noqa: E402
@@ -85,6 +86,8 @@ def generate_test_description():
     skate = IncludeLaunchDescription(
         PythonLaunchDescriptionSource(share_path('launch', 'skate.launch.py')))
     return launch.LaunchDescription([
+        # A crash of a node then prints its Python stack (exit -11 once, not reproduced).
+        SetEnvironmentVariable('PYTHONFAULTHANDLER', '1'),
         skate,
         launch_testing.actions.ReadyToTest(),
     ]), {}
@@ -328,7 +331,7 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         response = self.call('reset', Trigger.Request())
         self.assertTrue(response.success, response.message)
         self.assertIn('gait restarted', response.message)
-        t_reset = self.sim_time()
+        t_reset = float(re.search(r'at sim time ([0-9.]+) s', response.message).group(1))
         robot = load_robot()
         pose = [robot.config.initial_pose.get(n, 0.0) for n in robot.leg_joint_names]
 

@@ -76,7 +76,8 @@ def params_file() -> str:
 def generate_test_description():
     """Launch sim_node by itself with the package's parameters (no gait publishing)."""
     sim = launch_ros.actions.Node(package='skate_ros', executable='sim_node', name='sim_node',
-                                  output='screen', parameters=[params_file()])
+                                  output='screen', parameters=[params_file()],
+                                  additional_env={'PYTHONFAULTHANDLER': '1'})
     return launch.LaunchDescription([sim, launch_testing.actions.ReadyToTest()]), {'sim': sim}
 
 

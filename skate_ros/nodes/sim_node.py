@@ -240,7 +240,8 @@ class SimNode(Node):
             self.resetting = False
             self.timer.reset()
         response.success = True
-        response.message = f'world reset to the standing pose; {note}'
+        response.message = (f'world reset to the standing pose at sim time '
+                            f'{self.time_offset:.6f} s; {note}')
         return response
 
     async def _reset_controller(self) -> str:
@@ -313,17 +314,20 @@ class SimNode(Node):
             self.timer.reset()
 
     def _publish(self) -> None:
+        """
+        Publish one sample: first what a controller completes a sample with, then the rest.
+
+        Joints, IMU, odometry and both wrenches go first (gait_node computes while the
+        rest, /tf, the ground truth and /clock, goes out); all share one stamp.
+        """
         w, out = self.world, self.out
         now = self.now()
         out.stamp.sec, out.stamp.nanosec = cv.stamp(now)
-        if self.publish_clock:
-            self.pub_clock.publish(out.clock)
         js = w.joint_state()
         _fill(out.joints.position, js.positions)
         _fill(out.joints.velocity, js.velocities)
         _fill(out.joints.effort, js.efforts)
         self.pub_joints.publish(out.joints)
-        self._publish_odometry()
         imu = w.imu()
         m = out.imu
         (m.orientation.x, m.orientation.y, m.orientation.z,
@@ -339,20 +343,22 @@ class SimNode(Node):
             ws.force.x, ws.force.y, ws.force.z = force.tolist()
             ws.torque.x, ws.torque.y, ws.torque.z = torque.tolist()
             self.pub_wrench[side].publish(out.wrench[side])
-        self.lockstep.published(now, time.monotonic())
-
-    def _publish_odometry(self) -> None:
-        out = self.out
-        odom = self.world.odometry()
+        odom = w.odometry()
         q = cv.yaw_quaternion(odom.yaw)
-        m = out.odom
-        m.pose.pose.position.x, m.pose.pose.position.y = odom.x, odom.y
-        o = m.pose.pose.orientation
-        o.x, o.y, o.z, o.w = q
-        m.twist.twist.linear.x, m.twist.twist.angular.z = odom.speed, odom.yaw_rate
-        self.pub_odom.publish(m)
+        o = out.odom
+        o.pose.pose.position.x, o.pose.pose.position.y = odom.x, odom.y
+        r = o.pose.pose.orientation
+        r.x, r.y, r.z, r.w = q
+        o.twist.twist.linear.x, o.twist.twist.angular.z = odom.speed, odom.yaw_rate
+        self.pub_odom.publish(o)
+        self.lockstep.published(now, time.monotonic())
+        self._publish_rest(odom.x, odom.y, q)
+
+    def _publish_rest(self, x: float, y: float, q) -> None:
+        """Publish /tf (odom → base_link at x, y [m], yaw quaternion q), the truth, /clock."""
+        out = self.out
         tf = out.tf.transforms[0].transform
-        tf.translation.x, tf.translation.y = odom.x, odom.y
+        tf.translation.x, tf.translation.y = x, y
         r = tf.rotation
         r.x, r.y, r.z, r.w = q
         self.pub_tf.publish(out.tf)
@@ -365,6 +371,8 @@ class SimNode(Node):
         tl.x, tl.y, tl.z = t.linear_velocity_body.tolist()
         ta.x, ta.y, ta.z = t.angular_velocity_body.tolist()
         self.pub_truth.publish(truth)
+        if self.publish_clock:
+            self.pub_clock.publish(out.clock)
 
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name='skate_ros: sim_node', hardware_id='pybullet')
