@@ -134,6 +134,10 @@ DIAGNOSTICS = Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'reli
                     '1 Hz', 'status: refused trajectories, lockstep; eq. (17) agreement')
 TRAJECTORY = Topic('joint_trajectory', 'trajectory_msgs/msg/JointTrajectory', 'reliable', '',
                    'one per sample', '12 leg joints, joint_trajectory_controller semantics')
+CMD_VEL = Topic('cmd_vel', 'geometry_msgs/msg/Twist', 'reliable', 'base_link', 'as sent',
+                'forward speed (linear.x [m/s]) for the speed loop; a silence of '
+                'cmd_vel_timeout_s means stop (geometry_msgs/TwistStamped with '
+                'cmd_vel_stamped)')
 GAIT_STEP = Topic('skate/gait_step', 'std_msgs/msg/UInt8', 'reliable', '', 'one per sample',
                   'the gait step now, 1..6')
 EQ17 = Topic('skate/eq17', 'std_msgs/msg/Float64MultiArray', 'reliable', '', 'rate_hz',
@@ -185,6 +189,18 @@ def _section(prefix: str, ranges: Mapping[str, tuple], values: Any,
     return tuple(out)
 
 
+#: gait_node's /cmd_vel parameters (skate_ros.drive).
+DRIVE_PARAMETERS = (
+    Parameter('cmd_vel_timeout_s', 0.5, 'a /cmd_vel silent this long [s of sim time] means '
+              'stop', 0.0, 10.0, low_open=True),
+    Parameter('max_speed_mps', 0.6, 'largest forward speed /cmd_vel may ask [m/s] (more is '
+              'clamped, with a warning)', 0.0, 3.0),
+    Parameter('max_yaw_rate_radps', 0.5, 'largest yaw rate /cmd_vel may ask [rad/s] (the gait '
+              'does not turn yet)', 0.0, 3.0),
+    Parameter('cmd_vel_stamped', False, '/cmd_vel is geometry_msgs/TwistStamped (true) or '
+              'Twist (false)', read_only=True),
+)
+
 #: gait_node's parameters that cannot change while it runs: the control period sets the
 #: gait's filters and the sample sync.
 GAIT_READ_ONLY = ('control_rate_hz',)
@@ -211,10 +227,10 @@ def gait_node_interface(gait_params: Any = None, balance_params: Any = None) -> 
             CONFIG_FILE,
             Parameter('enabled', True, 'skate (true), or stand still in the skating crouch '
                       '(false)'),
-        ) + _section('gait', GAIT_RANGES, gait_params, GAIT_READ_ONLY)
+        ) + DRIVE_PARAMETERS + _section('gait', GAIT_RANGES, gait_params, GAIT_READ_ONLY)
         + _section('balance', BALANCE_RANGES, balance_params),
         publishes=(TRAJECTORY, GAIT_STEP),
-        subscribes=(IMU, JOINT_STATES, ODOM) + WRENCHES,
+        subscribes=(IMU, JOINT_STATES, ODOM) + WRENCHES + (CMD_VEL,),
         services=(Service('~/reset', 'std_srvs/srv/Trigger', 'start the gait again from '
                           'standing: phase clock, crouch, start ramp, filters'),),
     )

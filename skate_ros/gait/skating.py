@@ -90,6 +90,9 @@ class DShapeGait:
         self._landing = 0.0
         self._landed = 0.0
         self._effort = self._stroke_effort = 1.0
+        # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
+        # the parameter's. Kept across reset(): it is the driver's, not the gait's state.
+        self.target_speed_mps = getattr(self, 'target_speed_mps', None)
         self._q_prev = None
         self._names_seen = None
         self.last_legs = None       # the leg frames of the last tick's encoders
@@ -210,7 +213,8 @@ class DShapeGait:
         # The speed loop: the strokes' effort (0..1) integrates the speed error, at most
         # speed_effort_rate per second either way, so the D grows and shrinks smoothly;
         # at 0 the skater glides on both skates.
-        error = p.target_speed_mps - speed_mps
+        target = p.target_speed_mps if self.target_speed_mps is None else self.target_speed_mps
+        error = target - speed_mps
         rate = min(max(error / p.speed_band_mps, -1.0), 1.0) * p.speed_effort_rate
         self._effort = min(max(self._effort + rate * self.dt, 0.0), 1.0)
         scale *= self._speed_scale * self._stroke_effort

@@ -1,8 +1,9 @@
 """
 gait_node: the six-step D-shape gait on /joint_trajectory, its balance loop closed over ROS.
 
-Subscribes /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom;
-publishes /joint_trajectory and the current step on /skate/gait_step; offers ``~/reset``
+Subscribes /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom, and
+/cmd_vel (its linear.x is the speed loop's target; skate_ros.drive checks it and times it
+out); publishes /joint_trajectory and the current step on /skate/gait_step; offers ``~/reset``
 (std_srvs/Trigger: start again from standing). Its interface is
 skate_ros.interface.gait_node_interface; its logic skate_ros.nodes.gait_loop.GaitLoop
 over skate_ros.gait.skating.DShapeGait, exactly as ``skate run`` uses it.
@@ -15,14 +16,16 @@ steps on (skate_ros.lockstep), so over ROS the loop has the in-process run's tim
 """
 
 from array import array
+from dataclasses import replace
 
 from builtin_interfaces.msg import Duration
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from skate_ros.config import ConfigError
-from skate_ros.interface import (CONFIG_FILE, gait_node_interface, GAIT_STEP, IMU,
-                                 JOINT_STATES, ODOM, TRAJECTORY)
+from skate_ros.drive import DriveCommand, DriveLimits
+from skate_ros.interface import (CMD_VEL, CONFIG_FILE, DRIVE_PARAMETERS, gait_node_interface,
+                                 GAIT_STEP, IMU, JOINT_STATES, ODOM, TRAJECTORY)
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.gait_loop import build_gait, GaitLoop, PERIODS_AHEAD, retune
@@ -55,6 +58,11 @@ class GaitNode(Node):
         gait.enabled = bool(values['enabled'])
         self.robot = robot
         self.loop = GaitLoop(gait)
+        self.drive = DriveCommand(DriveLimits(values['max_speed_mps'],
+                                              values['max_yaw_rate_radps'],
+                                              values['cmd_vel_timeout_s']),
+                                  idle_speed_mps=gait.params.target_speed_mps)
+        self.last_stamp = 0.0
         self.imu = None
         self.joints = None
         self._joint_names = None
@@ -64,6 +72,10 @@ class GaitNode(Node):
         subscription(self, JOINT_STATES, self._on_joints)
         subscription(self, ODOM, self._on_odom)
         self.wrench = subscribe_foot_forces(self, self._on_sample)
+        stamped = bool(values['cmd_vel_stamped'])
+        cmd_vel = replace(CMD_VEL, msg_type='geometry_msgs/msg/TwistStamped') if stamped \
+            else CMD_VEL
+        subscription(self, cmd_vel, self._on_cmd_vel_stamped if stamped else self._on_cmd_vel)
         self.pub_traj = publisher(self, TRAJECTORY)
         self.pub_step = publisher(self, GAIT_STEP)
         self.create_service(Trigger, interface.service('~/reset').name, self._on_reset)
@@ -77,16 +89,27 @@ class GaitNode(Node):
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         values = {q.name: q.value for q in params}
+        drive = {k: values.pop(k) for k in [p.name for p in DRIVE_PARAMETERS] if k in values}
         try:
             retune(self.loop.gait, values)
-        except ConfigError as err:
+            if drive:
+                lim = self.drive.limits._replace(**{
+                    {'cmd_vel_timeout_s': 'timeout_s'}.get(k, k): float(v)
+                    for k, v in drive.items() if k != 'cmd_vel_stamped'})
+                DriveCommand(lim, 0.0)      # raises ValueError naming a bad limit
+        except (ConfigError, ValueError) as err:
             return SetParametersResult(successful=False, reason=str(err))
+        if drive:
+            self.drive.limits = lim
+        if 'gait.target_speed_mps' in values:
+            self.drive.idle_speed = float(values['gait.target_speed_mps'])
         if 'enabled' in values:
             self.loop.gait.enabled = bool(values['enabled'])
         return SetParametersResult(successful=True)
 
     def _on_reset(self, request, response):
         self.loop.restart()
+        self.drive.reset()
         response.success = True
         response.message = 'gait restarted: standing, phase clock, crouch, ramp and filters'
         return response
@@ -115,7 +138,17 @@ class GaitNode(Node):
         self.speed = m.twist.twist.linear.x
         self._on_sample('odom', cv.seconds(m.header.stamp.sec, m.header.stamp.nanosec))
 
+    def _on_cmd_vel(self, m) -> None:
+        reason = self.drive.receive(m.linear.x, m.angular.z, self.last_stamp)
+        if reason:
+            self.get_logger().warn(reason, throttle_duration_sec=2.0)
+
+    def _on_cmd_vel_stamped(self, m) -> None:
+        self._on_cmd_vel(m.twist)
+
     def _on_sample(self, source: str, stamp_s: float) -> None:
+        self.last_stamp = stamp_s
+        self.loop.gait.target_speed_mps = self.drive.target(stamp_s).speed_mps
         what = self.loop.on_stamp(source, stamp_s)
         if what is None:
             return
