@@ -335,10 +335,14 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         robot = load_robot()
         pose = [robot.config.initial_pose.get(n, 0.0) for n in robot.leg_joint_names]
 
+        # The answer to the last sample before the reset carries t_reset itself (the reply
+        # gives it to 1 us): the first sample after it is a sample period later.
+        after = t_reset + 0.5 / self.publish_rate_hz
+
         def first_commands():
             with self.lock:
                 later = [m for _, m in self.received['/joint_trajectory'][-400:]
-                         if m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 > t_reset]
+                         if m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 > after]
             return later[:5] if len(later) >= 5 else None
         for msg in self.wait_until(first_commands, 20.0, 'commands after the reset'):
             q = dict(zip(msg.joint_names, msg.points[0].positions))
