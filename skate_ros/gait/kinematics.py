@@ -306,10 +306,6 @@ class LegKinematics:
         f = self.frames(q, zeros) if side == 'left' else self.frames(zeros, q)
         return f.ankle(side), f.foot(side)
 
-    def center_of_mass(self, q_left: Sequence[float], q_right: Sequence[float]) -> np.ndarray:
-        """Return the whole robot's centre of mass in base_link [m] for the given leg angles."""
-        return np.array(self.frames(q_left, q_right).com)
-
 
 def _floats(values: Sequence[float]) -> List[float]:
     """Return ``values`` as a list of Python floats (fast for numpy arrays)."""
