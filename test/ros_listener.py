@@ -149,6 +149,19 @@ class TopicListener:
             time.sleep(0.02)
         self.fail(f'timed out after {timeout_s:g} s waiting for {what}')
 
+    def sim_time(self, wait=False):
+        """Return the latest /clock time [s] (None before one, unless ``wait``: wait for it)."""
+        clock = self.wait_for('/clock') if wait else self.latest('/clock')
+        return None if clock is None else clock.clock.sec + clock.clock.nanosec * 1e-9
+
+    def call_service(self, client, request, timeout_s):
+        """Call ``client`` (waiting up to TIMEOUT_S for its service) and return the response."""
+        self.assertTrue(client.wait_for_service(timeout_sec=self.TIMEOUT_S),
+                        f'service {client.srv_name} never appeared')
+        future = client.call_async(request)
+        self.wait_until(future.done, timeout_s, f'a response from {client.srv_name}')
+        return future.result()
+
     def wait_for(self, topic, timeout_s=None):
         """Return the latest message on ``topic``, waiting for a first one."""
         return self.wait_until(lambda: self.latest(topic), timeout_s or self.TIMEOUT_S,

@@ -14,14 +14,9 @@ import unittest
 
 import pytest
 
-rclpy = pytest.importorskip(
-    'rclpy', reason='ROS 2 Jazzy (rclpy) is not installed here; this test runs under colcon test')
-pytest.importorskip(
-    'launch_testing',
-    reason='launch_testing (ROS 2 Jazzy) is not installed here; this test runs under colcon test')
-pytest.importorskip(
-    'launch_ros',
-    reason='launch_ros (ROS 2 Jazzy) is not installed here; this test runs under colcon test')
+from ros_required import require_ros  # noqa: I100
+
+require_ros()
 
 from ament_index_python.packages import get_package_share_directory  # noqa: E402, I100
 from geometry_msgs.msg import Twist, Vector3  # noqa: E402
@@ -62,11 +57,6 @@ class TestCmdVel(TopicListener, unittest.TestCase):
     def tearDownClass(cls):
         """Stop listening."""
         cls.stop_listening()
-
-    def sim_time(self):
-        """Return the latest /clock time [s]."""
-        c = self.latest('/clock').clock
-        return c.sec + c.nanosec * 1e-9
 
     def forward_speed(self):
         """Return the torso's true forward speed [m/s] and height [m]."""

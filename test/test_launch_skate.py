@@ -22,14 +22,9 @@ import unittest
 
 import pytest
 
-rclpy = pytest.importorskip(
-    'rclpy', reason='ROS 2 Jazzy (rclpy) is not installed here; this test runs under colcon test')
-pytest.importorskip(
-    'launch_testing',
-    reason='launch_testing (ROS 2 Jazzy) is not installed here; this test runs under colcon test')
-pytest.importorskip(
-    'launch_ros',
-    reason='launch_ros (ROS 2 Jazzy) is not installed here; this test runs under colcon test')
+from ros_required import require_ros  # noqa: I100
+
+require_ros()
 
 from ament_index_python.packages import get_package_share_directory  # noqa: E402, I100
 from builtin_interfaces.msg import Duration  # noqa: E402
@@ -117,19 +112,9 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         cls.stop_listening()
 
     # -- helpers ---------------------------------------------------------------------------
-    def sim_time(self):
-        """Return the latest /clock time [s], or None."""
-        clock = self.latest('/clock')
-        return None if clock is None else clock.clock.sec + clock.clock.nanosec * 1e-9
-
     def call(self, name, request, timeout_s=20.0):
         """Call a service by its key in ``clients`` and return the response."""
-        client = self.clients[name]
-        self.assertTrue(client.wait_for_service(timeout_sec=STARTUP_TIMEOUT_S),
-                        f'service {client.srv_name} never appeared')
-        future = client.call_async(request)
-        self.wait_until(future.done, timeout_s, f'a response from {client.srv_name}')
-        return future.result()
+        return self.call_service(self.clients[name], request, timeout_s)
 
     def set_gait_parameters(self, **values):
         """Set gait_node parameters (dots as double underscores) at once; return the results."""

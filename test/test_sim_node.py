@@ -19,14 +19,9 @@ import unittest
 
 import pytest
 
-rclpy = pytest.importorskip(
-    'rclpy', reason='ROS 2 Jazzy (rclpy) is not installed here; this test runs under colcon test')
-pytest.importorskip(
-    'launch_testing',
-    reason='launch_testing (ROS 2 Jazzy) is not installed here; this test runs under colcon test')
-pytest.importorskip(
-    'launch_ros',
-    reason='launch_ros (ROS 2 Jazzy) is not installed here; this test runs under colcon test')
+from ros_required import require_ros  # noqa: I100
+
+require_ros()
 
 from ament_index_python.packages import get_package_share_directory  # noqa: E402, I100
 from builtin_interfaces.msg import Duration  # noqa: E402
@@ -64,7 +59,6 @@ TOPICS = {
     '/tf': (TFMessage, QoSProfile(depth=100)),
     '/diagnostics': (DiagnosticArray, RELIABLE),
 }
-TIMEOUT_S = 60.0
 
 
 def params_file() -> str:
@@ -108,17 +102,11 @@ class TestSimNode(TopicListener, unittest.TestCase):
     # -- helpers ---------------------------------------------------------------------------
     def sim_time(self):
         """Return the latest /clock time [s] (waiting for /clock)."""
-        clock = self.wait_for('/clock').clock
-        return clock.sec + clock.nanosec * 1e-9
+        return super().sim_time(wait=True)
 
     def call(self, name, request, timeout_s=10.0):
         """Call one of sim_node's services and return the response."""
-        client = self.clients[name]
-        self.assertTrue(client.wait_for_service(timeout_sec=TIMEOUT_S),
-                        f'service {client.srv_name} never appeared')
-        future = client.call_async(request)
-        self.wait_until(future.done, timeout_s, f'a response from {client.srv_name}')
-        return future.result()
+        return self.call_service(self.clients[name], request, timeout_s)
 
     def set_parameter(self, name, value):
         """Set one parameter of sim_node; return its SetParametersResult."""
