@@ -284,10 +284,9 @@ class SkateWorld:
         """
         points = pb.getContactPoints(self.body, self.floor, physicsClientId=self._cid)
         self._last_points = points
-        link_side = self._link_side
+        link_side, sums = self._link_side, self._contact_sums
         n_left = n_right = others = 0
         z_left = z_right = 0.0
-        acc = ([0.0] * 8, [0.0] * 8)
         for pt in points:
             k = link_side.get(pt[3])
             if k is None:
@@ -307,7 +306,7 @@ class SkateWorld:
             else:
                 n_right += 1
                 z_right += fn
-            a = acc[k]
+            a = sums[k]
             a[0] += fx
             a[1] += fy
             a[2] += fz
@@ -316,10 +315,6 @@ class SkateWorld:
             a[5] += px * fy - py * fx
             a[6] += px * fz
             a[7] += py * fz
-        if n_left or n_right:
-            for total, a in zip(self._contact_sums, acc):
-                for i in range(8):
-                    total[i] += a[i]
         self._contact_window += 1.0
         self._contact_counts = (n_left, n_right)
         self._other_points = others
