@@ -64,8 +64,8 @@ class Eq17Monitor:
 
     Two ways in: :meth:`estimate` (or :meth:`update`) returns one sample's terms at once,
     as the ROS monitor node publishes them; :meth:`observe` only records the sample's
-    inputs, and :meth:`terms` evaluates the model over all of them in one vectorised pass
-    (the in-process run, which needs the terms only for its record and summary). Both
+    inputs, and :attr:`history` evaluates the model over all of them in one vectorised
+    pass (the in-process run, which needs the terms only for its record and summary). Both
     keep the same estimator state and give the same numbers.
     """
 
@@ -203,11 +203,7 @@ class Eq17Monitor:
 
     @property
     def history(self) -> Dict[str, np.ndarray]:
-        """Return every sample's inputs and terms so far, by label (see ``LABELS``)."""
-        return self.terms()
-
-    def terms(self) -> Dict[str, np.ndarray]:
-        """Return every sample's inputs and terms so far as arrays, by label."""
+        """Return every sample's inputs and terms so far as arrays, by label (``LABELS``)."""
         if self._terms_cache is None:
             inputs = {k: np.asarray(v, dtype=float) for k, v in self._inputs.items()}
             self._terms_cache = _model_terms(self.consts, inputs)
@@ -215,7 +211,7 @@ class Eq17Monitor:
 
     def summary(self) -> dict:
         """Return the run's agreement: the paper's and the consistent model's ÿ vs measured."""
-        h = self.terms()
+        h = self.history
         measured = h['y_ddot_measured']
         paper = agreement(h['y_ddot_model'], measured)
         consistent = agreement(h['y_ddot_consistent'], measured)

@@ -244,7 +244,7 @@ class SkateRun:
 
     def finish(self) -> dict:
         """Complete the record with the monitor's terms and return the run's summary."""
-        terms = self.monitor.terms()
+        terms = self.monitor.history
         rows = np.asarray(self._tick_rows, dtype=int)
         for k, v in terms.items():
             self.record.set_column(f'eq17_{k}', np.asarray(v, dtype=float)[rows])
