@@ -14,19 +14,30 @@ from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
+from skate_ros.course import COURSE, COURSE_DURATION_S
 from skate_ros.gait.params import with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.monitor import Eq17Monitor
 from skate_ros.robot import load_robot, Robot
+from skate_ros.schedule import DriveSchedule, TIME_TOLERANCE_S
+from skate_ros.track import drive_summary
 from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
 
-SCENARIOS = ('default', 'paper')
+SCENARIOS = ('default', 'paper', 'course')
+#: Each scenario's duration [s] when none is asked for ('course': the course and 6 s to stop).
+DEFAULT_DURATION_S = {'default': 20.0, 'paper': 5.0, 'course': COURSE_DURATION_S}
 
 
 @dataclass
 class RunOptions:
-    """What to run: duration [s], seed, scenario, and where to sample the record."""
+    """
+    What to run: duration [s], seed, scenario, targets, and where to sample the record.
+
+    ``target_speed_mps`` [m/s] and ``target_yaw_rate_radps`` [rad/s, REP 103: positive
+    turns left] are held for the whole run (None: the YAML's speed, straight ahead);
+    scenario 'course' drives the targets of skate_ros.course instead.
+    """
 
     duration_s: float = 20.0
     seed: int = 0
@@ -35,10 +46,10 @@ class RunOptions:
     frames: Optional[int] = None      # record this many evenly spaced frames (paper: 100)
     stop_on_fall: bool = True
     target_speed_mps: Optional[float] = None   # the speed loop's target; None: the YAML's
+    target_yaw_rate_radps: Optional[float] = None   # the yaw-rate target; None: straight
 
 
 SUSTAINED_WINDOW_S = 5.0   # sustained_speed_mps: the mean speed over the run's last 5 s
-STEADY_WINDOW_S = 10.0     # speed_error_mps: over the run's last 10 s
 
 
 class RunRecord:
@@ -129,6 +140,13 @@ class SkateRun:
             raise ValueError(f'scenario must be one of {SCENARIOS}, got {options.scenario!r}')
         if not (math.isfinite(options.duration_s) and options.duration_s > 0):
             raise ValueError(f'duration must be > 0 s, got {options.duration_s!r}')
+        yaw_rate = options.target_yaw_rate_radps
+        if yaw_rate is not None and not math.isfinite(yaw_rate):
+            raise ValueError(f'target_yaw_rate_radps must be finite, got {yaw_rate!r}')
+        if options.scenario == 'course' and (yaw_rate is not None
+                                             or options.target_speed_mps is not None):
+            raise ValueError('scenario course drives its own targets: no target_speed_mps '
+                             'or target_yaw_rate_radps with it')
         self.options = options
         self.robot = robot or load_robot()
         self.gait = DShapeGait(self.robot)
@@ -145,6 +163,14 @@ class SkateRun:
                 p, 'scenario paper', stroke_period_s=stroke,
                 ground_fraction=max(0.05, 1.0 - air / stroke)))
             options.frames = options.frames or 100
+        # The targets over time: the course's, or the options' held for the whole run.
+        self.schedule = COURSE if options.scenario == 'course' else DriveSchedule.constant(
+            self.gait.params.target_speed_mps, yaw_rate or 0.0)
+        self.gait.target_yaw_rate_radps = yaw_rate
+        # The span of sim time [s] in which the targets applied stay in force: a constant
+        # run's for ever (the gait's own target speed); the course's applied each change.
+        self._targets_from_s, self._targets_until_s = (
+            (math.inf, -math.inf) if options.scenario == 'course' else (-math.inf, math.inf))
         self.world = SkateWorld(self.robot, gui=options.gui)
         ratio = self.robot.config.world.physics_rate_hz / self.gait.params.control_rate_hz
         if abs(ratio - round(ratio)) > 1e-9:
@@ -205,6 +231,8 @@ class SkateRun:
             return False
         t0 = time.perf_counter()
         w, g = self.world, self.gait
+        if not self._targets_from_s <= w.time_s < self._targets_until_s:
+            self._apply_targets(w.time_s)
         imu = w.imu()
         joints = w.joint_state()
         feet = w.foot_states()
@@ -239,15 +267,28 @@ class SkateRun:
         self.tick_index += 1
         self._wall += time.perf_counter() - t0
         if self.view is not None:
-            self.view.update(w.time_s, torso.position, 0.0)
+            self.view.update(w.time_s, torso.position, self.schedule.heading_at(w.time_s))
         return not self.done
 
+    def _apply_targets(self, time_s: float) -> None:
+        """Give the gait the targets of the schedule's segment at ``time_s`` [s]."""
+        k = self.schedule.index_at(time_s)
+        segment = self.schedule.segments[k]
+        self.gait.target_speed_mps = segment.speed_mps
+        self.gait.target_yaw_rate_radps = segment.yaw_rate_radps
+        start, end = self.schedule.bounds(k)
+        self._targets_from_s = start - TIME_TOLERANCE_S
+        self._targets_until_s = end - TIME_TOLERANCE_S
+
     def finish(self) -> dict:
-        """Complete the record with the monitor's terms and return the run's summary."""
+        """Complete the record (the monitor's terms, the targets); return the summary."""
         terms = self.monitor.history
         rows = np.asarray(self._tick_rows, dtype=int)
         for k, v in terms.items():
             self.record.set_column(f'eq17_{k}', np.asarray(v, dtype=float)[rows])
+        speed, yaw_rate = self.schedule.targets(self.record.array('time_s'))
+        self.record.set_column('target_speed_mps', speed)
+        self.record.set_column('target_yaw_rate_radps', yaw_rate)
         return self._summary()
 
     def run(self, progress: Optional[Callable[[float], None]] = None) -> dict:
@@ -288,18 +329,26 @@ class SkateRun:
         g = self.robot.gravity_mps2
         ticks = max(1, int(round(sim / (self.steps_per_tick * w.dt))))
         travelled = float(np.hypot(torso.position[0], torso.position[1]))
+        constant = self.schedule.is_constant
+        drive = drive_summary(self.record, None if constant else self.schedule)
         return {
             'scenario': self.options.scenario,
             'seed': self.options.seed,
             'sim_time_s': sim,
-            'target_speed_mps': self.gait.params.target_speed_mps,
+            'target_speed_mps': self.gait.params.target_speed_mps if constant else None,
+            'target_yaw_rate_radps': (self.schedule.segments[0].yaw_rate_radps if constant
+                                      else None),
             'distance_m': distance,
             'lateral_m': float(torso.position[1]),
             'mean_speed_mps': speed,
             'final_speed_mps': float(torso.linear_velocity[0]),
             'froude': speed * speed / (g * self.robot.leg_length_m),
             'sustained_speed_mps': self._sustained_speed(SUSTAINED_WINDOW_S),
-            'speed_error_mps': self._speed_error(),
+            'speed_error_mps': drive['speed_error_mps'],
+            'heading_change_deg': drive['heading_change_deg'],
+            'turn_radius_m': drive['turn_radius_m'],
+            'stopped_at_s': drive['stopped_at_s'],
+            'end_error_m': drive['end_error_m'],
             'push_friction_use': self._push_friction_use(),
             'cycles': int(sim // self.gait.params.cycle_period_s),
             'fell': self.fell_at is not None,
@@ -322,19 +371,6 @@ class SkateRun:
         k = int(np.searchsorted(t, t[-1] - window_s))
         k = min(k, len(t) - 2)
         return float((x[-1] - x[k]) / (t[-1] - t[k]))
-
-    def _speed_error(self) -> Optional[float]:
-        """
-        Return the steady-state speed error [m/s]: the mean of |v_x − target|.
-
-        Over the run's last STEADY_WINDOW_S (the torso's forward velocity, ground truth), or
-        its second half if it is shorter; None for a run shorter than 2 s.
-        """
-        t, v = self.record.array('time_s'), self.record.array('vx_mps')
-        if len(t) < 2 or t[-1] < 2.0:
-            return None
-        keep = t >= t[-1] - min(STEADY_WINDOW_S, t[-1] / 2.0)
-        return float(np.mean(np.abs(v[keep] - self.gait.params.target_speed_mps)))
 
     def _push_friction_use(self) -> float:
         """

@@ -1,0 +1,63 @@
+"""
+``skate run --scenario course`` in process: the runner gives the gait each segment's targets.
+
+One real run of the course's first 12.5 s (pybullet DIRECT): through its first change, from
+the straight to the left turn. Whether the skater follows the turn is the gait's business
+(and the bench's); this checks that the targets it is given, and the record of them, are
+the course's at every tick.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from skate_ros.course import COURSE
+from skate_ros.csvio import read_run_csv, write_run_csv
+from skate_ros.runner import RunOptions, SkateRun
+from skate_ros.track import drive_summary
+
+
+@pytest.fixture(scope='module')
+def course_run():
+    """Return the ticks' (time, speed target, yaw-rate target), the summary, the run."""
+    run = SkateRun(RunOptions(duration_s=12.5, scenario='course'))
+    try:
+        run.start()
+        given = []
+        while not run.done:
+            t = run.world.time_s
+            run.tick()
+            given.append((t, run.gait.target_speed_mps, run.gait.target_yaw_rate_radps))
+        summary = run.finish()
+    finally:
+        run.close()
+    return np.array(given), summary, run
+
+
+def test_every_tick_gives_the_gait_the_targets_in_force(course_run):
+    given, _, _ = course_run
+    assert given[-1, 0] > 12.0, 'the run must reach the first turn'
+    speed, yaw = COURSE.targets(given[:, 0])
+    np.testing.assert_array_equal(given[:, 1], speed)
+    np.testing.assert_array_equal(given[:, 2], yaw)
+    turning = given[:, 2] == 0.3
+    assert given[turning, 0].min() == pytest.approx(12.0, abs=1e-6)
+    assert not given[~turning, 0].max() > 12.0
+
+
+def test_the_record_and_the_summary_carry_the_course(course_run, tmp_path):
+    """The target columns, the summary's keys; the CSV read back gives the same numbers."""
+    _, summary, run = course_run
+    rec = run.record
+    speed, yaw = COURSE.targets(rec.array('time_s'))
+    np.testing.assert_array_equal(rec.array('target_speed_mps'), speed)
+    np.testing.assert_array_equal(rec.array('target_yaw_rate_radps'), yaw)
+    assert summary['scenario'] == 'course' and not summary['fell']
+    assert summary['target_speed_mps'] is None and summary['target_yaw_rate_radps'] is None
+    assert summary['stopped_at_s'] is None and summary['turn_radius_m'] is None
+    assert math.isfinite(summary['end_error_m']) and math.isfinite(summary['speed_error_mps'])
+    columns = read_run_csv(write_run_csv(rec, tmp_path / 'run.csv'))
+    again = drive_summary(columns, COURSE)
+    for key, value in again.items():
+        assert summary[key] == pytest.approx(value, rel=1e-12), key
