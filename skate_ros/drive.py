@@ -2,11 +2,11 @@
 Driving commands: what a ``/cmd_vel`` message asks of the gait, checked and timed out.
 
 Plain Python (no ROS): gait_node feeds it each Twist (or TwistStamped) it receives and
-asks it, every control tick, for the forward speed to hold. As diff-drive controllers do,
-a publisher that falls silent for longer than the timeout means stop. A command that is
-out of range is clamped to the limits; one that is NaN or infinite is refused and the
-last good command stands. Either way the caller gets a reason to warn with, and nothing
-stops.
+asks it, every control tick, for the forward speed and the yaw rate to hold. As
+diff-drive controllers do, a publisher that falls silent for longer than the timeout
+means stop. A command that is out of range is clamped to the limits; one that is NaN or
+infinite is refused and the last good command stands. Either way the caller gets a
+reason to warn with, and nothing stops.
 """
 
 import math
@@ -19,6 +19,11 @@ class DriveLimits(NamedTuple):
     max_speed_mps: float
     max_yaw_rate_radps: float
     timeout_s: float
+
+
+#: gait_node's default limits (its parameters max_speed_mps, max_yaw_rate_radps and
+#: cmd_vel_timeout_s); ``skate run --yaw-rate`` is held to the same largest yaw rate.
+DEFAULT_LIMITS = DriveLimits(max_speed_mps=0.6, max_yaw_rate_radps=0.5, timeout_s=0.5)
 
 
 class DriveTarget(NamedTuple):

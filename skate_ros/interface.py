@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 from skate_ros.config import PHYSICS_RATE_RANGE_HZ
+from skate_ros.drive import DEFAULT_LIMITS
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
 
 #: QoS profiles the nodes use, by key: what each means on the wire.
@@ -135,9 +136,9 @@ DIAGNOSTICS = Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'reli
 TRAJECTORY = Topic('joint_trajectory', 'trajectory_msgs/msg/JointTrajectory', 'reliable', '',
                    'one per sample', '12 leg joints, joint_trajectory_controller semantics')
 CMD_VEL = Topic('cmd_vel', 'geometry_msgs/msg/Twist', 'reliable', 'base_link', 'as sent',
-                'forward speed (linear.x [m/s]) for the speed loop; a silence of '
-                'cmd_vel_timeout_s means stop (geometry_msgs/TwistStamped with '
-                'cmd_vel_stamped)')
+                'forward speed (linear.x [m/s]) and yaw rate (angular.z [rad/s], + left) '
+                'the gait holds; a silence of cmd_vel_timeout_s means stop '
+                '(geometry_msgs/TwistStamped with cmd_vel_stamped)')
 GAIT_STEP = Topic('skate/gait_step', 'std_msgs/msg/UInt8', 'reliable', '', 'one per sample',
                   'the gait step now, 1..6')
 EQ17 = Topic('skate/eq17', 'std_msgs/msg/Float64MultiArray', 'reliable', '', 'rate_hz',
@@ -191,12 +192,13 @@ def _section(prefix: str, ranges: Mapping[str, tuple], values: Any,
 
 #: gait_node's /cmd_vel parameters (skate_ros.drive).
 DRIVE_PARAMETERS = (
-    Parameter('cmd_vel_timeout_s', 0.5, 'a /cmd_vel silent this long [s of sim time] means '
-              'stop', 0.0, 10.0, low_open=True),
-    Parameter('max_speed_mps', 0.6, 'largest forward speed /cmd_vel may ask [m/s] (more is '
-              'clamped, with a warning)', 0.0, 3.0),
-    Parameter('max_yaw_rate_radps', 0.5, 'largest yaw rate /cmd_vel may ask [rad/s] (the gait '
-              'does not turn yet)', 0.0, 3.0),
+    Parameter('cmd_vel_timeout_s', DEFAULT_LIMITS.timeout_s, 'a /cmd_vel silent this long '
+              '[s of sim time] means stop', 0.0, 10.0, low_open=True),
+    Parameter('max_speed_mps', DEFAULT_LIMITS.max_speed_mps, 'largest forward speed /cmd_vel '
+              'may ask [m/s] (more is clamped, with a warning)', 0.0, 3.0),
+    Parameter('max_yaw_rate_radps', DEFAULT_LIMITS.max_yaw_rate_radps, 'largest yaw rate '
+              '/cmd_vel may ask [rad/s], either way (more is clamped, with a warning)', 0.0,
+              3.0),
     Parameter('cmd_vel_stamped', False, '/cmd_vel is geometry_msgs/TwistStamped (true) or '
               'Twist (false)', read_only=True),
 )

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from skate_ros.config import ConfigError
+from skate_ros.drive import DriveCommand, DriveLimits
 from skate_ros.gait.params import with_changes
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.nodes.gait_loop import GaitLoop, PERIODS_AHEAD, retune, SOURCES
@@ -106,6 +107,41 @@ def test_restart_keeps_the_gait_disabled(robot, joints):
     loop = GaitLoop(gait)
     loop.restart()
     assert gait.enabled is False
+
+
+# -- /cmd_vel -----------------------------------------------------------------------------
+def test_the_loop_gives_the_gait_the_cmd_vel_speed_and_yaw_rate(robot, joints):
+    """
+    Each sample hands the gait the drive's targets for its stamp, as gait_node runs it.
+
+    Before any command: the configured speed, straight on. A command (0.4 m/s, 0.3 rad/s
+    to the left): both, until it times out (0.5 s of stamps): then stop, straight (0, 0).
+    """
+    dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
+    gait = DShapeGait(robot)
+    drive = DriveCommand(DriveLimits(0.6, 0.5, 0.5), idle_speed_mps=0.55)
+    loop = GaitLoop(gait, drive)
+    feed(loop, joints, stamps(0.0, 0.1, dt))
+    assert (gait.target_speed_mps, gait.target_yaw_rate_radps) == (0.55, 0.0)
+    assert drive.receive(0.4, 0.3, now_s=0.1) is None
+    feed(loop, joints, stamps(0.1, 0.45, dt))
+    assert (gait.target_speed_mps, gait.target_yaw_rate_radps) == (0.4, 0.3)
+    drive.receive(0.2, -0.9, now_s=0.55)           # clamped to -max_yaw_rate_radps
+    feed(loop, joints, stamps(0.55, 0.1, dt))
+    assert (gait.target_speed_mps, gait.target_yaw_rate_radps) == (0.2, -0.5)
+    feed(loop, joints, stamps(0.65, 0.5, dt))
+    assert (gait.target_speed_mps, gait.target_yaw_rate_radps) == (0.0, 0.0)
+
+
+def test_restart_forgets_the_cmd_vel_command(robot, joints):
+    dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
+    gait = DShapeGait(robot)
+    drive = DriveCommand(DriveLimits(0.6, 0.5, 0.5), idle_speed_mps=0.55)
+    loop = GaitLoop(gait, drive)
+    drive.receive(0.3, 0.2, now_s=1.0)
+    loop.restart()
+    feed(loop, joints, stamps(1.0, 0.05, dt))
+    assert (gait.target_speed_mps, gait.target_yaw_rate_radps) == (0.55, 0.0)
 
 
 # -- live tuning ---------------------------------------------------------------------------

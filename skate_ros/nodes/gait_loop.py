@@ -4,15 +4,18 @@ gait_node's logic without rclpy: sensor samples in, trajectory points out; reset
 gait_node (rclpy) only moves message fields into a :class:`GaitLoop` and its points out.
 A sample is complete once every source has brought the same stamp (SampleSync); the loop
 then computes a command from it, at most once per control period of sim time, or answers
-with the last one. :meth:`GaitLoop.restart` starts everything again from standing, as
-``~/reset`` asks; :func:`retune` applies a parameter change live, checked as the robot's
-configuration file is.
+with the last one. With a :class:`~skate_ros.drive.DriveCommand` (the /cmd_vel commands),
+each stamp gives the gait the drive's forward speed and yaw rate for that time.
+:meth:`GaitLoop.restart` starts everything again from standing, as ``~/reset`` asks;
+:func:`retune` applies a parameter change live, checked as the robot's configuration file
+is.
 """
 
 from dataclasses import asdict
 from typing import Any, List, Mapping, Optional, Tuple
 
 from skate_ros.config import ConfigError
+from skate_ros.drive import DriveCommand
 from skate_ros.gait.balance import LoadSharing, TiltCompensation
 from skate_ros.gait.params import balance_params, gait_params
 from skate_ros.gait.skating import DShapeGait, GaitCommand
@@ -31,9 +34,15 @@ PERIODS_AHEAD = 2
 class GaitLoop:
     """The gait on complete sensor samples, with the answer to each sample."""
 
-    def __init__(self, gait: DShapeGait) -> None:
-        """Run ``gait`` (its ``enabled`` flag is kept across restarts)."""
+    def __init__(self, gait: DShapeGait, drive: Optional[DriveCommand] = None) -> None:
+        """
+        Run ``gait`` (its ``enabled`` flag is kept across restarts), driven by ``drive``.
+
+        :param drive: the /cmd_vel commands whose targets the gait holds (None: the gait
+            keeps its own targets).
+        """
         self.gait = gait
+        self.drive = drive
         self.restart()
 
     def restart(self) -> None:
@@ -41,9 +50,12 @@ class GaitLoop:
         Start again from standing at the next sample.
 
         The gait's phase clock, crouch and start ramp (they run on the time since the first
-        sample), its filters and loops, and the sample sync all start afresh.
+        sample), its filters and loops, and the sample sync all start afresh; the drive
+        forgets its last command.
         """
         enabled = self.gait.enabled
+        if self.drive is not None:
+            self.drive.reset()
         self.gait.reset()
         self.gait.enabled = enabled
         self.sync = SampleSync(SOURCES, self.gait.dt)
@@ -55,10 +67,15 @@ class GaitLoop:
         """
         Record that ``source`` brought ``stamp_s`` [s]; say what the sample asks for.
 
-        None: the sample is not complete yet (or was handled). True: compute a command
-        (:meth:`compute`). False: answer with the last command, restamped (if there is
-        none yet, compute one).
+        With a drive, the gait's ``target_speed_mps`` [m/s] and ``target_yaw_rate_radps``
+        [rad/s] become the drive's targets at ``stamp_s`` first. None: the sample is not
+        complete yet (or was handled). True: compute a command (:meth:`compute`). False:
+        answer with the last command, restamped (if there is none yet, compute one).
         """
+        if self.drive is not None:
+            target = self.drive.target(stamp_s)
+            self.gait.target_speed_mps = target.speed_mps
+            self.gait.target_yaw_rate_radps = target.yaw_rate_radps
         what = self.sync.update(source, stamp_s)
         if what is False and self.command is None:
             return True

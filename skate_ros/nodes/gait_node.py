@@ -2,9 +2,10 @@
 gait_node: the six-step D-shape gait on /joint_trajectory, its balance loop closed over ROS.
 
 Subscribes /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom, and
-/cmd_vel (its linear.x is the speed loop's target; skate_ros.drive checks it and times it
-out); publishes /joint_trajectory and the current step on /skate/gait_step; offers ``~/reset``
-(std_srvs/Trigger: start again from standing). Its interface is
+/cmd_vel (its linear.x and angular.z are the gait's speed and yaw-rate targets;
+skate_ros.drive checks them and times them out); publishes /joint_trajectory and the
+current step on /skate/gait_step; offers ``~/reset`` (std_srvs/Trigger: start again from
+standing). Its interface is
 skate_ros.interface.gait_node_interface; its logic skate_ros.nodes.gait_loop.GaitLoop
 over skate_ros.gait.skating.DShapeGait, exactly as ``skate run`` uses it.
 
@@ -57,11 +58,11 @@ class GaitNode(Node):
             raise SystemExit(f'gait_node: {err}') from err
         gait.enabled = bool(values['enabled'])
         self.robot = robot
-        self.loop = GaitLoop(gait)
         self.drive = DriveCommand(DriveLimits(values['max_speed_mps'],
                                               values['max_yaw_rate_radps'],
                                               values['cmd_vel_timeout_s']),
                                   idle_speed_mps=gait.params.target_speed_mps)
+        self.loop = GaitLoop(gait, self.drive)
         self.last_stamp = 0.0
         self.imu = None
         self.joints = None
@@ -108,8 +109,7 @@ class GaitNode(Node):
         return SetParametersResult(successful=True)
 
     def _on_reset(self, request, response):
-        self.loop.restart()
-        self.drive.reset()
+        self.loop.restart()             # the drive's command too
         response.success = True
         response.message = 'gait restarted: standing, phase clock, crouch, ramp and filters'
         return response
@@ -148,8 +148,7 @@ class GaitNode(Node):
 
     def _on_sample(self, source: str, stamp_s: float) -> None:
         self.last_stamp = stamp_s
-        self.loop.gait.target_speed_mps = self.drive.target(stamp_s).speed_mps
-        what = self.loop.on_stamp(source, stamp_s)
+        what = self.loop.on_stamp(source, stamp_s)      # the drive's targets to the gait
         if what is None:
             return
         msg = self.msg
