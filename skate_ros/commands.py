@@ -8,7 +8,12 @@ import sys
 from typing import List, Optional, Tuple
 
 from skate_ros.config import ConfigError
+from skate_ros.course import COURSE_DURATION_S, STOP_TIME_S
+from skate_ros.drive import DEFAULT_LIMITS
 from skate_ros.robot import load_robot
+
+#: The largest ``--yaw-rate`` [rad/s]: gait_node's default max_yaw_rate_radps.
+MAX_YAW_RATE_RADPS = DEFAULT_LIMITS.max_yaw_rate_radps
 
 
 # -- skate run ------------------------------------------------------------------------------
@@ -18,11 +23,15 @@ def add_run_parser(sub: argparse._SubParsersAction) -> None:
                        description='Run the six-step D-shape gait from rest on the '
                                    'free-floating skater and print a summary.')
     p.add_argument('--config', metavar='PATH', default=None, help='robot configuration YAML')
-    p.add_argument('--duration', type=float, default=20.0, metavar='S',
-                   help='simulated seconds (default 20)')
+    p.add_argument('--duration', type=float, default=None, metavar='S',
+                   help='simulated seconds (default 20; paper 5; course its length and '
+                        f'{STOP_TIME_S:g} s to stop, {COURSE_DURATION_S:.1f})')
     p.add_argument('--speed', type=float, default=None, metavar='V',
                    help="forward speed the strokes hold [m/s] (default: the YAML's "
                         'gait.target_speed_mps)')
+    p.add_argument('--yaw-rate', type=float, default=None, metavar='W',
+                   help='yaw rate to turn at [rad/s], positive to the left (REP 103), at '
+                        f'most {MAX_YAW_RATE_RADPS:g} either way (default 0: straight)')
     p.add_argument('--seed', type=int, default=0,
                    help='seed of the small initial perturbation (0: none)')
     p.add_argument('--gui', action='store_true', help='show the pybullet GUI')
@@ -31,8 +40,9 @@ def add_run_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument('--no-plots', action='store_true',
                    help='with --out, write only run.csv and summary.json')
     p.add_argument('--json', action='store_true', help='print the summary as one JSON object')
-    p.add_argument('--scenario', choices=('default', 'paper'), default='default',
-                   help="'paper': 5 s, the six steps twice, 100 frames")
+    p.add_argument('--scenario', default='default', metavar='NAME',
+                   help="default; 'paper': 5 s, the six steps twice, 100 frames; 'course': "
+                        'from rest to 0.5 m/s, 90° left, straight, 90° right, stop')
     p.set_defaults(func=cmd_run)
 
 
@@ -45,18 +55,42 @@ def _progress_bar(fraction: float) -> None:
     sys.stderr.flush()
 
 
+def check_run_arguments(args: argparse.Namespace) -> float:
+    """
+    Check ``skate run``'s scenario, duration and targets; return the duration [s].
+
+    :raises ConfigError: naming the flag: an unknown ``--scenario``, a ``--duration`` not
+        > 0, a ``--yaw-rate`` that is not finite or beyond gait_node's declared
+        max_yaw_rate_radps, or targets given with the course (it drives its own).
+    """
+    from skate_ros.runner import DEFAULT_DURATION_S, SCENARIOS
+    if args.scenario not in SCENARIOS:
+        raise ConfigError(f'--scenario must be one of {", ".join(SCENARIOS)}, got '
+                          f'{args.scenario!r}')
+    duration = DEFAULT_DURATION_S[args.scenario] if args.duration is None else args.duration
+    if not (math.isfinite(duration) and duration > 0):
+        raise ConfigError(f'--duration must be > 0 s, got {duration:g}')
+    w = args.yaw_rate
+    if w is not None and not (math.isfinite(w) and abs(w) <= MAX_YAW_RATE_RADPS):
+        raise ConfigError(f'--yaw-rate must be finite and within ±{MAX_YAW_RATE_RADPS:g} '
+                          f'rad/s (max_yaw_rate_radps), got {w:g}')
+    if args.scenario == 'course' and (w is not None or args.speed is not None):
+        raise ConfigError('--scenario course drives its own speed and yaw rate: leave out '
+                          '--speed and --yaw-rate')
+    return duration
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     """Run ``skate run``."""
     from skate_ros.runner import run_skating, RunOptions
-    if not (math.isfinite(args.duration) and args.duration > 0):
-        raise ConfigError(f'--duration must be > 0 s, got {args.duration:g}')
-    duration = 5.0 if args.scenario == 'paper' and args.duration == 20.0 else args.duration
+    duration = check_run_arguments(args)
     robot = load_robot(args.config)
     progress = _progress_bar if (sys.stderr.isatty() and not args.json) else None
     summary, record = run_skating(RunOptions(duration_s=duration, seed=args.seed,
                                              scenario=args.scenario, gui=args.gui,
                                              stop_on_fall=args.scenario != 'paper',
-                                             target_speed_mps=args.speed),
+                                             target_speed_mps=args.speed,
+                                             target_yaw_rate_radps=args.yaw_rate),
                                   robot, progress)
     if args.out:
         bal = robot.config.raw.get('balance', {})
@@ -98,14 +132,24 @@ def format_summary(s: dict) -> str:
 
     def num(v, fmt='.3f'):
         return 'n/a' if v is None else format(v, fmt)
+    if s['target_speed_mps'] is None:
+        speed_loop = ("  speed loop      the course's targets, steady-state error "
+                      f'{num(s["speed_error_mps"])} m/s (mean |v - target|, 3 s after each '
+                      'change)')
+    else:
+        speed_loop = (f'  speed loop      target {s["target_speed_mps"]:.2f} m/s, '
+                      f'{s["target_yaw_rate_radps"]:+.2f} rad/s; steady-state error '
+                      f'{num(s["speed_error_mps"])} m/s (mean |v - target| over the last 10 s)')
     lines = [
         f'skate run ({s["scenario"]}, seed {s["seed"]}): {s["sim_time_s"]:.2f} s simulated',
         f'  distance        {s["distance_m"]:.3f} m along the start heading '
         f'(lateral {s["lateral_m"]:+.3f} m)',
         f'  mean speed      {s["mean_speed_mps"]:.3f} m/s   Froude {s["froude"]:.4f}   '
         f'last 5 s {s["sustained_speed_mps"]:.3f} m/s',
-        f'  speed loop      target {s["target_speed_mps"]:.2f} m/s, steady-state error '
-        f'{num(s["speed_error_mps"])} m/s (mean |v - target| over the last 10 s)',
+        speed_loop,
+        f'  heading         {num(s["heading_change_deg"], "+.1f")} deg start to end   turn '
+        f'radius {num(s["turn_radius_m"], ".2f")} m   stopped at '
+        f'{num(s["stopped_at_s"], ".2f")} s (below 0.05 m/s from then on)',
         f'  pushes          F_p / N of the pushing skate {s["push_friction_use"]:.2f} '
         f'(median; the grip caps it at μ_f)',
         f'  cycles          {s["cycles"]}   air fraction {s["air_fraction"]:.3f}   '
@@ -119,6 +163,9 @@ def format_summary(s: dict) -> str:
         f'  speed of sim    {num(s["physics_steps_per_s"], ".0f")} physics steps/s, '
         f'real-time factor {num(s["real_time_factor"], ".2f")}',
     ]
+    if s.get('end_error_m') is not None:
+        lines.insert(5, f'  end point       {s["end_error_m"]:.2f} m from where the '
+                        "course's targets put it")
     for f in s.get('files', []):
         lines.append(f'  wrote           {f}')
     return '\n'.join(lines)

@@ -5,10 +5,13 @@ import json
 import numpy as np
 import pytest
 
-from skate_ros.cli import main
+from skate_ros.cli import build_parser, main
+from skate_ros.commands import check_run_arguments
+from skate_ros.course import COURSE_DURATION_S
 from skate_ros.csvio import read_run_csv
 from skate_ros.gait.params import gait_params
 from skate_ros.robot import load_robot
+from skate_ros.runner import RunOptions, SkateRun
 
 
 def test_skate_run_json_summary_and_files(tmp_path, capsys, drawn_png):
@@ -50,12 +53,64 @@ def test_skate_run_json_summary_and_files(tmp_path, capsys, drawn_png):
     assert gap <= 2.0 * tick * max(abs(columns['vx_mps'][-1]), 0.01), gap
     for name in ('d_path.png', 'speed.png', 'gait_step.png', 'eq17.png', 'balance.png'):
         drawn_png(tmp_path / name)
+    # The targets in force at each sample are in the CSV: the default run's, constant.
+    assert set(columns['target_speed_mps']) == {summary['target_speed_mps']}
+    assert set(columns['target_yaw_rate_radps']) == {0.0}
 
 
 def test_skate_run_refuses_a_bad_duration(capsys):
     """A duration that is not > 0 is refused with exit code 2 and names the flag."""
     assert main(['run', '--duration', '-1']) == 2
     assert '--duration' in capsys.readouterr().err
+
+
+@pytest.mark.parametrize('value', ['0.7', '-0.51', 'nan', 'inf'])
+def test_skate_run_refuses_a_bad_yaw_rate(value, capsys):
+    """A yaw rate beyond gait_node's max_yaw_rate_radps (0.5 rad/s) or not finite: exit 2."""
+    assert main(['run', '--duration', '1', '--yaw-rate', value]) == 2
+    err = capsys.readouterr().err
+    assert '--yaw-rate' in err and '0.5' in err
+
+
+def test_skate_run_refuses_an_unknown_scenario_naming_the_choices(capsys):
+    assert main(['run', '--scenario', 'loop']) == 2
+    err = capsys.readouterr().err
+    assert '--scenario' in err and "'loop'" in err and 'course' in err
+
+
+@pytest.mark.parametrize('flag', ['--speed', '--yaw-rate'])
+def test_the_course_drives_its_own_targets(flag, capsys):
+    """--scenario course with a speed or yaw rate of one's own is refused, naming both."""
+    assert main(['run', '--scenario', 'course', flag, '0.2']) == 2
+    assert '--speed and --yaw-rate' in capsys.readouterr().err
+
+
+@pytest.mark.parametrize('scenario, given, duration', [
+    ('default', None, 20.0), ('paper', None, 5.0), ('paper', 20.0, 20.0),
+    ('course', None, COURSE_DURATION_S), ('course', 10.0, 10.0)])
+def test_each_scenario_has_its_default_duration(scenario, given, duration):
+    """A duration given is taken; else 20 s, the paper's 5 s, the course and 6 s to stop."""
+    args = build_parser().parse_args(['run', '--scenario', scenario]
+                                     + ([] if given is None else ['--duration', str(given)]))
+    assert check_run_arguments(args) == pytest.approx(duration)
+
+
+def test_a_yaw_rate_run_reports_its_targets_and_gives_them_to_the_gait(capsys):
+    """The summary carries the targets and the new keys; the gait holds the yaw rate."""
+    assert main(['run', '--duration', '2', '--speed', '0.3', '--yaw-rate', '-0.2',
+                 '--json']) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s['target_speed_mps'] == 0.3 and s['target_yaw_rate_radps'] == -0.2
+    for key in ('heading_change_deg', 'turn_radius_m', 'stopped_at_s', 'end_error_m'):
+        assert key in s, key
+    assert s['end_error_m'] is None and s['stopped_at_s'] is None
+    run = SkateRun(RunOptions(duration_s=1.0, target_yaw_rate_radps=0.25))
+    try:
+        assert run.gait.target_yaw_rate_radps == 0.25
+        run.start()                       # kept across the gait's reset
+        assert run.tick() and run.gait.target_yaw_rate_radps == 0.25
+    finally:
+        run.close()
 
 
 def test_skate_figures_writes_the_papers_figures(tmp_path, capsys, drawn_png):
