@@ -1,5 +1,5 @@
 """
-Plots of one skating run: the pushing foot's D, the speed, the gait step, equation (17).
+Plots of one skating run: the pushing foot's D, the speed, the gait step, equation (17), path.
 
 matplotlib with the non-interactive Agg backend, so it runs headless. Every function
 takes a RunRecord or a mapping of columns (such as skate_ros.csvio.read_run_csv gives),
@@ -20,12 +20,15 @@ import numpy as np  # noqa: E402
 
 from skate_ros.csvio import Columns  # noqa: E402
 from skate_ros.figures import _agreement_text, _run_columns, _save, _shade_air  # noqa: E402
+from skate_ros.schedule import expected_path, Pose  # noqa: E402
+from skate_ros.track import torso_heading  # noqa: E402
 
 D_PATH_PNG = 'd_path.png'
 SPEED_PNG = 'speed.png'
 GAIT_STEP_PNG = 'gait_step.png'
 EQ17_PNG = 'eq17.png'
 BALANCE_PNG = 'balance.png'
+PATH_PNG = 'path.png'
 
 #: The six steps (docs/gait.md): the right skate pushes in 1-3, the left in 4-6.
 STEP_NAMES = {1: 'R pushed out', 2: 'R pushing', 3: 'R air return',
@@ -337,6 +340,60 @@ def plot_balance(record: Columns, path: Union[str, Path],
     return _save(fig, path)
 
 
+def draw_path(ax: plt.Axes, record: Columns) -> Optional[np.ndarray]:
+    """
+    Draw the torso's track seen from above on ``ax``, with where the targets put it.
+
+    x and y [m] in odom (REP 103/105: x forward along the start heading, y to its left),
+    equal axes. The track is ``x_m``, ``y_m``; the dashed path is the unicycle that the
+    targets in force at each sample (``target_speed_mps``, ``target_yaw_rate_radps``)
+    command from the first sample's pose, changing speed and turn at once (see
+    skate_ros.schedule). Circles mark where a target changes (on both), stars the ends.
+
+    :returns: that path (n×3: x, y [m], heading [rad]), or None without the target
+        columns (then only the track is drawn).
+    """
+    cols = _run_columns(record, 'time_s', 'x_m', 'y_m', 'qx', 'qy', 'qz', 'qw')
+    t, x, y = cols['time_s'], cols['x_m'], cols['y_m']
+    heading = torso_heading(cols['qx'], cols['qy'], cols['qz'], cols['qw'])
+    ax.plot(x, y, color='tab:blue', linewidth=2.0, label='torso track (ground truth)')
+    ax.plot(x[-1], y[-1], '*', color='tab:blue', markersize=14, label='end')
+    plan = None
+    if 'target_speed_mps' in cols and 'target_yaw_rate_radps' in cols:
+        v, w = cols['target_speed_mps'], cols['target_yaw_rate_radps']
+        plan = expected_path(t, v, w, Pose(float(x[0]), float(y[0]), float(heading[0])))
+        ax.plot(plan[:, 0], plan[:, 1], color='tab:orange', linestyle='--', linewidth=1.8,
+                label='where the targets put it')
+        ax.plot(plan[-1, 0], plan[-1, 1], '*', color='tab:orange', markersize=14,
+                markerfacecolor='none', markeredgewidth=1.5, label="the targets' end")
+        change = np.flatnonzero((np.diff(v) != 0) | (np.diff(w) != 0)) + 1
+        if change.size:
+            ax.plot(plan[change, 0], plan[change, 1], 'o', color='tab:orange',
+                    markerfacecolor='none', markersize=8, markeredgewidth=1.5)
+            ax.plot(x[change], y[change], 'o', color='tab:blue', markersize=6,
+                    label='target changes')
+            for k in change:
+                ax.annotate(f'{t[k]:.1f} s', (x[k], y[k]), textcoords='offset points',
+                            xytext=(6, -12), fontsize=8, color='tab:blue')
+    ax.plot(x[0], y[0], 's', color='k', markersize=6, label='start')
+    ax.set_aspect('equal', adjustable='datalim')
+    ax.set_xlabel('x: forward along the start heading [m]  (odom)')
+    ax.set_ylabel('y: left of the start heading [m]  (odom)')
+    ax.set_title(f'Path seen from above, {t[-1] - t[0]:.1f} s: heading changed '
+                 f'{np.degrees(heading[-1] - heading[0]):+.0f}°', fontsize=11)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc='best')
+    return plan
+
+
+def plot_path(record: Columns, path: Union[str, Path]) -> Path:
+    """Plot the track seen from above (:func:`draw_path`); write a PNG and return its Path."""
+    fig, ax = plt.subplots(figsize=(8.0, 7.0))
+    draw_path(ax, record)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 def plot_run(record: Columns, out_dir: Union[str, Path],
              band_m: Optional[Tuple[float, float]] = None) -> List[Path]:
     """
@@ -345,11 +402,12 @@ def plot_run(record: Columns, out_dir: Union[str, Path],
     ``d_path.png`` (the pushing foot's D, top and side view), ``speed.png`` (forward
     speed), ``gait_step.png`` (step 1-6 and the air phases) and ``eq17.png`` (the
     equation-(17) monitor) and ``balance.png`` (the balance loop, with the lift-off band
-    ``band_m``); see :func:`plot_d_path`, :func:`plot_speed`, :func:`plot_gait_step`,
-    :func:`plot_eq17` and :func:`plot_balance`.
+    ``band_m``) and ``path.png`` (the track seen from above, with the targets' path); see
+    :func:`plot_d_path`, :func:`plot_speed`, :func:`plot_gait_step`, :func:`plot_eq17`,
+    :func:`plot_balance` and :func:`plot_path`.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     return [plot_d_path(record, out / D_PATH_PNG), plot_speed(record, out / SPEED_PNG),
             plot_gait_step(record, out / GAIT_STEP_PNG), plot_eq17(record, out / EQ17_PNG),
-            plot_balance(record, out / BALANCE_PNG, band_m)]
+            plot_balance(record, out / BALANCE_PNG, band_m), plot_path(record, out / PATH_PNG)]

@@ -51,7 +51,8 @@ def test_skate_run_json_summary_and_files(tmp_path, capsys, drawn_png):
     tick = columns['time_s'][-1] - columns['time_s'][-2]
     gap = abs(summary['distance_m'] - columns['x_m'][-1])
     assert gap <= 2.0 * tick * max(abs(columns['vx_mps'][-1]), 0.01), gap
-    for name in ('d_path.png', 'speed.png', 'gait_step.png', 'eq17.png', 'balance.png'):
+    for name in ('d_path.png', 'speed.png', 'gait_step.png', 'eq17.png', 'balance.png',
+                 'path.png'):
         drawn_png(tmp_path / name)
     # The targets in force at each sample are in the CSV: the default run's, constant.
     assert set(columns['target_speed_mps']) == {summary['target_speed_mps']}

@@ -12,13 +12,16 @@ import matplotlib
 import numpy as np
 import pytest
 
+from skate_ros.course import COURSE, COURSE_DURATION_S
 from skate_ros.csvio import read_run_csv, write_run_csv
 from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
 from skate_ros.plots import (
+    draw_path,
     plot_balance,
     plot_d_path,
     plot_eq17,
     plot_gait_step,
+    plot_path,
     plot_run,
     plot_speed,
     stroke_starts,
@@ -116,17 +119,17 @@ def test_the_png_check_fails_on_a_figure_without_data(tmp_path, drawn_png):
         drawn_png(blank)
 
 
-def test_plot_run_writes_five_pngs(record, tmp_path, drawn_png):
-    """plot_run writes d_path, speed, gait_step, eq17 and balance PNGs, each with data."""
+def test_plot_run_writes_six_pngs(record, tmp_path, drawn_png):
+    """plot_run writes d_path, speed, gait_step, eq17, balance and path PNGs, with data."""
     paths = plot_run(record, tmp_path / 'plots', band_m=(0.015, 0.08))
     assert [p.name for p in paths] == ['d_path.png', 'speed.png', 'gait_step.png',
-                                       'eq17.png', 'balance.png']
+                                       'eq17.png', 'balance.png', 'path.png']
     for p in paths:
         drawn_png(p)
 
 
 @pytest.mark.parametrize('plot', [plot_speed, plot_gait_step, plot_eq17, plot_balance,
-                                  fig7_fig8_run, overlay_model_vs_sim])
+                                  plot_path, fig7_fig8_run, overlay_model_vs_sim])
 def test_plots_from_csv_columns(plot, csv_columns, tmp_path, drawn_png):
     """Every plot also draws from the CSV's columns."""
     drawn_png(plot(csv_columns, tmp_path / f'{plot.__name__}.png'))
@@ -159,3 +162,37 @@ def test_eq17_plot_tolerates_all_nan_angles(csv_columns, tmp_path, drawn_png):
     cols['eq17_beta'] = np.full_like(cols['time_s'], math.nan)
     cols['eq17_F_p'] = np.zeros_like(cols['time_s'])
     drawn_png(plot_eq17(cols, tmp_path / 'nan.png'))
+
+
+def test_the_path_is_drawn_to_scale_with_where_the_targets_put_it(tmp_path, drawn_png):
+    """
+    Seen from above, equal axes in m: a track that runs 1 m right of the course's.
+
+    The dashed path of the targets ends where the course's geometry puts it (15.33,
+    8.33) m; the track is drawn as recorded; a record without the target columns (an
+    older CSV) draws the track alone.
+    """
+    import matplotlib.pyplot as plt
+    t = np.arange(0.0, COURSE_DURATION_S, 0.05)
+    poses = np.array([COURSE.pose_at(tk) for tk in t])
+    speed, yaw = COURSE.targets(t)
+    cols = {'time_s': t, 'x_m': poses[:, 0], 'y_m': poses[:, 1] - np.minimum(t / 10, 1.0),
+            'qx': 0 * t, 'qy': 0 * t, 'qz': np.sin(poses[:, 2] / 2),
+            'qw': np.cos(poses[:, 2] / 2), 'target_speed_mps': speed,
+            'target_yaw_rate_radps': yaw}
+    fig, ax = plt.subplots()
+    plan = draw_path(ax, cols)
+    assert plan[-1, :2] == pytest.approx(COURSE.pose_at(t[-1])[:2], abs=0.05)
+    assert ax.get_aspect() == 1.0
+    assert '[m]' in ax.get_xlabel() and 'forward' in ax.get_xlabel()
+    assert '[m]' in ax.get_ylabel() and 'left' in ax.get_ylabel()
+    dashed = [ln for ln in ax.get_lines() if ln.get_linestyle() == '--']
+    assert len(dashed) == 1 and dashed[0].get_xydata()[-1] == pytest.approx(plan[-1, :2])
+    track = ax.get_lines()[0].get_xydata()
+    assert track[-1] == pytest.approx((poses[-1, 0], poses[-1, 1] - 1.0))
+    plt.close(fig)
+    drawn_png(plot_path(cols, tmp_path / 'path.png'))
+    old = {k: v for k, v in cols.items() if not k.startswith('target_')}
+    fig, ax = plt.subplots()
+    assert draw_path(ax, old) is None
+    plt.close(fig)
