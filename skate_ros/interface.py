@@ -158,7 +158,8 @@ SIM_NODE = NodeInterface(
                   'physics rate', 1.0, 2000.0),
         Parameter('real_time_factor', 1.0, 'sim seconds per wall second; 0: as fast as '
                   'possible', 0.0, 100.0),
-        Parameter('gui', False, 'open the pybullet GUI', read_only=True),
+        Parameter('gui', False, 'open the pybullet GUI, its camera following the skater '
+                  '(docs/viewer.md)', read_only=True),
         Parameter('publish_clock', True, 'publish sim time on /clock'),
         Parameter('step_count', 10, 'physics steps that ~/step advances', 1, 100000),
         Parameter('lockstep', True, 'wait for the answer to each sample of a controller that '

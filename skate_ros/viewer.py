@@ -3,9 +3,10 @@ A view of a run that a person can watch: pybullet's GUI, the camera following th
 
 With ``skate run --gui`` (and sim_node's ``gui``) the world opens pybullet's window. This
 module makes it worth looking at: the debug panels and the synthetic-camera previews are
-hidden, the camera follows the torso at about 1.2 m, the torso's trail and the commanded
-heading are drawn as debug lines, and the run is paced at real time. It only looks: it
-reads the world's ground truth and draws; it applies nothing to the robot.
+hidden, the camera follows the torso at about 1.2 m, the torso's trail and a heading are
+drawn as debug lines, and the run is paced at real time (sim_node paces itself, by its
+``real_time_factor``, and asks for no pacing here). It only looks: it reads the world's
+ground truth and draws; it applies nothing to the robot.
 """
 
 import math
@@ -55,7 +56,8 @@ class FollowView:
 
         :param time_s: the world's sim time [s].
         :param torso_position: the torso's position in odom [m].
-        :param heading_rad: the commanded heading in odom [rad] (REP 103: 0 along +x).
+        :param heading_rad: the heading to draw in odom [rad] (REP 103: 0 along +x):
+            ``skate run`` the one its yaw-rate targets command, sim_node the torso's.
         """
         c = self.cid
         x, y, z = (float(v) for v in torso_position)
@@ -74,6 +76,14 @@ class FollowView:
                                                physicsClientId=c)
         if self.real_time:
             self._pace(time_s)
+
+    def clear(self) -> None:
+        """Remove the trail and the heading line; start the trail and the pacing afresh."""
+        pb.removeAllUserDebugItems(physicsClientId=self.cid)
+        self._last_trail = None
+        self._last_trail_t = -math.inf
+        self._heading_id = -1
+        self._wall0 = None
 
     def _pace(self, time_s: float) -> None:
         """Sleep until wall time has caught up with sim time since the first update."""

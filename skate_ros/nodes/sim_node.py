@@ -39,6 +39,7 @@ from skate_ros.nodes.overrides import with_physics_rate
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.spin import run
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
+from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
 from std_srvs.srv import SetBool, Trigger
 from tf2_msgs.msg import TFMessage
@@ -111,6 +112,9 @@ class SimNode(Node):
             raise SystemExit(f'sim_node: publish_rate_hz {p["publish_rate_hz"]:g} exceeds the '
                              f'physics rate {physics:g} Hz')
         self.world = SkateWorld(robot, gui=p['gui'])
+        # With the GUI: the camera follows, panels hidden, the trail and the torso's heading
+        # drawn (sim_node has no command to draw). The timer paces the run, not the view.
+        self.view = FollowView(self.world.client_id, real_time=False) if p['gui'] else None
         # Sim time keeps running across ~/reset (the world restarts at 0): /clock never
         # jumps back, which would confuse every node on use_sim_time and the TF buffers.
         self.time_offset = 0.0
@@ -235,6 +239,8 @@ class SimNode(Node):
         finally:
             self.time_offset += self.world.time_s
             self.world.reset()
+            if self.view is not None:
+                self.view.clear()
             self.follower = TrajectoryFollower(self.world.joint_targets)
             self.lockstep.disengage()
             self.resetting = False
@@ -367,6 +373,8 @@ class SimNode(Node):
         pp, po = truth.pose.pose.position, truth.pose.pose.orientation
         pp.x, pp.y, pp.z = t.position.tolist()
         po.x, po.y, po.z, po.w = t.orientation.tolist()
+        if self.view is not None:
+            self.view.update(self.now(), t.position, t.yaw_rad)
         tl, ta = truth.twist.twist.linear, truth.twist.twist.angular
         tl.x, tl.y, tl.z = t.linear_velocity_body.tolist()
         ta.x, ta.y, ta.z = t.angular_velocity_body.tolist()
