@@ -70,7 +70,16 @@ balance:
   load_share_limit_m: 0.008    # largest leg-length difference the loop may use
   capture_gain: 1.0            # landing offset per capture-point offset [-]
   heading_gain: 0.0            # rate the torso is turned back over its skate [1/s]; a
-                               # returning skate lands along the start heading
+                               # returning skate lands along the commanded heading
+  # Turning (a yaw-rate target: skate run --yaw-rate, /cmd_vel angular.z): the commanded
+  # heading integrates the rate, at most turn_lead_limit_rad ahead of the measured one;
+  # each returning skate is set down along it plus rate x turn_lead_s (the outer skate of
+  # the turn with turn_outer_share of that lead), and the torso is turned back over its
+  # skate at turn_heading_gain.
+  turn_heading_gain: 3.0       # [1/s]
+  turn_lead_limit_rad: 0.8     # [rad]
+  turn_lead_s: 1.6             # [s]
+  turn_outer_share: 0.5        # [-]
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
   lean_steer_speed_gain: 0.5   # ... plus this much per m/s of forward speed [rad s²/m²]

@@ -48,6 +48,14 @@ BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'load_share_limit_m': (0.0, 0.03, False, False, 'largest leg-length difference [m]'),
     'capture_gain': (0.0, 3.0, False, False, 'landing offset per capture-point offset'),
     'heading_gain': (0.0, 20.0, False, False, 'rate the torso turns back over a skate'),
+    'turn_heading_gain': (0.0, 20.0, False, False,
+                          'rate the torso turns back over a skate while turning [1/s]'),
+    'turn_lead_limit_rad': (0.0, 1.0, False, False,
+                            'most the commanded heading leads the measured [rad]'),
+    'turn_lead_s': (0.0, 5.0, False, False,
+                    'a landing skate is set this far ahead along the asked rate [s]'),
+    'turn_outer_share': (0.0, 1.0, False, False,
+                         "share of that lead the turn's outer skate lands with"),
     'steer_limit_rad': (0.0, 0.8, False, False, 'largest steering of the stance skate'),
     'lean_steer_gain': (0.0, 5.0, False, False, 'stance steering per lateral CoM speed'),
     'lean_steer_speed_gain': (0.0, 5.0, False, False,
@@ -103,6 +111,10 @@ class BalanceParams:
     load_share_limit_m: float
     capture_gain: float
     heading_gain: float
+    turn_heading_gain: float
+    turn_lead_limit_rad: float
+    turn_lead_s: float
+    turn_outer_share: float
     steer_limit_rad: float
     lean_steer_gain: float
     lean_steer_speed_gain: float

@@ -41,6 +41,7 @@ class GaitCommand(NamedTuple):
     capture_inside_m: float = float('nan')   # capture point inside the stance line [m]
     holding: bool = False                    # the lift-off is held for balance
     roll_rad: float = 0.0                    # the IMU's torso roll [rad]
+    heading_rad: float = 0.0                 # the commanded heading (odom, unwrapped) [rad]
 
 
 class DShapeGait:
@@ -93,6 +94,11 @@ class DShapeGait:
         # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
         # the parameter's. Kept across reset(): it is the driver's, not the gait's state.
         self.target_speed_mps = getattr(self, 'target_speed_mps', None)
+        # A driver's yaw-rate target [rad/s] (REP 103: + turns left); None: straight on.
+        self.target_yaw_rate_radps = getattr(self, 'target_yaw_rate_radps', None)
+        self._heading = 0.0         # the commanded heading [rad], odom, unwrapped
+        self._yaw = None            # the IMU's heading, unwrapped [rad]
+        self._land_rel = 0.0
         self._q_prev = None
         self._names_seen = None
         self.last_legs = None       # the leg frames of the last tick's encoders
@@ -168,6 +174,7 @@ class DShapeGait:
             # balance loops run as in double support, though the clock runs on.
             ph = ph._replace(in_air=False, ground_phase=1.0, air_phase=0.0)
         sense = self._sense(imu, joints, ph, dt)
+        self._land_rel = self._steer_heading(time_s, sense.yaw, scale, speed_mps)
         c_target = self._plan_com(ph, scale)
         feet, yaws, splay, delta = self._place_feet(time_s, ph, scale, sense, c_target,
                                                     foot_forces, speed_mps)
@@ -177,7 +184,7 @@ class DShapeGait:
         return GaitCommand(positions=positions, velocities=velocities, phase=ph,
                            splay_rad=splay, feet_level=feet, load_delta_m=delta,
                            capture_inside_m=self._capture_inside, holding=self._holding,
-                           roll_rad=sense.roll)
+                           roll_rad=sense.roll, heading_rad=self._heading)
 
     # -- the steps of one tick ------------------------------------------------------------
     def _tick_period(self, time_s: float) -> float:
@@ -349,27 +356,64 @@ class DShapeGait:
             push: np.array([com[0] - offset.back, com[1] + y_push,
                             z_foot + offset.up + delta / 2.0]),
         }
-        yaws = self._skate_yaws(ph, sense.yaw, world_yaw)
+        yaws = self._skate_yaws(ph, world_yaw)
         splay = yaw_push if not ph.in_air else self._splay
         return feet, yaws, splay, delta
 
-    def _skate_yaws(self, ph: GaitPhase, imu_yaw: float,
-                    world_yaw: Mapping[str, float]) -> Dict[str, float]:
+    def _steer_heading(self, time_s: float, imu_yaw: float, scale: float,
+                       speed_mps: float) -> float:
+        """
+        Integrate the commanded heading; return the landing skate's yaw to the torso [rad].
+
+        The commanded heading (odom, unwrapped) integrates the driver's yaw rate while the
+        gait strokes, held within ``turn_lead_limit_rad`` of the IMU's (unwrapped) heading
+        so that it cannot wind up ahead of a skater that turns slower than asked. A skate
+        in the air is set down along it, plus the rate times ``turn_lead_s`` (where the
+        heading will be by the time the skate carries the skater). From the start the rate
+        is taken in only once the strokes are full-size, over a second ``start_ramp_s``,
+        and with the speed (a smoothstep of it over ``push_full_speed_mps``): turned
+        skates set down while the strokes grew threw the skater over (6 of 16 seeds).
+        """
+        if self._yaw is None:
+            self._yaw = imu_yaw
+        else:
+            self._yaw += math.remainder(imu_yaw - self._yaw, 2 * math.pi)
+        rate = self.target_yaw_rate_radps or 0.0
+        p = self.params
+        if rate and p.push_full_speed_mps > 0.0:
+            rate *= smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps)
+        if rate and p.start_ramp_s > 0.0:
+            rate *= smoothstep(time_s / p.start_ramp_s - 1.0)
+        if scale > 0.0:
+            self._heading += rate * self.dt
+        lim = self.balance.turn_lead_limit_rad
+        self._heading = min(max(self._heading, self._yaw - lim), self._yaw + lim)
+        return self._heading + rate * self.balance.turn_lead_s - self._yaw
+
+    def _skate_yaws(self, ph: GaitPhase, world_yaw: Mapping[str, float]) -> Dict[str, float]:
         """
         Return each skate's yaw relative to the torso [rad].
 
-        A skate in the air is set down pointing along the start heading (IMU yaw); a skate
-        on the floor holds its heading in the world while the torso is turned back over it,
-        its relative yaw decaying at heading_gain [1/s].
+        A skate in the air is set down pointing along the commanded heading (the start
+        heading while no turn was asked; see :meth:`_steer_heading`); a skate on the floor
+        holds its heading in the world while the torso is turned back over it, its
+        relative yaw decaying at heading_gain [1/s] (turn_heading_gain while turning).
         """
         b, push = self.balance, ph.pushing
-        limit = b.steer_limit_rad * 2
+        land = self._land_rel
+        limit = max(b.steer_limit_rad * 2, abs(land))
+        rate = self.target_yaw_rate_radps or 0.0
+        if rate and SIGN[push] * land < 0.0:
+            # The skate on the outside of the turn lands with a share of the lead only:
+            # set down along the full lead, the skater fell over it to the outside.
+            land *= b.turn_outer_share
+        gain = b.turn_heading_gain if rate else b.heading_gain
         for side in SIDES:
             if ph.in_air and side == push:
                 w = smoothstep(ph.air_phase / 0.7)
-                rel = (1 - w) * self._rel_lift + w * (-imu_yaw)
+                rel = (1 - w) * self._rel_lift + w * land
             else:
-                rel = self._rel_yaw[side] - b.heading_gain * self._rel_yaw[side] * self.dt
+                rel = self._rel_yaw[side] - gain * self._rel_yaw[side] * self.dt
             self._rel_yaw[side] = min(max(rel, -limit), limit)
         if not ph.in_air:
             self._rel_lift = self._rel_yaw[push]

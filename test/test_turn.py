@@ -1,0 +1,77 @@
+"""Turning: a yaw-rate target turns the skater the way it asks, and nothing winds up."""
+
+import math
+
+import pytest
+
+from skate_ros.gait.skating import DShapeGait
+from skate_ros.robot import load_robot
+from skate_ros.runner import run_skating, RunOptions
+from skate_ros.world import SkateWorld
+
+
+@pytest.fixture(scope='module')
+def robot():
+    return load_robot()
+
+
+@pytest.mark.parametrize('rate, seed', [(0.3, 1), (-0.3, 2)])
+def test_a_yaw_rate_turns_the_skater_that_way_without_a_fall(rate, seed):
+    # From rest at 0.4 m/s, asked for 0.3 rad/s from the start: the rate implies 3.6 rad
+    # (206°) in 12 s; it must turn at least 90° that way (the strokes need seconds to
+    # grow from standing), and not fall.
+    summary, _ = run_skating(RunOptions(duration_s=12.0, seed=seed, target_speed_mps=0.4,
+                                        target_yaw_rate_radps=rate))
+    assert not summary['fell'], summary['fell_at_s']
+    assert math.copysign(1.0, rate) * summary['heading_change_deg'] >= 90.0, summary
+    # The torso went round a curve, not on the spot: it skated at least 2 m.
+    assert summary['distance_m'] ** 2 + summary['lateral_m'] ** 2 >= 4.0
+
+
+def test_without_a_yaw_rate_the_heading_holds():
+    summary, _ = run_skating(RunOptions(duration_s=12.0, seed=1, target_speed_mps=0.4))
+    assert not summary['fell']
+    assert abs(summary['heading_change_deg']) <= 20.0, summary['heading_change_deg']
+
+
+def _standing_inputs(robot):
+    """Return the readouts of the robot standing still (its IMU never turns)."""
+    with SkateWorld(robot) as world:
+        world.step(200)
+        feet = world.foot_states()
+        return (world.imu(), world.joint_state(),
+                {s: f.normal_force for s, f in feet.items()})
+
+
+def test_the_commanded_heading_does_not_wind_up_ahead_of_a_skater_that_does_not_turn(robot):
+    # The IMU says the skater never turns: the landing skates are never asked to point
+    # more than turn_lead_limit_rad + rate x turn_lead_s round, however long it goes on.
+    gait = DShapeGait(robot)
+    gait.target_yaw_rate_radps = 0.5
+    imu, joints, forces = _standing_inputs(robot)
+    b = gait.balance
+    bound = b.turn_lead_limit_rad + 0.5 * b.turn_lead_s
+    landing = []
+    for k in range(int(30.0 / gait.dt)):
+        cmd = gait.command(k * gait.dt, imu, joints, forces, 0.4)
+        landing.append(gait._land_rel)
+    assert max(landing) == pytest.approx(bound, abs=1e-3)
+    assert cmd.heading_rad == pytest.approx(b.turn_lead_limit_rad, abs=1e-3)
+
+
+def test_the_outer_skate_lands_with_a_share_of_the_lead(robot):
+    # Turning left, the right skate is the outer one: set down with turn_outer_share of
+    # the lead the left one gets.
+    gait = DShapeGait(robot)
+    gait.target_yaw_rate_radps = 0.3
+    imu, joints, forces = _standing_inputs(robot)
+    landed = {}
+    for k in range(int(12.0 / gait.dt)):
+        cmd = gait.command(k * gait.dt, imu, joints, forces, 0.4)
+        ph = cmd.phase
+        if ph.in_air and ph.air_phase > 0.75:
+            landed[ph.pushing] = (gait._rel_yaw[ph.pushing], gait._land_rel)
+    (left, lead_l), (right, lead_r) = landed['left'], landed['right']
+    assert left == pytest.approx(lead_l)
+    assert right == pytest.approx(gait.balance.turn_outer_share * lead_r)
+    assert left > 0.0 and right > 0.0
