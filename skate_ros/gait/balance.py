@@ -36,7 +36,8 @@ from skate_ros.gait.params import BalanceParams
 
 def roll_pitch_yaw(q: np.ndarray) -> Tuple[float, float, float]:
     """Return (roll, pitch, yaw) [rad] of the quaternion ``q`` = (x, y, z, w), ZYX order."""
-    x, y, z, w = q
+    # Python floats: the same arithmetic as on numpy's scalars, at a fraction of the cost.
+    x, y, z, w = q.tolist() if type(q) is np.ndarray else q
     roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
     yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
@@ -95,7 +96,16 @@ class TiltCompensation:
     def update_rows(self, roll: float, pitch: float,
                     single_support: bool = False) -> Tuple[tuple, tuple, tuple]:
         """Do :meth:`update`; return R as a tuple of rows (also kept in ``rows``)."""
-        self.roll, self.pitch = self.filter(np.array((roll, pitch))).tolist()
+        # The filter's step on the pair, in scalar maths (the same operations it does on an
+        # array); its value stays the array (roll, pitch) that others read and restore.
+        f = self.filter
+        if f.value is None:
+            r, p = float(roll), float(pitch)
+        else:
+            r0, p0 = f.value.tolist()
+            r, p = r0 + f.alpha * (roll - r0), p0 + f.alpha * (pitch - p0)
+        f.value = np.array((r, p))
+        self.roll, self.pitch = r, p
         k_roll = -self.single_gain if single_support else self.gain
         # Ry(b)·Rx(a), written out.
         a, b = -k_roll * self.roll, -self.gain * self.pitch
