@@ -20,8 +20,7 @@ import numpy as np
 import pybullet as pb
 
 from skate_ros.odometry import OdometryIntegrator
-from skate_ros.readouts import (FootState, ImuSample, JointReadout, quat_to_matrix,
-                                TorsoState, WheelOdometry)
+from skate_ros.readouts import FootState, ImuSample, JointReadout, TorsoState, WheelOdometry
 from skate_ros.robot import load_robot, Robot, SIDES, WHEELS
 
 Targets = Union[Mapping[str, float], Sequence[float], np.ndarray]
@@ -330,25 +329,12 @@ class SkateWorld:
 
     def torso_state(self) -> TorsoState:
         """Return the torso's true pose and twist (odom frame and base_link)."""
-        return self._torso_and_rotation()[0]
-
-    def _torso_and_rotation(self) -> Tuple[TorsoState, np.ndarray]:
-        """Return the torso state and its rotation matrix, read once per physics step."""
         if self._torso is None or self._torso[0] != self.steps:
-            t, rot = self._read_torso()
-            self._torso = (self.steps, t, rot)
-        return self._torso[1], self._torso[2]
-
-    def _read_torso(self) -> Tuple[TorsoState, np.ndarray]:
-        c = self._cid
-        pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
-        lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)
-        rot = quat_to_matrix(orn)
-        v = np.array(pos + orn + lin + ang)
-        body = v[7:13].reshape(2, 3) @ rot
-        return TorsoState(position=v[0:3], orientation=v[3:7], linear_velocity=v[7:10],
-                          angular_velocity=v[10:13], linear_velocity_body=body[0],
-                          angular_velocity_body=body[1]), rot
+            c = self._cid
+            pos, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=c)
+            lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)
+            self._torso = (self.steps, TorsoState(pos + orn + lin + ang))
+        return self._torso[1]
 
     def imu(self) -> ImuSample:
         """
@@ -358,20 +344,20 @@ class SkateWorld:
         (an IMU's anti-alias averaging: the velocity change over that window) minus
         gravity, in imu_link; at rest it reads +g along the torso's z axis.
         """
-        t, rot = self._torso_and_rotation()
+        t = self.torso_state()
         window = self._accel_window
         v0, v1 = self._v_window_start, self._v_last
         g = self.robot.gravity_mps2
         if window > 0:
-            accel = np.array([(v1[0] - v0[0]) / window, (v1[1] - v0[1]) / window,
-                              (v1[2] - v0[2]) / window + g])
+            accel = ((v1[0] - v0[0]) / window, (v1[1] - v0[1]) / window,
+                     (v1[2] - v0[2]) / window + g)
         else:
-            accel = np.array([0.0, 0.0, g])
+            accel = (0.0, 0.0, g)
         self._v_window_start = v1
         self._accel_window = 0.0
         return ImuSample(stamp_s=self.time_s, orientation=t.orientation,
-                         angular_velocity=t.angular_velocity_body,
-                         linear_acceleration=accel @ rot,
+                         angular_velocity=np.array(t.in_body(t.values[10:13])),
+                         linear_acceleration=np.array(t.in_body(accel)),
                          accel_window_s=window)
 
     def foot_states(self) -> Dict[str, FootState]:
@@ -386,7 +372,7 @@ class SkateWorld:
         c = self._cid
         if self._contact_window == 0:
             self._normal_loads()        # no step since the last read: this instant's contact
-        window = self._contact_window
+        inv = 1.0 / self._contact_window
         sums = self._contact_sums
         counts = self._contact_counts
         self._contact_sums = ([0.0] * 8, [0.0] * 8)
@@ -399,27 +385,23 @@ class SkateWorld:
         for k, s in enumerate(SIDES):
             foot, front, rear = links[3 * k:3 * k + 3]
             ax, ay, az = foot[4]
-            qx, qy, qz, qw = foot[5]
+            qx, qy, qz, qw = orn = foot[5]
             # The foot's x axis in odom: the first column of its rotation matrix.
-            axis = (1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy + qz * qw),
-                    2 * (qx * qz - qy * qw))
-            inv = 1.0 / window
-            fx, fy, fz, mx, my, mz, cx, cy = [v * inv for v in sums[k]]
+            ux, uy = 1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy + qz * qw)
+            uz = 2 * (qx * qz - qy * qw)
+            a = sums[k]
+            fx, fy, fz = a[0] * inv, a[1] * inv, a[2] * inv
+            mx, my, mz = a[3] * inv, a[4] * inv, a[5] * inv
             # moment about the ankle = moment about the origin − ankle × force
             if fz > 1e-6:
-                cop_x, cop_y, cop_z = cx / fz, cy / fz, 0.0
+                cop = (a[6] * inv / fz, a[7] * inv / fz, 0.0)
             else:
-                cop_x = cop_y = cop_z = math.nan
-            # One array for the sample's vectors; the fields are views of it.
-            v = np.array((fx, fy, fz, mx - (ay * fz - az * fy), my - (az * fx - ax * fz),
-                          mz - (ax * fy - ay * fx), cop_x, cop_y, cop_z, ax, ay, az,
-                          qx, qy, qz, qw) + axis)
-            out[s] = FootState(side=s, force=v[0:3], torque=v[3:6], cop=v[6:9],
-                               contacts=counts[k], ankle_position=v[9:12],
-                               orientation=v[12:16], yaw_rad=math.atan2(axis[1], axis[0]),
-                               axis=v[16:19],
-                               clearance_m=min(front[0][2], rear[0][2]) - radius,
-                               wheel_rates=(wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
+                cop = (math.nan, math.nan, math.nan)
+            out[s] = FootState(
+                s, (fx, fy, fz, mx - (ay * fz - az * fy), my - (az * fx - ax * fz),
+                    mz - (ax * fy - ay * fx)) + cop + foot[4] + orn + (ux, uy, uz),
+                counts[k], math.atan2(uy, ux), min(front[0][2], rear[0][2]) - radius,
+                (wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
         return out
 
     def odometry(self) -> WheelOdometry:
