@@ -21,7 +21,7 @@ physically consistent model's ÿ (skate_ros.model.consistent_y_ddot).
 """
 
 import math
-from typing import Dict, Mapping, Optional, Sequence
+from typing import Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -32,6 +32,7 @@ from skate_ros.model import agreement, consistent_y_ddot, ModelConstants, paper_
 from skate_ros.robot import Robot, SIDES
 
 THETA_DDOT_CUTOFF_HZ = 10.0
+KEEP_SAMPLES = 1024     # observe_readouts' samples evaluated in one batch, at most
 LABELS = ('F_p', 'alpha', 'beta', 'theta_ddot', 'A', 'B_theta_ddot', 'C', 'y_ddot_model',
           'y_ddot_measured')
 
@@ -63,10 +64,11 @@ class Eq17Monitor:
     Estimates equation (17)'s inputs and terms per sample, and their agreement over a run.
 
     Two ways in: :meth:`estimate` (or :meth:`update`) returns one sample's terms at once,
-    as the ROS monitor node publishes them; :meth:`observe` only records the sample's
-    inputs, and :attr:`history` evaluates the model over all of them in one vectorised
-    pass (the in-process run, which needs the terms only for its record and summary). Both
-    keep the same estimator state and give the same numbers.
+    as the ROS monitor node publishes them; :meth:`observe_readouts` only keeps the
+    sample's readouts, and the estimators and the model run over all the kept samples in
+    one vectorised pass when :attr:`history` (or any other method) next needs them (the
+    in-process run, which needs the terms only for its record and summary). Both keep the
+    same estimator state and give the same numbers, to rounding.
     """
 
     def __init__(self, robot: Robot, dt: float, kin: Optional[LegKinematics] = None) -> None:
@@ -94,6 +96,7 @@ class Eq17Monitor:
         self._force_filter = LowPass(THETA_DDOT_CUTOFF_HZ, self.dt)
         self._inputs: Dict[str, list] = {k: [] for k in INPUTS}
         self._terms_cache: Optional[Dict[str, np.ndarray]] = None
+        self._kept: List[tuple] = []     # observe_readouts' samples (RAW), not yet evaluated
 
     def skate_axes(self, leg_positions: Mapping[str, float],
                    orientation: Sequence[float]) -> Dict[str, np.ndarray]:
@@ -129,6 +132,7 @@ class Eq17Monitor:
         :param torso_velocity: the torso's velocity in odom [m/s].
         :param torso_yaw: the torso's heading [rad], for travel below 0.05 m/s.
         """
+        self._evaluate_kept()
         push = pushing_side(step)
         vx, vy = float(torso_velocity[0]), float(torso_velocity[1])
         speed = math.hypot(vx, vy)
@@ -188,8 +192,75 @@ class Eq17Monitor:
 
     def observe_readouts(self, phase, torso, joints, feet, imu,
                          legs: Optional[LegFrames] = None) -> None:
-        """Record a sample from the world's readouts without evaluating the model yet."""
-        self.observe(*self._readout_args(phase, torso, joints, feet, imu, legs))
+        """
+        Keep a sample of the world's readouts; the estimators run on it later, in a batch.
+
+        The arguments are :meth:`update`'s (SkateWorld's readouts); the sample's inputs
+        and terms appear in :attr:`history`, as :meth:`observe` would have made them.
+        """
+        if legs is None:
+            legs = self.kin.frames(*([joints.positions[joints.names.index(n)] for n in names]
+                                     for names in self._leg_names))
+        (lx, _, _), (ly, _, _), (lz, _, _) = legs.feet[0]
+        (rx, _, _), (ry, _, _), (rz, _, _) = legs.feet[1]
+        fl, fr, tv = feet['left'].values, feet['right'].values, torso.values
+        self._kept.append((phase.step, fl[0], fl[1], fr[0], fr[1]) + feet['left'].wheel_rates
+                          + feet['right'].wheel_rates + tv[7:9] + tv[3:7]
+                          + tuple(imu.orientation.tolist()) + (lx, ly, lz, rx, ry, rz))
+        if len(self._kept) == KEEP_SAMPLES:
+            self._evaluate_kept()
+
+    def _evaluate_kept(self) -> None:
+        """Run the estimators over the samples :meth:`observe_readouts` kept, in one pass."""
+        if not self._kept:
+            return
+        r = np.array(self._kept, dtype=float).T
+        self._kept = []
+        (step, lfx, lfy, rfx, rfy, lw0, lw1, rw0, rw1, vx, vy, tqx, tqy, tqz, tqw,
+         qx, qy, qz, qw, lx, ly, lz, rx, ry, rz) = r
+        right, left = np.isin(step, (1, 2)), np.isin(step, (4, 5))
+        push = right | left
+        # The travel direction: the torso's horizontal velocity, its heading when slow.
+        speed = np.hypot(vx, vy)
+        moving = speed > 0.05
+        safe = np.where(moving, speed, 1.0)
+        yaw = np.arctan2(2.0 * (tqx * tqy + tqz * tqw), 1.0 - 2.0 * (tqy * tqy + tqz * tqz))
+        tx = np.where(moving, vx / safe, np.cos(yaw))
+        ty = np.where(moving, vy / safe, np.sin(yaw))
+        # The pushing skate's long axis in odom (the IMU attitude's rotation of its foot's
+        # x axis; the ground plane's part) and its contact force.
+        fx, fy, fz = np.where(right, rx, lx), np.where(right, ry, ly), np.where(right, rz, lz)
+        ax = ((1 - 2 * (qy * qy + qz * qz)) * fx + 2 * (qx * qy - qz * qw) * fy
+              + 2 * (qx * qz + qy * qw) * fz)
+        ay = (2 * (qx * qy + qz * qw) * fx + (1 - 2 * (qx * qx + qz * qz)) * fy
+              + 2 * (qy * qz - qx * qw) * fz)
+        px, py = np.where(right, rfx, lfx), np.where(right, rfy, lfy)
+        f_p = np.where(push, np.hypot(px, py), 0.0)
+        alpha = np.where(push & (f_p > 1e-3), _ground_angles(px, py, ax, ay), np.nan)
+        beta = np.where(push, _ground_angles(ax, ay, tx, ty), np.nan)
+        # θ̈: each skate's mean wheel rate differenced against its own last one.
+        rate_l, rate_r = 0.5 * (lw0 + lw1), 0.5 * (rw0 + rw1)
+        ref_left = np.isin(step, (1, 2, 3))
+        last = self._rate_prev
+        prev_l = np.concatenate(([last.get('left', np.nan)], rate_l[:-1]))
+        prev_r = np.concatenate(([last.get('right', np.nan)], rate_r[:-1]))
+        raw = (np.where(ref_left, rate_l, rate_r) - np.where(ref_left, prev_l, prev_r)) / self.dt
+        if not last:
+            raw[0] = 0.0
+        self._rate_prev = {'left': float(rate_l[-1]), 'right': float(rate_r[-1])}
+        v_travel = vx * tx + vy * ty
+        acc = np.diff(v_travel, prepend=np.nan if self._vel_prev is None
+                      else self._vel_prev) / self.dt
+        if self._vel_prev is None:
+            acc[0] = 0.0
+        self._vel_prev = float(v_travel[-1])
+        net = (lfx + rfx) * tx + (lfy + rfy) * ty
+        inputs = (f_p, alpha, beta, self._theta_filter.series(raw),
+                  self._acc_filter.series(acc),
+                  self._force_filter.series(net / self.consts.mass_kg))
+        for k, v in zip(INPUTS, inputs):
+            self._inputs[k].extend(v.tolist())
+        self._terms_cache = None
 
     def _readout_args(self, phase, torso, joints, feet, imu, legs) -> tuple:
         if legs is None:
@@ -204,6 +275,7 @@ class Eq17Monitor:
     @property
     def history(self) -> Dict[str, np.ndarray]:
         """Return every sample's inputs and terms so far as arrays, by label (``LABELS``)."""
+        self._evaluate_kept()
         if self._terms_cache is None:
             inputs = {k: np.asarray(v, dtype=float) for k, v in self._inputs.items()}
             self._terms_cache = _model_terms(self.consts, inputs)
@@ -221,6 +293,16 @@ class Eq17Monitor:
 
 
 INPUTS = ('F_p', 'alpha', 'beta', 'theta_ddot', 'y_ddot_measured', 'y_ddot_contact')
+
+
+def _ground_angles(ux: np.ndarray, uy: np.ndarray, vx: np.ndarray,
+                   vy: np.ndarray) -> np.ndarray:
+    """Return :func:`ground_angle` [rad] of the lines (ux, uy) and (vx, vy), elementwise."""
+    na, nb = np.hypot(ux, uy), np.hypot(vx, vy)
+    ok = (na >= 1e-9) & (nb >= 1e-9)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        cos = np.minimum(1.0, np.abs(ux * vx + uy * vy) / (na * nb))
+    return np.where(ok, np.arccos(np.where(ok, cos, 1.0)), np.nan)
 
 
 def _model_terms(consts: ModelConstants, inputs: Mapping[str, ArrayLike]) -> dict:

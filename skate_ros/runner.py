@@ -115,6 +115,9 @@ BASE_COLUMNS = (
 INTEGER_COLUMNS = ('step', 'pushing_right', 'holding', 'foot_in_air')
 
 
+KEEP_TICKS = 1024    # ticks of readouts kept for one batch (the servos' work)
+
+
 class SkateRun:
     """
     A world, a gait and the equation-(17) monitor, run together in one process.
@@ -184,6 +187,7 @@ class SkateRun:
         self._air_ticks = 0
         self._max_tilt = 0.0
         self._work_j = 0.0
+        self._power: List[tuple] = []     # each tick's joint efforts and rates, for _work_j
         self.fell_at: Optional[float] = None
         self._wall = 0.0
         self._mass_g = self.robot.total_mass_kg * self.robot.gravity_mps2
@@ -208,27 +212,29 @@ class SkateRun:
         imu = w.imu()
         joints = w.joint_state()
         feet = w.foot_states()
+        left, right = feet['left'], feet['right']
         odom = w.odometry()
         cmd = g.command(w.time_s, imu, joints,
-                        {'left': feet['left'].normal_force,
-                         'right': feet['right'].normal_force}, odom.speed)
+                        {'left': left.normal_force, 'right': right.normal_force}, odom.speed)
         w.set_joint_targets(cmd.positions, cmd.velocities)
         self.last_command = cmd
         torso = w.torso_state()
         legs = g.last_legs
+        # The monitor's estimators and the servos' work (the cost of transport) run in
+        # batches of ticks, vectorised.
         self.monitor.observe_readouts(cmd.phase, torso, joints, feet, imu, legs)
-        in_air = feet['left'].in_air() or feet['right'].in_air()
+        self._power.append((joints.efforts, joints.velocities))
+        if len(self._power) == KEEP_TICKS:
+            self._add_work()
+        in_air = left.in_air() or right.in_air()
         self._air_ticks += in_air
         tilt = torso.tilt_rad
         if tilt > self._max_tilt:
             self._max_tilt = tilt
-        # The servos' positive mechanical work (cost of transport), at the control rate.
-        power = joints.efforts[:12] * joints.velocities[:12]
-        self._work_j += float(np.maximum(power, 0.0).sum()) * self._tick_s
         if self.tick_index % self._every == 0:
             self._sample(w.time_s, torso, joints, feet, cmd, odom, legs, in_air, tilt)
         b = g.balance
-        if (tilt > b.fallen_tilt_rad or torso.position[2] < b.fallen_height_m
+        if (tilt > b.fallen_tilt_rad or torso.values[2] < b.fallen_height_m
                 or w.other_contacts()):
             if self.fell_at is None:
                 self.fell_at = w.time_s
@@ -248,7 +254,15 @@ class SkateRun:
         rows = np.asarray(self._tick_rows, dtype=int)
         for k, v in terms.items():
             self.record.set_column(f'eq17_{k}', np.asarray(v, dtype=float)[rows])
+        self._add_work()
         return self._summary()
+
+    def _add_work(self) -> None:
+        """Add the servos' positive mechanical work [J] over the ticks kept in ``_power``."""
+        if self._power:
+            efforts, rates = (np.array(v)[:, :12] for v in zip(*self._power))
+            self._work_j += float(np.maximum(efforts * rates, 0.0).sum()) * self._tick_s
+            self._power = []
 
     def run(self, progress: Optional[Callable[[float], None]] = None) -> dict:
         """Run to the end (or the first fall) and return the summary."""
@@ -265,12 +279,11 @@ class SkateRun:
         push = cmd.phase.pushing
         ax, ay, az = legs.ankles[0 if push == 'left' else 1]
         hx, hy, hz = self._hips[push]
-        p, q, v = torso.position, torso.orientation, torso.linear_velocity
+        x, y, z, qx, qy, qz, qw, vx, vy, vz, _, _, wz = torso.values
         row = self.record.row()
         row[:len(BASE_COLUMNS)] = (
-            t, cmd.phase.step, p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2],
-            torso.angular_velocity[2], math.degrees(tilt), odom.x, odom.speed,
-            push == 'right', ax - hx, ay - hy, az - hz, cmd.splay_rad,
+            t, cmd.phase.step, x, y, z, qx, qy, qz, qw, vx, vy, vz, wz, math.degrees(tilt),
+            odom.x, odom.speed, push == 'right', ax - hx, ay - hy, az - hz, cmd.splay_rad,
             cmd.capture_inside_m, cmd.holding, math.degrees(cmd.roll_rad),
             feet['left'].normal_force, feet['right'].normal_force, in_air)
         j, n = self._joint_col, self._n_joints

@@ -444,3 +444,56 @@ def test_real_gait_history_pushes_only_in_the_pushing_steps():
     assert np.all(np.isnan(np.array(h['alpha'])[between]))
     pushing = ~between & (np.array(h['F_p']) > 1.0)
     assert pushing.sum() > 0.3 * n, 'the pushing steps push'
+
+
+class _Tee:
+    """Feeds each tick's readouts to a monitor that keeps them and to one that estimates."""
+
+    def __init__(self, kept: Eq17Monitor, kept_no_legs: Eq17Monitor, live: Eq17Monitor):
+        self.kept, self.kept_no_legs, self.live = kept, kept_no_legs, live
+        self.terms = []
+
+    def reset(self):
+        for m in (self.kept, self.kept_no_legs, self.live):
+            m.reset()
+
+    def observe_readouts(self, phase, torso, joints, feet, imu, legs=None):
+        self.kept.observe_readouts(phase, torso, joints, feet, imu, legs)
+        self.kept_no_legs.observe_readouts(phase, torso, joints, feet, imu)
+        self.terms.append(self.live.update(phase, torso, joints, feet, imu))
+
+
+def test_kept_readouts_give_the_terms_estimating_each_sample_gives():
+    """
+    The batched estimators (observe_readouts, then history) equal estimate's, sample by sample.
+
+    Over 6 s of the real gait (more samples than one batch holds, so the estimators' state
+    is carried from batch to batch), with and without the gait's leg frames; and estimate
+    called after the batches goes on from where they left off.
+    """
+    run = SkateRun(RunOptions(duration_s=6.0))
+    dt = run.monitor.dt
+    tee = _Tee(run.monitor, Eq17Monitor(run.robot, dt), Eq17Monitor(run.robot, dt))
+    run.monitor = tee
+    try:
+        run.start()
+        while run.tick():
+            pass
+        n = run.tick_index
+        feet, torso = run.world.foot_states(), run.world.torso_state()
+        imu, joints = run.world.imu(), run.world.joint_state()
+    finally:
+        run.close()
+    assert n > 1024
+    phase = run.last_command.phase
+    after = tee.live.update(phase, torso, joints, feet, imu)
+    for monitor in (tee.kept, tee.kept_no_legs):
+        h = monitor.history
+        for key in tee.terms[0]:
+            live = np.array([t[key] for t in tee.terms])
+            assert len(h[key]) == n
+            np.testing.assert_allclose(h[key], live, rtol=1e-9, atol=1e-9, err_msg=key)
+        # One more sample, estimated at once: the same terms as the live monitor's.
+        terms = monitor.update(phase, torso, joints, feet, imu)
+        for key in after:
+            assert terms[key] == pytest.approx(after[key], rel=1e-9, abs=1e-9, nan_ok=True)

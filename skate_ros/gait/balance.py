@@ -27,7 +27,7 @@ The loops, each small (docs/balance.md explains them):
 """
 
 import math
-from typing import Tuple
+from typing import Sequence, Tuple
 
 import numpy as np
 
@@ -62,6 +62,16 @@ class LowPass:
         self.value = x.copy() if self.value is None else self.value + self.alpha * (
             x - self.value)
         return self.value
+
+    def series(self, samples: Sequence[float]) -> np.ndarray:
+        """Feed the scalar ``samples`` in turn; return the filtered values, as calls would."""
+        v, a = self.value, self.alpha
+        out = []
+        for x in np.asarray(samples, dtype=float).tolist():
+            v = x if v is None else v + a * (x - v)
+            out.append(v)
+        self.value = v
+        return np.array(out)
 
 
 class TiltCompensation:
