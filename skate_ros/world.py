@@ -14,7 +14,7 @@ brake in proportion to speed). Wheel joints have no motor and no damping.
 """
 
 import math
-from typing import Dict, Mapping, Optional, Sequence, Tuple, Union
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import pybullet as pb
@@ -24,6 +24,12 @@ from skate_ros.readouts import FootState, ImuSample, JointReadout, TorsoState, W
 from skate_ros.robot import load_robot, Robot, SIDES, WHEELS
 
 Targets = Union[Mapping[str, float], Sequence[float], np.ndarray]
+
+
+def _clip(values: List[float], lower: List[float], upper: List[float]) -> List[float]:
+    """Return finite ``values`` clipped to [lower, upper], as np.clip gives them."""
+    return [v if lo <= v <= hi else (lo if v < lo else hi)
+            for v, lo, hi in zip(values, lower, upper)]
 
 
 class SkateWorld:
@@ -65,12 +71,14 @@ class SkateWorld:
         self._foot_state_links = [self._index[f'{s}_{j}'] for s in SIDES
                                   for j in ('ankle_roll',) + WHEELS]
         self._configure_dynamics()
-        self._lower = np.array([self.robot.joints[n].lower for n in self.robot.leg_joint_names])
-        self._upper = np.array([self.robot.joints[n].upper for n in self.robot.leg_joint_names])
-        self._effort = [self.robot.joints[n].effort for n in self.robot.leg_joint_names]
-        self._vmax = [self.robot.joints[n].velocity for n in self.robot.leg_joint_names]
-        self._vmax_array = np.array(self._vmax)
-        self._zeros = np.zeros(len(self._leg))
+        leg = [self.robot.joints[n] for n in self.robot.leg_joint_names]
+        self._lower = [float(j.lower) for j in leg]
+        self._upper = [float(j.upper) for j in leg]
+        self._effort = [j.effort for j in leg]
+        self._vmax = [float(j.velocity) for j in leg]
+        self._vmin = [-v for v in self._vmax]
+        self._shape = (len(self._leg),)
+        self._zeros = [0.0] * len(self._leg)
         self._pose = np.array([self.robot.config.initial_pose.get(n, 0.0)
                                for n in self.robot.leg_joint_names])
         self._place_on_floor()
@@ -144,8 +152,8 @@ class SkateWorld:
         self.steps = 0
         self._push_steps = 0
         self._push_force = np.zeros(3)
-        self._targets = self._pose.copy()
-        self._target_vel = np.zeros(len(self._leg))
+        self._targets = self._pose.tolist()
+        self._target_vel = list(self._zeros)
         self._apply_targets()
         self._v_last = (forward_speed + extra[0], extra[1], 0.0)
         self._v_window_start = self._v_last
@@ -168,17 +176,23 @@ class SkateWorld:
         :raises ValueError: naming the problem (unknown joint, wrong length, NaN or
             infinite value); the previous targets are kept.
         """
-        pos = self._vector(positions, self._targets, 'positions')
-        vel = self._vector(velocities, self._zeros, 'velocities') \
+        pos = self._floats(positions, self._targets, 'positions')
+        vel = self._floats(velocities, self._zeros, 'velocities') \
             if velocities is not None else self._zeros
-        self._targets = np.minimum(np.maximum(pos, self._lower), self._upper)
-        self._target_vel = np.minimum(np.maximum(vel, -self._vmax_array), self._vmax_array)
+        self._targets = _clip(pos, self._lower, self._upper)
+        self._target_vel = _clip(vel, self._vmin, self._vmax)
         self._apply_targets()
 
+    def _floats(self, values: Targets, base: List[float], what: str) -> List[float]:
+        """Return 12 finite values in leg joint order as floats; ``base`` fills a mapping."""
+        if type(values) is np.ndarray and values.shape == self._shape \
+                and values.dtype == np.float64:
+            out = values.tolist()   # the gait's own arrays
+            if math.isfinite(sum(out)):
+                return out
+        return self._vector(values, np.array(base), what).tolist()
+
     def _vector(self, values: Targets, base: np.ndarray, what: str) -> np.ndarray:
-        if type(values) is np.ndarray and values.shape == base.shape \
-                and values.dtype == np.float64 and math.isfinite(values.sum()):
-            return values       # the gait's own arrays: nothing to convert
         names = self.robot.leg_joint_names
         if isinstance(values, Mapping):
             unknown = [k for k in values if k not in names]
@@ -215,8 +229,8 @@ class SkateWorld:
         sc = self.robot.config.servo
         c, body, kp, kd = self._cid, self.body, sc.position_gain, sc.velocity_gain
         control, mode = pb.setJointMotorControl2, pb.POSITION_CONTROL
-        for j, q, v, f, vmax in zip(self._leg, self._targets.tolist(),
-                                    self._target_vel.tolist(), self._effort, self._vmax):
+        for j, q, v, f, vmax in zip(self._leg, self._targets, self._target_vel, self._effort,
+                                    self._vmax):
             control(body, j, mode, targetPosition=q, targetVelocity=v, positionGain=kp,
                     velocityGain=kd, force=f, maxVelocity=vmax, physicsClientId=c)
 
@@ -228,12 +242,12 @@ class SkateWorld:
     @property
     def joint_targets(self) -> np.ndarray:
         """Return the leg servos' current position targets [rad], leg joint order."""
-        return self._targets.copy()
+        return np.array(self._targets)
 
     @property
     def joint_target_rates(self) -> np.ndarray:
         """Return the leg servos' current feed-forward rates [rad/s], leg joint order."""
-        return self._target_vel.copy()
+        return np.array(self._target_vel)
 
     def push_torso(self, force_world: Sequence[float], duration_s: float) -> None:
         """
