@@ -145,9 +145,11 @@ class LegKinematics:
         principal = np.isclose(np.abs(axes), 1.0).any(axis=-1).all()
         if principal and self._fixed_identity:
             self._principal = [
-                [(tuple(self._origins[s, k].tolist()), int(np.argmax(np.abs(axes[s, k]))),
+                [(tuple(self._origins[s, k].tolist()), _kind(self._origins[s, k]),
+                  int(np.argmax(np.abs(axes[s, k]))),
                   float(np.sign(axes[s, k][np.argmax(np.abs(axes[s, k]))])),
-                  tuple(self._link_com[s, k].tolist()), float(m_legs[s, k]))
+                  tuple(self._link_com[s, k].tolist()), _kind(self._link_com[s, k]),
+                  float(m_legs[s, k]))
                  for k in range(6)] for s in (0, 1)]
         else:
             self._principal = None
@@ -171,20 +173,30 @@ class LegKinematics:
         return out
 
     def _frames_principal(self, q: List[float]) -> LegFrames:
-        """Walk both chains in scalar maths (every axis a frame axis, no origin rotation)."""
-        moment = list(self._base_moment_list)
+        """
+        Walk both chains in scalar maths (every axis a frame axis, no origin rotation).
+
+        A joint origin or link CoM that is zero, or on the z axis only, skips the terms
+        whose factors are exact zeros: adding them changed no bit (but a zero's sign).
+        """
+        mx, my, mz = self._base_moment_list
         ankles, feet = [], []
         for s in (0, 1):
             r00, r01, r02 = 1.0, 0.0, 0.0
             r10, r11, r12 = 0.0, 1.0, 0.0
             r20, r21, r22 = 0.0, 0.0, 1.0
             px = py = pz = 0.0
-            for k, ((ox, oy, oz), axis, sign, (cx, cy, cz), mass) in enumerate(
-                    self._principal[s]):
-                px += r00 * ox + r01 * oy + r02 * oz
-                py += r10 * ox + r11 * oy + r12 * oz
-                pz += r20 * ox + r21 * oy + r22 * oz
-                angle = q[6 * s + k] * sign
+            for ((ox, oy, oz), o_kind, axis, sign, (cx, cy, cz), c_kind, mass), angle in zip(
+                    self._principal[s], q[6 * s:6 * s + 6]):
+                if o_kind == _ON_Z:
+                    px += r02 * oz
+                    py += r12 * oz
+                    pz += r22 * oz
+                elif o_kind == _ANY:
+                    px += r00 * ox + r01 * oy + r02 * oz
+                    py += r10 * ox + r11 * oy + r12 * oz
+                    pz += r20 * ox + r21 * oy + r22 * oz
+                angle *= sign
                 c, n = math.cos(angle), math.sin(angle)
                 # R ← R · R_axis(angle): only two columns change.
                 if axis == 0:
@@ -199,18 +211,26 @@ class LegKinematics:
                     r00, r01 = r00 * c + r01 * n, r01 * c - r00 * n
                     r10, r11 = r10 * c + r11 * n, r11 * c - r10 * n
                     r20, r21 = r20 * c + r21 * n, r21 * c - r20 * n
-                moment[0] += mass * (px + r00 * cx + r01 * cy + r02 * cz)
-                moment[1] += mass * (py + r10 * cx + r11 * cy + r12 * cz)
-                moment[2] += mass * (pz + r20 * cx + r21 * cy + r22 * cz)
+                if c_kind == _ZERO:
+                    mx += mass * px
+                    my += mass * py
+                    mz += mass * pz
+                elif c_kind == _ON_Z:
+                    mx += mass * (px + r02 * cz)
+                    my += mass * (py + r12 * cz)
+                    mz += mass * (pz + r22 * cz)
+                else:
+                    mx += mass * (px + r00 * cx + r01 * cy + r02 * cz)
+                    my += mass * (py + r10 * cx + r11 * cy + r12 * cz)
+                    mz += mass * (pz + r20 * cx + r21 * cy + r22 * cz)
             for (wx, wy, wz), mass in self._wheels_list[s]:
-                moment[0] += mass * (px + r00 * wx + r01 * wy + r02 * wz)
-                moment[1] += mass * (py + r10 * wx + r11 * wy + r12 * wz)
-                moment[2] += mass * (pz + r20 * wx + r21 * wy + r22 * wz)
+                mx += mass * (px + r00 * wx + r01 * wy + r02 * wz)
+                my += mass * (py + r10 * wx + r11 * wy + r12 * wz)
+                mz += mass * (pz + r20 * wx + r21 * wy + r22 * wz)
             ankles.append((px, py, pz))
             feet.append(((r00, r01, r02), (r10, r11, r12), (r20, r21, r22)))
         m = self._total_mass
-        return LegFrames(ankles=tuple(ankles), feet=tuple(feet),
-                         com=(moment[0] / m, moment[1] / m, moment[2] / m))
+        return LegFrames(ankles=tuple(ankles), feet=tuple(feet), com=(mx / m, my / m, mz / m))
 
     def _frames_general(self, q: np.ndarray) -> LegFrames:
         """Walk both chains with matrices: any joint axes and origin rotations."""
@@ -250,9 +270,11 @@ class LegKinematics:
                      strict: bool = True) -> List[float]:
         """Return :meth:`inverse`'s six angles [rad] as a list (scalar maths, no arrays)."""
         hx, hy, hz = self._hip_lists[side]
-        fx, fy, fz = (float(v) for v in foot_pos)
+        # Tuples (the gait's: of floats) are taken as they are; anything else as floats.
+        fx, fy, fz = foot_pos if type(foot_pos) is tuple else (float(v) for v in foot_pos)
         (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = (
-            (float(a), float(b), float(c)) for a, b, c in foot_rot)
+            foot_rot if type(foot_rot) is tuple
+            else ((float(a), float(b), float(c)) for a, b, c in foot_rot))
         # r = Rfᵀ (p_hip − p_foot): the hip seen from the ankle, in the foot frame.
         dx, dy, dz = hx - fx, hy - fy, hz - fz
         rx = r00 * dx + r10 * dy + r20 * dz
@@ -305,6 +327,16 @@ class LegKinematics:
         zeros = np.zeros(6)
         f = self.frames(q, zeros) if side == 'left' else self.frames(zeros, q)
         return f.ankle(side), f.foot(side)
+
+
+_ZERO, _ON_Z, _ANY = 0, 1, 2    # a constant vector: zero, along z only, or any
+
+
+def _kind(v: np.ndarray) -> int:
+    """Return which of _ZERO, _ON_Z and _ANY the constant 3-vector ``v`` is."""
+    if not np.any(v):
+        return _ZERO
+    return _ON_Z if not np.any(v[:2]) else _ANY
 
 
 def _floats(values: Sequence[float]) -> List[float]:
