@@ -12,6 +12,7 @@ import math
 import re
 
 import numpy as np
+import pybullet as pb
 import pytest
 
 from skate_ros.resources import default_config_path
@@ -148,6 +149,35 @@ def test_imu_reads_plus_g_up_at_rest(world):
     assert np.all(np.abs(imu.linear_acceleration[:2]) < 0.01 * g)
     assert np.all(np.abs(imu.angular_velocity) < 0.01)
     assert abs(imu.orientation[3]) == pytest.approx(1.0, abs=1e-4)
+
+
+def test_torso_and_imu_body_frame_readouts_are_the_odom_ones_turned_by_the_attitude(world):
+    """
+    Moving, turning and tilted, the body-frame twist and gyro are Rᵀ of the odom twist.
+
+    R is pybullet's own matrix of the torso quaternion; the arrays equal ``values``.
+    """
+    world.reset(perturbation=(0.04, -0.03, 0.08))
+    world.push_torso((0.0, 40.0, 0.0), 0.05)        # a sideways shove: the torso rolls
+    world.step(60)
+    t = world.torso_state()
+    imu = world.imu()
+    rot = np.array(pb.getMatrixFromQuaternion(t.values[3:7])).reshape(3, 3)
+    assert t.tilt_rad > 1e-3 and abs(t.angular_velocity[2]) > 1e-3
+    np.testing.assert_array_equal(np.concatenate([t.position, t.orientation, t.linear_velocity,
+                                                  t.angular_velocity]), t.values)
+    np.testing.assert_allclose(t.linear_velocity_body, rot.T @ t.linear_velocity, atol=1e-12)
+    np.testing.assert_allclose(t.angular_velocity_body, rot.T @ t.angular_velocity,
+                               atol=1e-12)
+    np.testing.assert_allclose(t.rotation, rot, atol=1e-12)
+    np.testing.assert_array_equal(imu.angular_velocity, t.angular_velocity_body)
+    np.testing.assert_array_equal(imu.orientation, t.orientation)
+    feet = world.foot_states()
+    for foot in feet.values():
+        np.testing.assert_array_equal(np.concatenate([
+            foot.force, foot.torque, foot.cop, foot.ankle_position, foot.orientation,
+            foot.axis]), foot.values)
+        assert foot.normal_force == foot.force[2]
 
 
 # -- free roll ---------------------------------------------------------------------------
