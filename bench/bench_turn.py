@@ -2,9 +2,11 @@
 Benchmark turning: how fast a yaw-rate target turns the skater, and whether it falls.
 
 Each seeded run skates from rest at ``--speed`` and, from ``--turn-at`` (by then at
-speed), is asked for the yaw rate ``--rate`` (REP 103: positive turns left), both ways.
+speed) plus (seed mod 10) × 0.14 s (so that the ten seeds ask at ten points of the 1.4 s
+stroke pair), is asked for the yaw rate ``--rate`` (REP 103: positive turns left), both
+ways.
 Measured from ground truth: the time the torso's heading takes to turn by 90° from where
-it was at ``--turn-at`` (goal, issue 11: within ±15 % of the time the rate implies,
+it was when asked (goal, issue 11: within ±15 % of the time the rate implies,
 π/2 / rate), the mean yaw rate over the turn, and falls (the run's own fall rule). Run
 from the repository::
 
@@ -24,6 +26,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a ch
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
 from skate_ros.runner import RunOptions, SkateRun  # noqa: E402
+
+
+PHASE_STEP_S = 0.14   # seed k asks for the turn (k mod 10) x this later: a stroke pair
 
 
 def _yaw(q) -> float:
@@ -81,7 +86,9 @@ def main() -> None:
     implied = math.pi / 2 / a.rate
     rows = []
     for sign, way in ((1.0, 'left'), (-1.0, 'right')):
-        jobs = [(s, a.speed, sign * a.rate, a.turn_at, a.duration) for s in range(a.seeds)]
+        # The turn is asked at a different point of the stroke pair in each seed.
+        jobs = [(s, a.speed, sign * a.rate, a.turn_at + (s % 10) * PHASE_STEP_S, a.duration)
+                for s in range(a.seeds)]
         with Pool(a.jobs) as pool:
             out = pool.map(_one, jobs)
         falls = [r for r in out if r['fell_at'] is not None]
@@ -103,7 +110,8 @@ def main() -> None:
              'goal': f'{a.rate:g}'},
         ]
     command = ('python3 bench/bench_turn.py ' + ' '.join(sys.argv[1:])).strip()
-    print(f'wrote {record("turn", rows, command)}')
+    section = 'turn' if a.speed == 0.4 else f'turn-{a.speed:g}mps'.replace('.', '_')
+    print(f'wrote {record(section, rows, command)}')
 
 
 if __name__ == '__main__':

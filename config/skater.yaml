@@ -73,12 +73,14 @@ balance:
                                # returning skate lands along the commanded heading
   # Turning (a yaw-rate target: skate run --yaw-rate, /cmd_vel angular.z): the commanded
   # heading integrates the rate, at most turn_lead_limit_rad ahead of the measured one;
-  # each returning skate is set down along it plus rate x turn_lead_s (the outer skate of
-  # the turn with turn_outer_share of that lead), and the torso is turned back over its
-  # skate at turn_heading_gain.
+  # each returning skate is set down along it plus rate x turn_lead_s, at most
+  # turn_landing_limit_rad round from the torso (the outer skate of the turn with
+  # turn_outer_share of that), and the torso is turned back over its skate at
+  # turn_heading_gain.
   turn_heading_gain: 3.0       # [1/s]
   turn_lead_limit_rad: 0.8     # [rad]
-  turn_lead_s: 1.6             # [s]
+  turn_lead_s: 0.0             # [s]
+  turn_landing_limit_rad: 0.27 # [rad]
   turn_outer_share: 0.5        # [-]
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]

@@ -54,6 +54,8 @@ BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                             'most the commanded heading leads the measured [rad]'),
     'turn_lead_s': (0.0, 5.0, False, False,
                     'a landing skate is set this far ahead along the asked rate [s]'),
+    'turn_landing_limit_rad': (0.0, 1.2, False, False,
+                               'most a landing skate is set down turned from the torso [rad]'),
     'turn_outer_share': (0.0, 1.0, False, False,
                          "share of that lead the turn's outer skate lands with"),
     'steer_limit_rad': (0.0, 0.8, False, False, 'largest steering of the stance skate'),
@@ -114,6 +116,7 @@ class BalanceParams:
     turn_heading_gain: float
     turn_lead_limit_rad: float
     turn_lead_s: float
+    turn_landing_limit_rad: float
     turn_outer_share: float
     steer_limit_rad: float
     lean_steer_gain: float

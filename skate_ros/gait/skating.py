@@ -367,12 +367,14 @@ class DShapeGait:
 
         The commanded heading (odom, unwrapped) integrates the driver's yaw rate while the
         gait strokes, held within ``turn_lead_limit_rad`` of the IMU's (unwrapped) heading
-        so that it cannot wind up ahead of a skater that turns slower than asked. A skate
-        in the air is set down along it, plus the rate times ``turn_lead_s`` (where the
-        heading will be by the time the skate carries the skater). From the start the rate
-        is taken in only once the strokes are full-size, over a second ``start_ramp_s``,
-        and with the speed (a smoothstep of it over ``push_full_speed_mps``): turned
-        skates set down while the strokes grew threw the skater over (6 of 16 seeds).
+        so that it cannot wind up far ahead of a skater that turns slower than asked, yet
+        a turn that ends is completed. A skate in the air is set down along it, plus the
+        rate times ``turn_lead_s`` (where the heading will be by the time the skate
+        carries the skater), at most ``turn_landing_limit_rad`` round from the torso.
+        From the start the rate is taken in only once the strokes are full-size, over a
+        second ``start_ramp_s``, and with the speed (a smoothstep of it over
+        ``push_full_speed_mps``): turned skates set down while the strokes grew threw
+        the skater over (6 of 16 seeds).
         """
         if self._yaw is None:
             self._yaw = imu_yaw
@@ -388,7 +390,9 @@ class DShapeGait:
             self._heading += rate * self.dt
         lim = self.balance.turn_lead_limit_rad
         self._heading = min(max(self._heading, self._yaw - lim), self._yaw + lim)
-        return self._heading + rate * self.balance.turn_lead_s - self._yaw
+        land = self._heading + rate * self.balance.turn_lead_s - self._yaw
+        cap = self.balance.turn_landing_limit_rad
+        return min(max(land, -cap), cap)
 
     def _skate_yaws(self, ph: GaitPhase, world_yaw: Mapping[str, float]) -> Dict[str, float]:
         """
