@@ -38,6 +38,8 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                        'speed error at which the effort changes fastest [m/s]'),
     'speed_effort_rate': (0.0, 10.0, False, False,
                           'fastest change of the strokes effort (0..1) [1/s]'),
+    'effort_min_scale': (0.0, 1.0, False, False,
+                         "a stroke's D at the least effort above 0, share of full size"),
 }
 BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
@@ -95,6 +97,7 @@ class GaitParams:
     target_speed_mps: float
     speed_band_mps: float
     speed_effort_rate: float
+    effort_min_scale: float
 
     @property
     def cycle_period_s(self) -> float:

@@ -82,19 +82,22 @@ def d_offset(params: GaitParams, ground_phase: float, air_phase: float, in_air: 
                       back_rate=length * rate, out_rate=width * rate, up_rate=up_rate)
 
 
-def push_splay(params: GaitParams, offset: FootOffset, speed_mps: float) -> float:
+def push_splay(params: GaitParams, offset: FootOffset, speed_mps: float,
+               effort: float = 1.0) -> float:
     """
     Return the toe-out [rad] that lets the pushing skate push at measured ``speed_mps``.
 
     A skate rolls only along its long axis. Pushed out at ``out_rate`` and back at
     ``back_rate`` relative to the hip, a skate turned out by β drives the body forward at
-    v = back_rate + out_rate / tan β. Choosing tan β = out_rate / (v_meas + margin −
-    back_rate) makes the push ask for a little more than the present speed, so it
-    accelerates the skater; β is kept within [splay_min, splay_max] once the push moves.
+    v = back_rate + out_rate / tan β. Choosing tan β = out_rate / (v_meas + effort ·
+    margin − back_rate) makes the push ask for a little more than the present speed, so
+    it accelerates the skater; ``effort`` (0..1, the speed loop's) scales that margin:
+    at 0 the push only keeps pace. β is kept within [splay_min, splay_max] once the push
+    moves.
     """
     if offset.out_rate <= 1e-6:
         return 0.0
-    aim = max(speed_mps + params.speed_margin_mps - offset.back_rate, 1e-3)
+    aim = max(speed_mps + params.speed_margin_mps * effort - offset.back_rate, 1e-3)
     beta = math.atan2(offset.out_rate, aim)
     # The floor on β grows with the push so the skate turns out smoothly from parallel.
     grown = smoothstep(offset.out / (0.2 * params.push_width_m)) if params.push_width_m else 0

@@ -98,6 +98,7 @@ class DShapeGait:
         self.target_yaw_rate_radps = getattr(self, 'target_yaw_rate_radps', None)
         self._heading = 0.0         # the commanded heading [rad], odom, unwrapped
         self._yaw = None            # the IMU's heading, unwrapped [rad]
+        self._turning = False       # a turn asked and not yet caught up with
         self._land_rel = 0.0
         self._q_prev = None
         self._names_seen = None
@@ -203,8 +204,9 @@ class DShapeGait:
 
         From rest the strokes grow over ``start_ramp_s``; each stroke's D is sized at its
         start from the measured speed (full-size pushes from rest bounced the skater off
-        its skates), times the speed loop's effort (0..1) latched at the stroke's start: the
-        effort integrates the speed error against ``target_speed_mps``, at most
+        its skates). The speed loop's effort (0..1), latched at the stroke's start, sets
+        how hard the stroke pushes (:func:`~skate_ros.gait.paths.push_splay`): the effort
+        integrates the speed error against ``target_speed_mps``, at most
         ``speed_effort_rate`` per second (reached at an error of ``speed_band_mps``); at 0
         the skater glides. A disabled gait keeps the D at 0.
         """
@@ -218,13 +220,21 @@ class DShapeGait:
             self._speed_scale = p.push_scale_at_rest + (1.0 - p.push_scale_at_rest) * grow
             self._stroke_effort = self._effort
         # The speed loop: the strokes' effort (0..1) integrates the speed error, at most
-        # speed_effort_rate per second either way, so the D grows and shrinks smoothly;
-        # at 0 the skater glides on both skates.
+        # speed_effort_rate per second either way, so the pushes harden and soften
+        # smoothly; at 0 the skater glides on both skates.
         target = p.target_speed_mps if self.target_speed_mps is None else self.target_speed_mps
         error = target - speed_mps
         rate = min(max(error / p.speed_band_mps, -1.0), 1.0) * p.speed_effort_rate
         self._effort = min(max(self._effort + rate * self.dt, 0.0), 1.0)
-        scale *= self._speed_scale * self._stroke_effort
+        if target <= 0.0:
+            self._effort = 0.0      # asked to stop: glide from the next stroke on
+        # The effort sets how hard the strokes push (their splay, _place_feet) and, down
+        # to effort_min_scale of full size, how big they are: strokes shrunk to a fifth of
+        # full size near a target below the default fell in 1 of 10 straight runs at
+        # 0.4 m/s and in 3 of 20 turning; full-size ones fell at 0.2 m/s. At an effort of
+        # 0 the skater glides.
+        e, least = self._stroke_effort, p.effort_min_scale
+        scale *= self._speed_scale * (least + (1.0 - least) * e) if e > 0.0 else 0.0
         if not self.enabled:
             scale = 0.0
         if ph.stroke != self._stroke:
@@ -331,7 +341,7 @@ class DShapeGait:
             self._landing = b.capture_gain * cap * smoothstep(ph.air_phase / 0.5) * scale
         y_push = y_push_home - s_sign * (offset.out + self._landing)
         if not ph.in_air:
-            self._splay = push_splay(p, offset, speed_mps) * scale
+            self._splay = push_splay(p, offset, speed_mps, self._stroke_effort) * scale
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
@@ -391,8 +401,16 @@ class DShapeGait:
         lim = self.balance.turn_lead_limit_rad
         self._heading = min(max(self._heading, self._yaw - lim), self._yaw + lim)
         land = self._heading + rate * self.balance.turn_lead_s - self._yaw
+        # Turning lasts from a yaw rate asked until the heading is caught up with; while it
+        # does, the landings are limited and turned as below. Straight on, a skate is set
+        # down along the heading whatever the error (after a sideways push, a limit of
+        # 0.27 rad made one of the 0.5 N s pushes fall).
         cap = self.balance.turn_landing_limit_rad
-        return min(max(land, -cap), cap)
+        if self.target_yaw_rate_radps:
+            self._turning = True
+        elif self._turning and abs(land) < 0.5 * cap:
+            self._turning = False
+        return min(max(land, -cap), cap) if self._turning else land
 
     def _skate_yaws(self, ph: GaitPhase, world_yaw: Mapping[str, float]) -> Dict[str, float]:
         """
@@ -405,13 +423,13 @@ class DShapeGait:
         """
         b, push = self.balance, ph.pushing
         land = self._land_rel
-        limit = max(b.steer_limit_rad * 2, abs(land))
-        rate = self.target_yaw_rate_radps or 0.0
-        if rate and SIGN[push] * land < 0.0:
+        turning = self._turning
+        limit = max(b.steer_limit_rad * 2, abs(land)) if turning else b.steer_limit_rad * 2
+        if turning and SIGN[push] * land < 0.0:
             # The skate on the outside of the turn lands with a share of the lead only:
             # set down along the full lead, the skater fell over it to the outside.
             land *= b.turn_outer_share
-        gain = b.turn_heading_gain if rate else b.heading_gain
+        gain = b.turn_heading_gain if turning else b.heading_gain
         for side in SIDES:
             if ph.in_air and side == push:
                 w = smoothstep(ph.air_phase / 0.7)
