@@ -6,7 +6,7 @@ import pytest
 
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot import load_robot
-from skate_ros.runner import run_skating, RunOptions
+from skate_ros.runner import run_skating, RunOptions, SkateRun
 from skate_ros.world import SkateWorld
 
 
@@ -76,3 +76,32 @@ def test_the_outer_skate_lands_with_a_share_of_the_lead(robot):
     assert left == pytest.approx(lead_l)
     assert right == pytest.approx(gait.balance.turn_outer_share * lead_r)
     assert left > 0.0 and right > 0.0
+
+
+def test_a_turn_that_ends_is_completed_and_the_new_heading_held():
+    # Asked for 0.3 rad/s from 8 s to 11 s (0.9 rad, 52°): the skater turns slower than
+    # that, then catches up with the heading it was asked for and holds it.
+    run = SkateRun(RunOptions(duration_s=20.0, seed=1))
+    try:
+        run.start()
+        times, headings = [], []
+        while True:
+            t = run.world.time_s
+            run.gait.target_yaw_rate_radps = 0.3 if 8.0 <= t < 11.0 else 0.0
+            if not run.tick():
+                break
+            x, y, z, w = run.world.torso_state().orientation
+            times.append(t)
+            headings.append(math.degrees(math.atan2(2 * (w * z + x * y),
+                                                    1 - 2 * (y * y + z * z))))
+        assert run.fell_at is None
+        at_ask = headings[next(k for k, t in enumerate(times) if t >= 8.0)]
+        turned = headings[-1] - at_ask
+        assert 52.0 - 15.0 <= turned <= 52.0 + 15.0, turned
+        # Held: the mean heading (the torso sways some 10° in a stroke pair) drifts by
+        # less than 5° from 16-18 s to 18-20 s.
+        mean = [sum(h) / len(h) for h in (
+            [h for t, h in zip(times, headings) if lo <= t < lo + 2.0] for lo in (16.0, 18.0))]
+        assert abs(mean[1] - mean[0]) < 5.0, mean
+    finally:
+        run.close()
