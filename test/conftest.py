@@ -1,4 +1,4 @@
-"""Fixtures shared by the tests: a real world, and a check that a PNG shows a drawn plot."""
+"""Fixtures shared by the tests: a real world, standing readouts, a check of a drawn PNG."""
 
 from pathlib import Path
 from typing import Callable
@@ -18,6 +18,20 @@ def world():
     w = SkateWorld()
     yield w
     w.close()
+
+
+@pytest.fixture(scope='module')
+def standing_inputs():
+    """
+    Return what the gait senses of the default robot standing still for 0.2 s.
+
+    ``(imu, joints, forces)``: the IMU sample, the joint encoders and each skate's normal
+    force [N] by side; the IMU reads the torso level and not turning.
+    """
+    with SkateWorld() as w:
+        w.step(200)
+        feet = w.foot_states()
+        return w.imu(), w.joint_state(), {s: f.normal_force for s, f in feet.items()}
 
 
 def assert_drawn_png(path: Path) -> None:

@@ -125,21 +125,13 @@ def test_d_is_pushed_out_on_the_floor_and_returned_in_the_air(params):
     assert max(-o.out_rate for o in air) > max(o.out_rate for o in ground)
 
 
-def _standing_inputs(robot):
-    with SkateWorld(robot) as world:
-        world.step(200)
-        feet = world.foot_states()
-        return (world.imu(), world.joint_state(),
-                {s: f.normal_force for s, f in feet.items()})
-
-
 def _mirror(q):
     """Mirror a leg's six angles to the other side (yaw and roll change sign)."""
     return np.array([-q[0], -q[1], q[2], q[3], q[4], -q[5]])
 
 
-def test_steps_4_to_6_mirror_steps_1_to_3(robot):
-    imu, joints, forces = _standing_inputs(robot)
+def test_steps_4_to_6_mirror_steps_1_to_3(robot, standing_inputs):
+    imu, joints, forces = standing_inputs
     # A symmetric standing input: both skates loaded alike, torso level.
     forces = {'left': 21.7, 'right': 21.7}
     imu = replace(imu, orientation=np.array([0.0, 0.0, 0.0, 1.0]))
@@ -160,14 +152,14 @@ def test_steps_4_to_6_mirror_steps_1_to_3(robot):
         np.testing.assert_allclose(b.positions[6:12], _mirror(a.positions[0:6]), atol=1e-9)
 
 
-def test_ik_round_trip_across_the_path(robot):
+def test_ik_round_trip_across_the_path(robot, standing_inputs):
     """
     The joint targets reach the planned feet: forward kinematics of them, within 1 mm.
 
     The IMU reads the torso level, so the tilt loop maps the level-frame plan into the
     torso frame unchanged and the plan is the torso-frame target itself.
     """
-    imu, joints, forces = _standing_inputs(robot)
+    imu, joints, forces = standing_inputs
     imu = replace(imu, orientation=np.array([0.0, 0.0, 0.0, 1.0]))
     kin = LegKinematics(robot)
     gait = DShapeGait(robot)

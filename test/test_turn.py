@@ -7,7 +7,6 @@ import pytest
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot import load_robot
 from skate_ros.runner import run_skating, RunOptions, SkateRun
-from skate_ros.world import SkateWorld
 
 
 @pytest.fixture(scope='module')
@@ -34,22 +33,14 @@ def test_without_a_yaw_rate_the_heading_holds():
     assert abs(summary['heading_change_deg']) <= 20.0, summary['heading_change_deg']
 
 
-def _standing_inputs(robot):
-    """Return the readouts of the robot standing still (its IMU never turns)."""
-    with SkateWorld(robot) as world:
-        world.step(200)
-        feet = world.foot_states()
-        return (world.imu(), world.joint_state(),
-                {s: f.normal_force for s, f in feet.items()})
-
-
-def test_the_commanded_heading_does_not_wind_up_ahead_of_a_skater_that_does_not_turn(robot):
+def test_the_commanded_heading_does_not_wind_up_ahead_of_a_skater_that_does_not_turn(
+        robot, standing_inputs):
     # The IMU says the skater never turns: the commanded heading stops turn_lead_limit_rad
     # ahead, and the landing skates are never asked to point more than
     # turn_landing_limit_rad round, however long it goes on.
     gait = DShapeGait(robot)
     gait.target_yaw_rate_radps = 0.5
-    imu, joints, forces = _standing_inputs(robot)
+    imu, joints, forces = standing_inputs
     b = gait.balance
     bound = min(b.turn_lead_limit_rad + 0.5 * b.turn_lead_s, b.turn_landing_limit_rad)
     landing = []
@@ -60,12 +51,12 @@ def test_the_commanded_heading_does_not_wind_up_ahead_of_a_skater_that_does_not_
     assert cmd.heading_rad == pytest.approx(b.turn_lead_limit_rad, abs=1e-3)
 
 
-def test_the_outer_skate_lands_with_a_share_of_the_lead(robot):
+def test_the_outer_skate_lands_with_a_share_of_the_lead(robot, standing_inputs):
     # Turning left, the right skate is the outer one: set down with turn_outer_share of
     # the lead the left one gets.
     gait = DShapeGait(robot)
     gait.target_yaw_rate_radps = 0.3
-    imu, joints, forces = _standing_inputs(robot)
+    imu, joints, forces = standing_inputs
     landed = {}
     for k in range(int(12.0 / gait.dt)):
         cmd = gait.command(k * gait.dt, imu, joints, forces, 0.4)
