@@ -30,7 +30,27 @@ class JointReadout:
         return dict(zip(self.names, self.positions.tolist()))
 
 
-class TorsoState:
+class _Values:
+    """Numbers kept as Python floats (``values``, ``SIZE`` of them); an array made once."""
+
+    __slots__ = ('values', '_array')
+    SIZE = 0
+
+    def __init__(self, values: Sequence[float]) -> None:
+        """Take exactly ``SIZE`` numbers."""
+        self.values = tuple(values)
+        if len(self.values) != self.SIZE:
+            raise ValueError(f'{type(self).__name__} takes {self.SIZE} values, '
+                             f'got {len(self.values)}')
+        self._array = None
+
+    def _values_array(self) -> np.ndarray:
+        if self._array is None:
+            self._array = np.array(self.values)
+        return self._array
+
+
+class TorsoState(_Values):
     """
     Ground truth of the torso (``base_link``) in the ``odom`` frame.
 
@@ -41,19 +61,13 @@ class TorsoState:
     ``linear_velocity_body`` and ``angular_velocity_body`` (the same twist in base_link).
     """
 
-    __slots__ = ('values', '_array', '_rows')
+    __slots__ = ('_rows',)
+    SIZE = 13
 
     def __init__(self, values: Sequence[float]) -> None:
         """Take the 13 values: position, orientation, linear and angular velocity."""
-        self.values = tuple(values)
-        if len(self.values) != 13:
-            raise ValueError(f'TorsoState takes 13 values, got {len(self.values)}')
-        self._array = self._rows = None
-
-    def _values_array(self) -> np.ndarray:
-        if self._array is None:
-            self._array = np.array(self.values)
-        return self._array
+        super().__init__(values)
+        self._rows = None
 
     @property
     def position(self) -> np.ndarray:
@@ -129,7 +143,7 @@ class ImuSample:
     accel_window_s: float
 
 
-class FootState:
+class FootState(_Values):
     """
     One skate: its contact with the floor and its pose (odom frame).
 
@@ -144,26 +158,18 @@ class FootState:
     on first use.
     """
 
-    __slots__ = ('side', 'values', 'contacts', 'yaw_rad', 'clearance_m', 'wheel_rates',
-                 '_array')
+    __slots__ = ('side', 'contacts', 'yaw_rad', 'clearance_m', 'wheel_rates')
+    SIZE = 19
 
     def __init__(self, side: str, values: Sequence[float], contacts: int, yaw_rad: float,
                  clearance_m: float, wheel_rates: Tuple[float, float]) -> None:
         """Take the skate's side, its 19 vector values (see the class) and the scalars."""
+        super().__init__(values)
         self.side = side
-        self.values = tuple(values)
-        if len(self.values) != 19:
-            raise ValueError(f'FootState takes 19 values, got {len(self.values)}')
         self.contacts = contacts
         self.yaw_rad = yaw_rad
         self.clearance_m = clearance_m
         self.wheel_rates = wheel_rates
-        self._array = None
-
-    def _values_array(self) -> np.ndarray:
-        if self._array is None:
-            self._array = np.array(self.values)
-        return self._array
 
     @property
     def force(self) -> np.ndarray:
