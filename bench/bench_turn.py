@@ -31,11 +31,6 @@ from skate_ros.runner import RunOptions, SkateRun  # noqa: E402
 PHASE_STEP_S = 0.14   # seed k asks for the turn (k mod 10) x this later: a stroke pair
 
 
-def _yaw(q) -> float:
-    x, y, z, w = q
-    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-
-
 def turn_run(seed: int, speed: float, rate: float, turn_at: float, duration: float) -> dict:
     """
     Skate seed ``seed`` at ``speed`` [m/s]; from ``turn_at`` [s] ask for ``rate`` [rad/s].
@@ -53,7 +48,7 @@ def turn_run(seed: int, speed: float, rate: float, turn_at: float, duration: flo
             t = run.world.time_s
             run.gait.target_yaw_rate_radps = rate if t >= turn_at else 0.0
             going = run.tick()
-            yaw = _yaw(run.world.torso_state().orientation)
+            yaw = run.world.torso_state().yaw_rad
             heading += math.remainder(yaw - prev, 2 * math.pi)
             prev = yaw
             if t >= turn_at and at_turn is None:

@@ -81,10 +81,8 @@ def test_a_turn_that_ends_is_completed_and_the_new_heading_held():
             run.gait.target_yaw_rate_radps = 0.3 if 8.0 <= t < 11.0 else 0.0
             if not run.tick():
                 break
-            x, y, z, w = run.world.torso_state().orientation
             times.append(t)
-            headings.append(math.degrees(math.atan2(2 * (w * z + x * y),
-                                                    1 - 2 * (y * y + z * z))))
+            headings.append(math.degrees(run.world.torso_state().yaw_rad))
         assert run.fell_at is None
         at_ask = headings[next(k for k, t in enumerate(times) if t >= 8.0)]
         turned = headings[-1] - at_ask
