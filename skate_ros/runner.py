@@ -273,7 +273,7 @@ class SkateRun:
         self.tick_index += 1
         self._wall += time.perf_counter() - t0
         if self.view is not None:
-            self.view.update(w.time_s, torso.position, self.schedule.heading_at(w.time_s))
+            self.view.update(w.time_s, torso.position, cmd.heading_rad)
         return not self.done
 
     def _apply_targets(self, time_s: float) -> None:

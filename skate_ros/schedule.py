@@ -143,16 +143,6 @@ class DriveSchedule:
             pose = advance(pose, s.speed_mps, s.yaw_rate_radps, min(time_s, t1) - t0)
         return pose
 
-    def heading_at(self, time_s: float, start_yaw_rad: float = 0.0) -> float:
-        """Return the heading [rad] the yaw-rate targets command at ``time_s`` [s]."""
-        yaw = start_yaw_rad
-        for k, s in enumerate(self.segments):
-            t0, t1 = self.bounds(k)
-            if time_s <= t0:
-                break
-            yaw += s.yaw_rate_radps * (min(time_s, t1) - t0)
-        return yaw
-
 
 def expected_path(times_s: np.ndarray, speed_mps: np.ndarray, yaw_rate_radps: np.ndarray,
                   start: Pose = Pose(0.0, 0.0, 0.0)) -> np.ndarray:

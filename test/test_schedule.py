@@ -48,7 +48,6 @@ def test_the_course_ends_where_its_geometry_puts_it_heading_as_it_started():
     assert end.x_m == pytest.approx(6.0 + 2 * R + 6.0, abs=1e-9)      # (15.33, 8.33) m
     assert end.y_m == pytest.approx(2 * R + 5.0, abs=1e-9)
     assert end.yaw_rad == pytest.approx(0.0, abs=1e-12)
-    assert COURSE.heading_at(COURSE_DURATION_S) == pytest.approx(0.0, abs=1e-12)
     after_left = COURSE.pose_at(12.0 + TURN_S)
     assert after_left == pytest.approx((6.0 + R, R, math.pi / 2), abs=1e-9)
     # The stop: the targets leave it where the course ended.
@@ -93,7 +92,7 @@ def test_a_constant_schedule_holds_for_ever():
     s = DriveSchedule.constant(0.4, -0.2)
     assert s.is_constant and s.change_times() == () and s.last_change_s == 0.0
     assert s.target_at(1e9) == Segment(math.inf, 0.4, -0.2)
-    assert s.heading_at(10.0) == pytest.approx(-2.0)
+    assert s.pose_at(10.0).yaw_rad == pytest.approx(-2.0)
     assert not COURSE.is_constant
     assert COURSE.change_times() == pytest.approx(COURSE.starts[1:])
 
