@@ -16,6 +16,7 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
 from skate_ros.robot import load_robot  # noqa: E402, I100
