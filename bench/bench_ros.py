@@ -73,18 +73,24 @@ def _stop(procs) -> list:
 
 
 class Probe(Node):
-    """Listens on /clock, /joint_states, /ground_truth/odom and /diagnostics (wall times)."""
+    """
+    Listens on /diagnostics, and on /clock, /joint_states or /ground_truth/odom when asked.
+
+    The probe is a Python process too: subscribed to /clock, /joint_states and the ground
+    truth all the time it woke up three times a sample and took CPU from the loop it
+    measured. So it listens to /clock and the ground truth only at a window's ends (the
+    first message after subscribing, with its wall time of arrival), and to /joint_states
+    only while it measures their rate.
+    """
 
     def __init__(self) -> None:
-        """Subscribe; spin on a thread of its own."""
+        """Subscribe to /diagnostics; spin on a thread of its own."""
         super().__init__('bench_ros_probe')
         self.lock = threading.Lock()
+        self.qos = QoSProfile(depth=50)
+        self.subs = []
         self.clear()
-        qos = QoSProfile(depth=50)
-        self.create_subscription(Clock, '/clock', self._on_clock, qos)
-        self.create_subscription(JointState, '/joint_states', self._on_joints, qos)
-        self.create_subscription(Odometry, '/ground_truth/odom', self._on_truth, qos)
-        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, qos)
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diag, self.qos)
         self.executor_ = SingleThreadedExecutor()
         self.executor_.add_node(self)
         self.stop = threading.Event()
@@ -98,6 +104,43 @@ class Probe(Node):
             self.joints = []        # wall
             self.truth = []         # (sim, x, z)
             self.diag = {}
+
+    def listen(self, clock: bool = False, joints: bool = False, truth: bool = False) -> None:
+        """Subscribe to the topics asked for, in place of those subscribed to before."""
+        self.quiet()
+        for on, msg_type, topic, callback in (
+                (clock, Clock, '/clock', self._on_clock),
+                (joints, JointState, '/joint_states', self._on_joints),
+                (truth, Odometry, '/ground_truth/odom', self._on_truth)):
+            if on:
+                self.subs.append(self.create_subscription(msg_type, topic, callback,
+                                                          self.qos))
+
+    def quiet(self) -> None:
+        """Stop listening to /clock, /joint_states and the ground truth."""
+        for sub in self.subs:
+            self.destroy_subscription(sub)
+        self.subs = []
+
+    def first(self, clock: bool = True, truth: bool = False,
+              timeout_s: float = 60.0) -> tuple:
+        """Return the first /clock and ground truth sample heard from now on, then quiet."""
+        with self.lock:
+            n_clock, n_truth = len(self.clock), len(self.truth)
+        self.listen(clock=clock, truth=truth)
+        end = time.perf_counter() + timeout_s
+        while True:
+            with self.lock:
+                got_clock = self.clock[n_clock] if len(self.clock) > n_clock else None
+                got_truth = self.truth[n_truth] if len(self.truth) > n_truth else None
+            if (got_clock or not clock) and (got_truth or not truth):
+                break
+            if time.perf_counter() > end:
+                self.quiet()
+                raise RuntimeError('no /clock or ground truth: did the nodes start?')
+            time.sleep(0.01)
+        self.quiet()
+        return got_clock, got_truth
 
     def _spin(self) -> None:
         while not self.stop.is_set():
@@ -129,22 +172,14 @@ class Probe(Node):
                 with self.lock:
                     self.diag = {kv.key: kv.value for kv in s.values}
 
-    def wait_for_clock(self, timeout_s: float = 60.0) -> None:
-        """Wait until /clock comes, then SETTLE_S more."""
-        end = time.perf_counter() + timeout_s
-        while not self.clock:
-            if time.perf_counter() > end:
-                raise RuntimeError('no /clock: did the nodes start?')
-            time.sleep(0.05)
-        time.sleep(SETTLE_S)
-
 
 def joint_state_rate(probe: Probe, seconds: float) -> tuple:
     """Return (mean rate [Hz], period std [ms], messages) of /joint_states over ``seconds``."""
-    probe.wait_for_clock()
-    with probe.lock:
-        probe.joints = []
+    probe.first()
+    time.sleep(SETTLE_S)
+    probe.listen(joints=True)
     time.sleep(seconds)
+    probe.quiet()
     with probe.lock:
         stamps = list(probe.joints)
     periods = np.diff(stamps)
@@ -152,21 +187,26 @@ def joint_state_rate(probe: Probe, seconds: float) -> tuple:
 
 
 def loop_figures(probe: Probe, seconds: float) -> dict:
-    """Return the real-time factor, round trip and distance over a ``seconds`` window."""
-    probe.wait_for_clock()
-    with probe.lock:
-        w0, s0 = probe.clock[-1]
+    """
+    Return the real-time factor, round trip and distance over a ``seconds`` window.
+
+    The real-time factor is the /clock advance between the window's ends over the wall
+    time between their arrivals; the distance is the true torso's from its first sample
+    after the start to the window's end, in that much sim time.
+    """
+    _, start = probe.first(truth=True)
+    time.sleep(SETTLE_S)
+    (w0, s0), _ = probe.first()
     time.sleep(seconds)
+    (w1, s1), end = probe.first(truth=True)
+    time.sleep(1.5)     # the next /diagnostics, of the window's end
     with probe.lock:
-        w1, s1 = probe.clock[-1]
-        truth = list(probe.truth)
         diag = dict(probe.diag)
-    start = truth[0]
     return {
         'rtf': (s1 - s0) / (w1 - w0),
-        'sim_s': truth[-1][0] - start[0],
-        'distance_m': truth[-1][1] - start[1],
-        'lowest_m': min(z for _, _, z in truth),
+        'sim_s': end[0] - start[0],
+        'distance_m': end[1] - start[1],
+        'torso_end_m': end[2],
         'round_trip_ms': (diag.get('lockstep_round_trip_median_ms', 'nan'),
                           diag.get('lockstep_round_trip_p90_ms', 'nan')),
         'timeouts': diag.get('lockstep_timeouts', '?'),
@@ -224,7 +264,8 @@ def main() -> None:
                 print(f'{where}, real_time_factor {rtf:g}: {f["rtf"]:.3f} sim s per wall s; '
                       f'lockstep round trip median {rt[0]} ms, p90 {rt[1]} ms, '
                       f'{f["timeouts"]} timeouts; {f["distance_m"]:.2f} m in '
-                      f'{f["sim_s"]:.1f} s of sim time, lowest torso {f["lowest_m"]:.3f} m '
+                      f'{f["sim_s"]:.1f} s of sim time, torso height at the end '
+                      f'{f["torso_end_m"]:.3f} m '
                       f'(exit {f["exit"]})', flush=True)
                 goal = '>= 0.95' if rtf else '>= 1.5'
                 rows.append({'what': f'{where}, real_time_factor {rtf:g}, lockstep: /clock '
