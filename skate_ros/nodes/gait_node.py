@@ -76,7 +76,8 @@ class GaitNode(Node):
         stamped = bool(values['cmd_vel_stamped'])
         cmd_vel = replace(CMD_VEL, msg_type='geometry_msgs/msg/TwistStamped') if stamped \
             else CMD_VEL
-        subscription(self, cmd_vel, self._on_cmd_vel_stamped if stamped else self._on_cmd_vel)
+        subscription(self, cmd_vel, self._on_cmd_vel_stamped if stamped else self._on_cmd_vel,
+                     warn_incompatible=True)
         self.pub_traj = publisher(self, TRAJECTORY)
         self.pub_step = publisher(self, GAIT_STEP)
         self.create_service(Trigger, interface.service('~/reset').name, self._on_reset)

@@ -4,6 +4,7 @@ import importlib
 from typing import Any, Callable, Dict, Iterable
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data, QoSProfile
 
@@ -17,6 +18,8 @@ QOS_PROFILES = {
     'sensor_data': qos_profile_sensor_data,
     'tf': QoSProfile(depth=100),
 }
+_NO_PUB_EVENTS = PublisherEventCallbacks(use_default_callbacks=False)
+_NO_SUB_EVENTS = SubscriptionEventCallbacks(use_default_callbacks=False)
 
 
 def descriptor(p: Parameter) -> ParameterDescriptor:
@@ -50,15 +53,31 @@ def message_class(msg_type: str) -> type:
 
 
 def publisher(node: Node, topic: Topic):
-    """Create ``node``'s publisher of ``topic`` with its type and QoS."""
+    """
+    Create ``node``'s publisher of ``topic`` with its type and QoS.
+
+    Without rclpy's default event handlers (the incompatible-QoS and -type warnings): each
+    is a waitable that every wait of the executor walks in Python, about 5 us apiece a wait
+    with nine publishers, and a subscriber that asks for an incompatible QoS warns in its
+    own node all the same.
+    """
     return node.create_publisher(message_class(topic.msg_type), topic.name,
-                                 QOS_PROFILES[topic.qos])
+                                 QOS_PROFILES[topic.qos], event_callbacks=_NO_PUB_EVENTS)
 
 
-def subscription(node: Node, topic: Topic, callback: Callable[[Any], None]):
-    """Subscribe ``node`` to ``topic`` with its type and QoS."""
-    return node.create_subscription(message_class(topic.msg_type), topic.name, callback,
-                                    QOS_PROFILES[topic.qos])
+def subscription(node: Node, topic: Topic, callback: Callable[[Any], None],
+                 warn_incompatible: bool = False):
+    """
+    Subscribe ``node`` to ``topic`` with its type and QoS.
+
+    ``warn_incompatible``: keep rclpy's default warning about a publisher that offers an
+    incompatible QoS or type (an input a user may publish, /cmd_vel, /joint_trajectory);
+    without it (the topics the nodes publish to each other) the subscription adds no
+    waitables to the executor's every wait (see :func:`publisher`).
+    """
+    return node.create_subscription(
+        message_class(topic.msg_type), topic.name, callback, QOS_PROFILES[topic.qos],
+        event_callbacks=None if warn_incompatible else _NO_SUB_EVENTS)
 
 
 def load_robot_for(node: Node, config_file: str) -> Robot:
