@@ -136,7 +136,7 @@ class SimNode(Node):
         self.pub_wrench = {t.frame.split('_', 1)[0]: publisher(self, t) for t in WRENCHES}
         self.pub_clock = publisher(self, CLOCK)
         self.pub_diag = publisher(self, DIAGNOSTICS)
-        subscription(self, TRAJECTORY, self._on_trajectory)
+        subscription(self, TRAJECTORY, self._on_trajectory, warn_incompatible=True)
         # ~/reset awaits the controller's reset: it and what it waits on (the client's
         # answer, its timeout) get groups of their own, or the node's default group, busy
         # with the waiting service, would never run them.
@@ -224,7 +224,12 @@ class SimNode(Node):
             self.round_trips.append(time.monotonic() - ls.sample_wall)
         if ls.answer(start) and not self.paused and not self.resetting:
             self._step_and_publish()
-            self._restart_timer()
+            if self.wake_on_answer and not ls.may_step(time.monotonic()):
+                # As fast as possible: the answer to this sample steps on again, the timer
+                # stays cancelled (no wake-up of the executor for it), the timeout restarts.
+                self.wake.reset()
+            else:
+                self._restart_timer()
 
     def now(self) -> float:
         """Return the simulation time [s] (monotonic across resets)."""
@@ -323,8 +328,10 @@ class SimNode(Node):
         """
         Publish one sample: first what a controller completes a sample with, then the rest.
 
-        Joints, IMU, odometry and both wrenches go first (gait_node computes while the
-        rest, /tf, the ground truth and /clock, goes out); all share one stamp.
+        Joints, IMU, both wrenches and odometry are filled first and then published back
+        to back, so that they reach a controller together (it wakes once or twice for them,
+        not once each); then the rest, /tf, the ground truth and /clock, goes out while it
+        computes. All share one stamp.
         """
         w, out = self.world, self.out
         now = self.now()
@@ -333,7 +340,6 @@ class SimNode(Node):
         _fill(out.joints.position, js.positions)
         _fill(out.joints.velocity, js.velocities)
         _fill(out.joints.effort, js.efforts)
-        self.pub_joints.publish(out.joints)
         imu = w.imu()
         m = out.imu
         (m.orientation.x, m.orientation.y, m.orientation.z,
@@ -342,13 +348,11 @@ class SimNode(Node):
             imu.angular_velocity.tolist()
         m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \
             imu.linear_acceleration.tolist()
-        self.pub_imu.publish(m)
         for side, foot in w.foot_states().items():
             force, torque = cv.wrench_in_foot(foot)
             ws = out.wrench[side].wrench
             ws.force.x, ws.force.y, ws.force.z = force.tolist()
             ws.torque.x, ws.torque.y, ws.torque.z = torque.tolist()
-            self.pub_wrench[side].publish(out.wrench[side])
         odom = w.odometry()
         q = cv.yaw_quaternion(odom.yaw)
         o = out.odom
@@ -356,6 +360,10 @@ class SimNode(Node):
         r = o.pose.pose.orientation
         r.x, r.y, r.z, r.w = q
         o.twist.twist.linear.x, o.twist.twist.angular.z = odom.speed, odom.yaw_rate
+        self.pub_joints.publish(out.joints)
+        self.pub_imu.publish(m)
+        for side, pub in self.pub_wrench.items():
+            pub.publish(out.wrench[side])
         self.pub_odom.publish(o)
         self.lockstep.published(now, time.monotonic())
         self._publish_rest(odom.x, odom.y, q)
