@@ -157,3 +157,30 @@ class SampleSync:
             return False
         self.computed = stamp
         return True
+
+
+class PeriodGate:
+    """
+    At most once per ``period_s`` of sim time, on the stamps of the samples as they come.
+
+    monitor_node samples its estimators so, on the ground-truth stamps, in place of a
+    sim-time timer: the same rate, without the executor's extra wake-up a timer on /clock
+    costs each sample. A stamp before the last one let through (a restarted simulator)
+    starts it again.
+    """
+
+    def __init__(self, period_s: float, tolerance_s: float = 1e-6) -> None:
+        """Let a stamp through at most every ``period_s`` [s] (> 0) of stamp time."""
+        if not period_s > 0:
+            raise ValueError(f'period must be > 0 s, got {period_s!r}')
+        self.period_s = period_s
+        self.tolerance_s = tolerance_s
+        self.last: Optional[float] = None
+
+    def due(self, stamp: float) -> bool:
+        """Return True if the sample stamped ``stamp`` [s] is to be taken (and note it)."""
+        last, tol = self.last, self.tolerance_s
+        if last is not None and last - tol <= stamp < last + self.period_s - tol:
+            return False
+        self.last = stamp
+        return True

@@ -2,7 +2,7 @@
 
 import pytest
 
-from skate_ros.lockstep import ENGAGE_AFTER, Lockstep, SampleSync
+from skate_ros.lockstep import ENGAGE_AFTER, Lockstep, PeriodGate, SampleSync
 
 DT = 0.005      # sample period [s]
 
@@ -110,3 +110,24 @@ def test_sample_sync_refuses_an_unknown_source():
     sync = SampleSync(('imu',), min_period_s=DT)
     with pytest.raises(KeyError, match='odom'):
         sync.update('odom', 0.0)
+
+
+def test_period_gate_takes_a_sample_at_most_once_a_period():
+    gate = PeriodGate(0.005)
+    stamps = [k * 0.002 for k in range(11)]        # samples every 2 ms
+    assert [t for t in stamps if gate.due(t)] == pytest.approx([0.0, 0.006, 0.012, 0.018])
+    assert not gate.due(stamps[9]), 'the same sample again (a paused simulator)'
+
+
+def test_period_gate_takes_every_sample_of_its_own_period():
+    gate = PeriodGate(0.005)
+    assert all(gate.due(k * 0.005) for k in range(100)), 'rounding must not skip one'
+
+
+def test_period_gate_starts_again_on_an_earlier_stamp():
+    gate = PeriodGate(0.005)
+    assert gate.due(10.0) and not gate.due(10.001)
+    assert gate.due(0.0), 'a restarted simulator: its first sample is taken'
+    assert not gate.due(0.004) and gate.due(0.005)
+    with pytest.raises(ValueError):
+        PeriodGate(0.0)

@@ -3,7 +3,9 @@ monitor_node: equation (17)'s terms live, on /skate/eq17, and their agreement on
 
 Subscribes /joint_states, /imu/data, /ground_truth/odom (the measured torso motion),
 /left_foot/wrench, /right_foot/wrench and /skate/gait_step. The estimators are
-skate_ros.monitor.Eq17Monitor, exactly as ``skate run`` uses them.
+skate_ros.monitor.Eq17Monitor, exactly as ``skate run`` uses them, sampled at ``rate_hz``
+of sim time on the ground truth's stamps (sim_node publishes it after the sample's other
+sensors): no sim-time timer, whose wake-up on each /clock would cost the executor a wait.
 """
 
 from array import array
@@ -14,6 +16,7 @@ import numpy as np
 from rclpy.node import Node
 from skate_ros.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
                                  MONITOR_NODE, TRUTH)
+from skate_ros.lockstep import PeriodGate
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
@@ -28,7 +31,7 @@ class MonitorNode(Node):
     """Samples the latest messages at ``rate_hz`` and publishes the equation-(17) terms."""
 
     def __init__(self) -> None:
-        """Declare parameters, subscribe, and start the sampling timer (sim time)."""
+        """Declare parameters and subscribe; sample on the ground truth's stamps."""
         super().__init__('monitor_node')
         p = declare(self, MONITOR_NODE.parameters)
         robot = load_robot_for(self, p['config_file'])
@@ -51,7 +54,7 @@ class MonitorNode(Node):
         self.terms = Float64MultiArray()
         self.terms.layout.dim = [MultiArrayDimension(label=k, size=1, stride=1)
                                  for k in LABELS]
-        self.create_timer(1.0 / p['rate_hz'], self._tick)
+        self.gate = PeriodGate(1.0 / p['rate_hz'])
         self.create_timer(1.0, self._publish_diagnostics)
 
     def _on_joints(self, m) -> None:
@@ -70,6 +73,8 @@ class MonitorNode(Node):
         q = np.array([o.x, o.y, o.z, o.w])
         rot = quat_to_matrix(q)
         self.truth = (rot @ np.array([v.x, v.y, v.z]), math.atan2(rot[1, 0], rot[0, 0]))
+        if self.gate.due(cv.seconds(m.header.stamp.sec, m.header.stamp.nanosec)):
+            self._tick()
 
     def _on_step(self, m) -> None:
         self.step = int(m.data)
