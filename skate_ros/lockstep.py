@@ -166,7 +166,8 @@ class PeriodGate:
     monitor_node samples its estimators so, on the ground-truth stamps, in place of a
     sim-time timer: the same rate, without the executor's extra wake-up a timer on /clock
     costs each sample. A stamp before the last one let through (a restarted simulator)
-    starts it again.
+    starts it again. :attr:`skipped` counts the periods that brought no sample (a gap of
+    two periods or more between two samples let through: a reader that fell behind).
     """
 
     def __init__(self, period_s: float, tolerance_s: float = 1e-6) -> None:
@@ -176,11 +177,14 @@ class PeriodGate:
         self.period_s = period_s
         self.tolerance_s = tolerance_s
         self.last: Optional[float] = None
+        self.skipped = 0
 
     def due(self, stamp: float) -> bool:
         """Return True if the sample stamped ``stamp`` [s] is to be taken (and note it)."""
         last, tol = self.last, self.tolerance_s
         if last is not None and last - tol <= stamp < last + self.period_s - tol:
             return False
+        if last is not None and stamp > last:
+            self.skipped += max(0, int((stamp - last + tol) / self.period_s) - 1)
         self.last = stamp
         return True

@@ -122,6 +122,14 @@ def test_period_gate_takes_a_sample_at_most_once_a_period():
 def test_period_gate_takes_every_sample_of_its_own_period():
     gate = PeriodGate(0.005)
     assert all(gate.due(k * 0.005) for k in range(100)), 'rounding must not skip one'
+    assert gate.skipped == 0
+
+
+def test_period_gate_counts_the_periods_that_brought_no_sample():
+    gate = PeriodGate(0.005)
+    for t in (0.0, 0.005, 0.020, 0.025, 0.036):     # 0.010, 0.015 and 0.030 missing
+        assert gate.due(t)
+    assert gate.skipped == 3
 
 
 def test_period_gate_starts_again_on_an_earlier_stamp():

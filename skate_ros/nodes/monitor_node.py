@@ -105,6 +105,7 @@ class MonitorNode(Node):
         def fmt(v):
             return 'nan' if v is None else f'{v:.4g}'
         status.values = [KeyValue(key='samples', value=str(s['samples'])),
+                         KeyValue(key='skipped_samples', value=str(self.gate.skipped)),
                          KeyValue(key='rmse_mps2', value=fmt(s['rmse_mps2'])),
                          KeyValue(key='correlation', value=fmt(s['correlation'])),
                          KeyValue(key='consistent_rmse_mps2',
