@@ -162,6 +162,34 @@ def test_foot_forces_world_recovers_the_world_forces_at_rest(world, kin):
                                    err_msg=side)
 
 
+def test_foot_forces_world_walks_both_legs_once_for_the_gait_to_find_cached(
+        world, kin, monkeypatch):
+    """
+    One forward kinematics of both legs, which the gait's own walk of the same angles finds.
+
+    Each leg's chain is its own: the forces equal those from one leg at a time
+    (``forward``) exactly.
+    """
+    moving(world)
+    js = world.joint_state()
+    legs = dict(zip(js.names, js.positions.tolist()))
+    in_foot = {s: cv.wrench_in_foot(f)[0] for s, f in world.foot_states().items()}
+    orientation = world.imu().orientation
+    q = [[legs[n] for n in kin.robot.leg_joints(s)] for s in ('left', 'right')]
+    torso = quat_to_matrix(np.asarray(orientation, dtype=float))
+    one_leg = {side: torso @ kin.forward(side, q[k])[1] @ in_foot[side]
+               for k, side in enumerate(('left', 'right'))}
+    walks = []
+    for name in ('_frames_principal', '_frames_general'):
+        walk = getattr(kin, name)
+        monkeypatch.setattr(kin, name, lambda *a, w=walk: walks.append(1) or w(*a))
+    recovered = cv.foot_forces_world(kin, legs, orientation, in_foot)
+    kin.frames(*q)          # the gait's walk of the same sample
+    assert len(walks) == 1
+    for side in ('left', 'right'):
+        np.testing.assert_array_equal(recovered[side], one_leg[side], err_msg=side)
+
+
 def test_foot_forces_world_recovers_the_world_forces_while_moving(world, kin):
     """
     Same check with feet tilting and turning: within 1e-6 of the force's magnitude.

@@ -12,6 +12,7 @@ from typing import List, Sequence, Tuple
 import numpy as np
 
 from skate_ros.readouts import FootState, quat_to_matrix
+from skate_ros.robot import SIDES
 
 # Wheel odometry's variances: a skate slips sideways and its heading comes from the gyro.
 ODOM_POSE_VARIANCE = (0.01, 0.01, 1e6, 1e6, 1e6, 0.05)      # x, y, z, roll, pitch, yaw
@@ -76,8 +77,9 @@ def foot_forces_world(kin, leg_positions, orientation: Sequence[float],
     :param forces_foot: ``{side: force in <side>_foot_link}``.
     """
     torso = quat_to_matrix(np.asarray(orientation, dtype=float))
-    out = {}
-    for side, force in forces_foot.items():
-        q = [leg_positions[n] for n in kin.robot.leg_joints(side)]
-        out[side] = wrench_in_world(force, torso @ kin.forward(side, q)[1])
-    return out
+    # Both legs in one walk (kin.frames), as the gait's and the monitor's own walk of the
+    # same angles then finds it cached: one forward kinematics a sample, as in skate run.
+    legs = kin.frames(*([leg_positions[n] for n in kin.robot.leg_joints(side)]
+                        for side in SIDES))
+    return {side: wrench_in_world(force, torso @ legs.foot(side))
+            for side, force in forces_foot.items()}
