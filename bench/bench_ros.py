@@ -232,6 +232,23 @@ def run_loop(probe: Probe, seconds: float, rtf: float, one_process: bool) -> dic
     return figures
 
 
+def scheduling() -> str:
+    """
+    Say how loaded the machine was and what share this process's autogroup gets.
+
+    On Linux with autogroups, nice only orders the processes of one session: the jobs of
+    other sessions, niced or not, take an equal share per session.
+    """
+    said = f'load average {os.getloadavg()[0]:.1f} at the start'
+    try:
+        with open('/proc/self/autogroup', encoding='ascii') as f:
+            group = f.read().split()
+        said += f'; the autogroup of this session at nice {group[-1]}'
+    except (OSError, IndexError):
+        pass
+    return said
+
+
 def main() -> None:
     """Run the measurements, print them and record them in bench/RESULTS.md."""
     ap = argparse.ArgumentParser(description=__doc__,
@@ -239,6 +256,7 @@ def main() -> None:
     ap.add_argument('--seconds', type=float, default=30.0, help='window [s wall] (30)')
     ap.add_argument('--no-record', action='store_true', help='do not write RESULTS.md')
     a = ap.parse_args()
+    load = scheduling()
     rclpy.init()
     probe = Probe()
     rows = []
@@ -292,7 +310,7 @@ def main() -> None:
         path = results.record('ros', rows, command, note=(
             'Needs ROS 2 Jazzy sourced (Cyclone DDS on loopback). Round trip: sim_node '
             'publishing a sample to its answer arriving (its /diagnostics). One run per '
-            'row, on a machine shared with other jobs.'))
+            f'row, on a machine shared with other jobs ({load}).'))
         print(f'recorded in {path}')
 
 
