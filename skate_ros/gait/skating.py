@@ -28,10 +28,6 @@ from skate_ros.robot import Robot, SIDES
 
 SIGN = {'left': 1.0, 'right': -1.0}
 LANDING_BLEND = 0.3     # share of the push over which a landing offset fades
-# A turn is caught up with once a landing would be this close to the heading [rad]. (Half
-# the landing limit, as before, ended the turns early once that limit was 0.55 rad: a
-# 52° turn then stopped 17° short, the skates set down straight on from there.)
-TURN_CAUGHT_UP_RAD = 0.1
 
 
 class GaitCommand(NamedTuple):
@@ -411,7 +407,7 @@ class DShapeGait:
         cap = self.balance.turn_landing_limit_rad
         if self.target_yaw_rate_radps:
             self._turning = True
-        elif self._turning and abs(land) < TURN_CAUGHT_UP_RAD:
+        elif self._turning and abs(land) < 0.5 * cap:
             self._turning = False
         return min(max(land, -cap), cap) if self._turning else land
 
