@@ -45,7 +45,7 @@ gait:
   hip_height_m: 0.19           # hip joints above the floor (leg length 0.25 m): a crouch
   stance_width_m: 0.085        # distance between the two skates' lines when together
   splay_max_rad: 0.7           # toe-out of the pushing skate from rest
-  splay_min_rad: 0.15          # toe-out at speed
+  splay_min_rad: 0.0           # least toe-out once the push moves (0: none; see gait.md)
   speed_margin_mps: 0.3        # splay is set so the push can reach measured speed + this
   com_inside_m: 0.03           # CoM inside the stance skate's line when the other lifts
   com_shift_fraction: 1.0      # share of the push over which the CoM crosses from the pushing
@@ -72,7 +72,7 @@ balance:
   load_share_gain: 0.0          # off: the compliant wheels share the load by themselves
   load_share_limit_m: 0.008    # largest leg-length difference the loop may use
   capture_gain: 1.0            # landing offset per capture-point offset [-]
-  heading_gain: 0.0            # rate the torso is turned back over its skate [1/s]; a
+  heading_gain: 1.0            # rate the torso is turned back over its skate [1/s]; a
                                # returning skate lands along the commanded heading
   # Turning (a yaw-rate target: skate run --yaw-rate, /cmd_vel angular.z): the commanded
   # heading integrates the rate, at most turn_lead_limit_rad ahead of the measured one;
