@@ -61,7 +61,7 @@ gait:
   # scales how hard a stroke pushes (the splay's speed margin) and its D, down to
   # effort_min_scale of full size; at 0 the skater glides on both skates.
   target_speed_mps: 0.6        # forward speed the strokes hold [m/s]
-  speed_effort_gain: 8.0       # [s/m]
+  speed_effort_gain: 4.0       # [s/m]
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
   speed_filter_hz: 0.5         # [Hz]
