@@ -91,6 +91,7 @@ class DShapeGait:
         self._landing = 0.0
         self._landed = 0.0
         self._effort = self._stroke_effort = 1.0
+        self._stroke_least = self.params.effort_min_scale
         # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
         # the parameter's. Kept across reset(): it is the driver's, not the gait's state.
         self.target_speed_mps = getattr(self, 'target_speed_mps', None)
@@ -219,6 +220,14 @@ class DShapeGait:
                 if p.push_full_speed_mps > 0 else 1.0
             self._speed_scale = p.push_scale_at_rest + (1.0 - p.push_scale_at_rest) * grow
             self._stroke_effort = self._effort
+            # The least D the effort may shrink this stroke to grows with the speed, from
+            # effort_min_scale up to effort_min_speed_mps to full size from
+            # effort_full_speed_mps: at 0.2-0.4 m/s half-size strokes kept the runs up,
+            # at 0.8 m/s strokes that shrank to half fell and full-size ones did not.
+            span = p.effort_full_speed_mps - p.effort_min_speed_mps
+            fast = speed_mps - p.effort_min_speed_mps
+            fast = smoothstep(fast / span) if span > 0.0 else float(fast >= 0.0)
+            self._stroke_least = p.effort_min_scale + (1.0 - p.effort_min_scale) * fast
         # The speed loop: the strokes' effort (0..1) integrates the speed error, at most
         # speed_effort_rate per second either way, so the pushes harden and soften
         # smoothly; at 0 the skater glides on both skates.
@@ -233,7 +242,7 @@ class DShapeGait:
         # full size near a target below the default fell in 1 of 10 straight runs at
         # 0.4 m/s and in 3 of 20 turning; full-size ones fell at 0.2 m/s. At an effort of
         # 0 the skater glides.
-        e, least = self._stroke_effort, p.effort_min_scale
+        e, least = self._stroke_effort, self._stroke_least
         scale *= self._speed_scale * (least + (1.0 - least) * e) if e > 0.0 else 0.0
         if not self.enabled:
             scale = 0.0
