@@ -57,15 +57,15 @@ gait:
   # Speed loop: the strokes' effort (0..1) integrates the error of the wheel odometry's
   # speed against the target, at speed_effort_rate per second at most (reached at an
   # error of speed_band_mps). It scales how hard a stroke pushes (the splay's speed
-  # margin) and its D, down to a least size that grows with the measured speed (latched at
-  # each stroke's start): effort_min_scale of full size up to effort_min_speed_mps, full
-  # size from effort_full_speed_mps; at 0 the skater glides on both skates.
-  target_speed_mps: 0.6        # forward speed the strokes hold [m/s]
+  # margin) and its D, down to a least size that grows with the target (set at each
+  # stroke's start): effort_min_scale of full size up to effort_min_target_mps, full size
+  # from effort_full_target_mps; at 0 the skater glides on both skates.
+  target_speed_mps: 0.8        # forward speed the strokes hold [m/s]
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
   effort_min_scale: 0.5        # [-]
-  effort_min_speed_mps: 0.4    # [m/s]
-  effort_full_speed_mps: 0.7   # [m/s]
+  effort_min_target_mps: 0.4   # [m/s]
+  effort_full_target_mps: 0.7  # [m/s]
 
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).

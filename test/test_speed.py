@@ -11,6 +11,8 @@ import pytest
 
 from skate_ros.cli import main
 from skate_ros.config import ConfigError
+from skate_ros.gait.skating import DShapeGait
+from skate_ros.robot import load_robot
 from skate_ros.runner import run_skating, RunOptions
 
 
@@ -30,6 +32,28 @@ def test_speed_0_4_is_held_over_the_last_10_s():
     assert summary['speed_error_mps'] < 0.1
     # The lifted return stays: it does not hold the speed by shuffling.
     assert summary['air_fraction'] >= 0.1
+
+
+def test_thirty_seconds_at_the_default_reach_0_8_mps():
+    """A seeded 30 s run at the default settings: 0.8 m/s sustained, lifted return, no fall."""
+    summary, _ = run_skating(RunOptions(duration_s=30.0, seed=0))
+    assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
+    assert summary['sustained_speed_mps'] >= 0.8
+    assert summary['air_fraction'] >= 0.1
+
+
+def test_the_least_stroke_grows_with_the_target():
+    """Half-size strokes at the least up to 0.4 m/s asked, full-size ones from 0.7 m/s."""
+    gait = DShapeGait(load_robot())
+    for target, least in ((0.3, 0.5), (0.4, 0.5), (0.7, 1.0), (1.0, 1.0)):
+        gait.reset()
+        gait.target_speed_mps = target
+        gait._phase(0.0, 0.0)
+        assert gait._stroke_least == pytest.approx(least)
+    gait.target_speed_mps = 0.55
+    gait.reset()
+    gait._phase(0.0, 0.0)
+    assert 0.5 < gait._stroke_least < 1.0
 
 
 def test_above_the_target_it_glides():

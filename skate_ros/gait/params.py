@@ -41,10 +41,10 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                           'fastest change of the strokes effort (0..1) [1/s]'),
     'effort_min_scale': (0.0, 1.0, False, False,
                          "a stroke's D at the least effort above 0, share of full size"),
-    'effort_min_speed_mps': (0.0, 5.0, False, False,
-                             'up to this measured speed the least D is effort_min_scale [m/s]'),
-    'effort_full_speed_mps': (0.0, 5.0, False, False,
-                              'from this measured speed the least D is full size [m/s]'),
+    'effort_min_target_mps': (0.0, 5.0, False, False,
+                              'up to this target speed the least D is effort_min_scale [m/s]'),
+    'effort_full_target_mps': (0.0, 5.0, False, False,
+                               'from this target speed the least D is full size [m/s]'),
 }
 BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
@@ -103,8 +103,8 @@ class GaitParams:
     speed_band_mps: float
     speed_effort_rate: float
     effort_min_scale: float
-    effort_min_speed_mps: float
-    effort_full_speed_mps: float
+    effort_min_target_mps: float
+    effort_full_target_mps: float
 
     @property
     def cycle_period_s(self) -> float:
@@ -159,10 +159,10 @@ def gait_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> GaitPara
     if params.splay_min_rad > params.splay_max_rad:
         raise ConfigError(f'{source}: gait.splay_min_rad ({params.splay_min_rad:g}) must not '
                           f'exceed gait.splay_max_rad ({params.splay_max_rad:g})')
-    if params.effort_min_speed_mps > params.effort_full_speed_mps:
-        raise ConfigError(f'{source}: gait.effort_min_speed_mps '
-                          f'({params.effort_min_speed_mps:g}) must not exceed '
-                          f'gait.effort_full_speed_mps ({params.effort_full_speed_mps:g})')
+    if params.effort_min_target_mps > params.effort_full_target_mps:
+        raise ConfigError(f'{source}: gait.effort_min_target_mps '
+                          f'({params.effort_min_target_mps:g}) must not exceed '
+                          f'gait.effort_full_target_mps ({params.effort_full_target_mps:g})')
     return params
 
 

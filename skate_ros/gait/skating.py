@@ -220,12 +220,15 @@ class DShapeGait:
                 if p.push_full_speed_mps > 0 else 1.0
             self._speed_scale = p.push_scale_at_rest + (1.0 - p.push_scale_at_rest) * grow
             self._stroke_effort = self._effort
-            # The least D the effort may shrink this stroke to grows with the speed, from
-            # effort_min_scale up to effort_min_speed_mps to full size from
-            # effort_full_speed_mps: at 0.2-0.4 m/s half-size strokes kept the runs up,
-            # at 0.8 m/s strokes that shrank to half fell and full-size ones did not.
-            span = p.effort_full_speed_mps - p.effort_min_speed_mps
-            fast = speed_mps - p.effort_min_speed_mps
+            # The least D the effort may shrink this stroke to grows with the target
+            # speed, from effort_min_scale up to effort_min_target_mps to full size from
+            # effort_full_target_mps: at 0.2-0.4 m/s half-size strokes kept the runs up; at
+            # 0.8 m/s strokes that could shrink to half fell, full-size ones did not. Grown
+            # with the measured speed in place of the target, 2 of 10 60 s runs at 0.8 fell.
+            span = p.effort_full_target_mps - p.effort_min_target_mps
+            target = p.target_speed_mps if self.target_speed_mps is None \
+                else self.target_speed_mps
+            fast = target - p.effort_min_target_mps
             fast = smoothstep(fast / span) if span > 0.0 else float(fast >= 0.0)
             self._stroke_least = p.effort_min_scale + (1.0 - p.effort_min_scale) * fast
         # The speed loop: the strokes' effort (0..1) integrates the speed error, at most
