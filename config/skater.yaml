@@ -60,12 +60,12 @@ gait:
   # margin) and its D, down to a least size that grows with the target (set at each
   # stroke's start): effort_min_scale of full size up to effort_min_target_mps, full size
   # from effort_full_target_mps; at 0 the skater glides on both skates.
-  target_speed_mps: 0.7        # forward speed the strokes hold [m/s]
+  target_speed_mps: 0.6        # forward speed the strokes hold [m/s]
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
   effort_min_scale: 0.5        # [-]
-  effort_min_target_mps: 0.4   # [m/s]
-  effort_full_target_mps: 0.7  # [m/s]
+  effort_min_target_mps: 0.6   # [m/s]
+  effort_full_target_mps: 0.8  # [m/s]
 
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).

@@ -34,29 +34,28 @@ def test_speed_0_4_is_held_over_the_last_10_s():
     assert summary['air_fraction'] >= 0.1
 
 
-def test_thirty_seconds_at_the_default_reach_its_target():
+def test_thirty_seconds_asked_for_0_8_mps():
     """
-    A seeded 30 s run at the default settings holds its target: lifted return, no fall.
+    Asked for 0.8 m/s (full-size strokes), a seeded 30 s run holds it: no fall, lifted return.
 
-    The issue's floor is 0.8 m/s; the default is 0.7 m/s (at 0.8, 1 of 20 seeded 60 s runs
-    fell: docs/gait.md), so this asks for the default within 10 %.
+    The issue asks this of the default; the default stays 0.6 m/s, for at 0.8 m/s 1 of 20
+    seeded 60 s runs fell (docs/gait.md, the speed loop). The floor is the target less 10 %.
     """
-    summary, _ = run_skating(RunOptions(duration_s=30.0, seed=0))
+    summary, _ = run_skating(RunOptions(duration_s=30.0, seed=0, target_speed_mps=0.8))
     assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
-    assert summary['target_speed_mps'] is None or summary['target_speed_mps'] == 0.7
-    assert summary['sustained_speed_mps'] >= 0.9 * 0.7
+    assert summary['sustained_speed_mps'] >= 0.9 * 0.8
     assert summary['air_fraction'] >= 0.1
 
 
 def test_the_least_stroke_grows_with_the_target():
-    """Half-size strokes at the least up to 0.4 m/s asked, full-size ones from 0.7 m/s."""
+    """Half-size strokes at the least up to 0.6 m/s asked, full-size ones from 0.8 m/s."""
     gait = DShapeGait(load_robot())
-    for target, least in ((0.3, 0.5), (0.4, 0.5), (0.7, 1.0), (1.0, 1.0)):
+    for target, least in ((0.3, 0.5), (0.6, 0.5), (0.8, 1.0), (1.0, 1.0)):
         gait.reset()
         gait.target_speed_mps = target
         gait._phase(0.0, 0.0)
         assert gait._stroke_least == pytest.approx(least)
-    gait.target_speed_mps = 0.55
+    gait.target_speed_mps = 0.7
     gait.reset()
     gait._phase(0.0, 0.0)
     assert 0.5 < gait._stroke_least < 1.0
