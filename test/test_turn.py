@@ -94,3 +94,22 @@ def test_a_turn_that_ends_is_completed_and_the_new_heading_held():
         assert abs(mean[1] - mean[0]) < 5.0, mean
     finally:
         run.close()
+
+
+def test_a_turn_lasts_until_the_heading_is_within_a_fixed_margin(robot):
+    # With landings allowed 0.55 rad round, a turn ended once a landing was within half
+    # that (0.275 rad, 16°) of the heading, and a 52° turn stopped 17° short; it ends
+    # within TURN_DONE_RAD (0.1 rad) whatever the limit.
+    from skate_ros.gait.params import with_changes
+    from skate_ros.gait.skating import TURN_DONE_RAD
+    gait = DShapeGait(robot, balance=with_changes(
+        DShapeGait(robot).balance, 'test', turn_landing_limit_rad=0.55))
+    gait.target_yaw_rate_radps = 0.3
+    gait._steer_heading(10.0, 0.0, 1.0, 0.4)
+    assert gait._turning
+    gait.target_yaw_rate_radps = None
+    gait._heading = 0.2     # the skater 0.2 rad short of the heading it was asked for
+    assert gait._steer_heading(10.005, 0.0, 1.0, 0.4) == pytest.approx(0.2)
+    assert gait._turning
+    gait._steer_heading(10.01, 0.2 - 0.5 * TURN_DONE_RAD, 1.0, 0.4)
+    assert not gait._turning

@@ -28,6 +28,9 @@ from skate_ros.robot import Robot, SIDES
 
 SIGN = {'left': 1.0, 'right': -1.0}
 LANDING_BLEND = 0.3     # share of the push over which a landing offset fades
+#: A turn ends once a landing would be within this of the commanded heading [rad]. Not a
+#: share of turn_landing_limit_rad: at half a limit of 0.55 rad a 52° turn stopped 17° short.
+TURN_DONE_RAD = 0.1
 
 
 class GaitCommand(NamedTuple):
@@ -407,7 +410,7 @@ class DShapeGait:
         cap = self.balance.turn_landing_limit_rad
         if self.target_yaw_rate_radps:
             self._turning = True
-        elif self._turning and abs(land) < 0.5 * cap:
+        elif self._turning and abs(land) < TURN_DONE_RAD:
             self._turning = False
         return min(max(land, -cap), cap) if self._turning else land
 
