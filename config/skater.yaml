@@ -85,7 +85,7 @@ balance:
   # turn_heading_gain.
   turn_heading_gain: 3.0       # [1/s]
   turn_lead_limit_rad: 0.8     # [rad]
-  turn_lead_s: 0.7             # [s]
+  turn_lead_s: 0.0             # [s]
   turn_landing_limit_rad: 0.55 # [rad]
   turn_outer_share: 0.7        # [-]
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
