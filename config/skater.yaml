@@ -86,8 +86,8 @@ balance:
   turn_heading_gain: 3.0       # [1/s]
   turn_lead_limit_rad: 0.8     # [rad]
   turn_lead_s: 0.0             # [s]
-  turn_landing_limit_rad: 0.55 # [rad]
-  turn_outer_share: 0.7        # [-]
+  turn_landing_limit_rad: 0.27 # [rad]
+  turn_outer_share: 0.5        # [-]
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
   lean_steer_speed_gain: 0.5   # ... plus this much per m/s of forward speed [rad s²/m²]
