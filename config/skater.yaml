@@ -54,15 +54,19 @@ gait:
   crouch_time_s: 1.0           # ... and crouches from the standing pose to hip_height_m
   push_scale_at_rest: 0.7      # each stroke's D is sized at its start: this share of full
   push_full_speed_mps: 0.3     #   size at rest, growing to full size at this speed [m/s]
-  # Speed loop: the strokes' effort (0..1) integrates the error of the wheel odometry's
-  # speed against the target, at speed_effort_rate per second at most (reached at an
-  # error of speed_band_mps). It scales how hard a stroke pushes (the splay's speed
-  # margin) and its D, down to a least size that grows with the target (set at each
-  # stroke's start): effort_min_scale of full size up to effort_min_target_mps, full size
-  # from effort_full_target_mps; at 0 the skater glides on both skates.
+  # Speed loop (skate_ros/gait/speed.py): the strokes' effort (0..1) is
+  # speed_effort_gain times the error of the wheel odometry's speed (low-passed at
+  # speed_filter_hz) against the target, plus an integral of that error changing at
+  # speed_effort_rate per second at most (reached at an error of speed_band_mps). It
+  # scales how hard a stroke pushes (the splay's speed margin) and its D, down to a least
+  # size that grows with the target (set at each stroke's start): effort_min_scale of full
+  # size up to effort_min_target_mps, full size from effort_full_target_mps; at 0 the
+  # skater glides on both skates.
   target_speed_mps: 0.6        # forward speed the strokes hold [m/s]
+  speed_effort_gain: 4.0       # [s/m]
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
+  speed_filter_hz: 0.5         # [Hz]
   effort_min_scale: 0.5        # [-]
   effort_min_target_mps: 0.6   # [m/s]
   effort_full_target_mps: 0.8  # [m/s]

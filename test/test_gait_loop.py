@@ -152,6 +152,8 @@ LIVE_CHANGES = [
     {'balance.load_share_gain': 0.5},
     {'balance.load_share_gain': 0.5, 'balance.load_share_limit_m': 0.002},
     {'gait.push_width_m': 0.05, 'balance.capture_gain': 0.5},
+    {'gait.speed_effort_gain': 1.0},
+    {'gait.speed_effort_rate': 0.1, 'gait.speed_effort_gain': 1.0},
 ]
 
 
@@ -184,6 +186,21 @@ def test_a_live_change_keeps_the_loops_state(robot, joints):
     retune(gait, {'balance.tilt_filter_hz': 5.0, 'balance.load_share_limit_m': 1e-4})
     np.testing.assert_array_equal(gait.tilt.filter.value, filtered)
     assert gait.load.delta == pytest.approx(math.copysign(1e-4, delta))
+
+
+def test_a_live_change_keeps_the_speed_loops_state(robot, joints):
+    """The speed loop's filtered speed and integral carry on through a gain change."""
+    dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
+    gait = DShapeGait(robot)
+    loop = GaitLoop(gait)
+    feed(loop, joints, stamps(0.0, 1.0, dt))
+    speed = gait.speed_loop
+    speed.integral = 0.3
+    filtered = speed.filter.value
+    retune(gait, {'gait.speed_effort_gain': 2.0, 'gait.speed_filter_hz': 1.0})
+    assert gait.speed_loop is not speed and gait.speed_loop.gain == 2.0
+    assert gait.speed_loop.filter.value == filtered
+    assert gait.speed_loop.integral == 0.3
 
 
 @pytest.mark.parametrize('changes, words', [

@@ -5,6 +5,7 @@ Real runs from rest (pybullet, free torso); floors of behaviour, not timings.
 """
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ import pytest
 from skate_ros.cli import main
 from skate_ros.config import ConfigError
 from skate_ros.gait.skating import DShapeGait
+from skate_ros.gait.speed import SpeedLoop
 from skate_ros.robot import load_robot
 from skate_ros.runner import run_skating, RunOptions
 
@@ -109,3 +111,51 @@ def test_asked_to_stop_it_glides_to_a_stop_standing():
         assert feet['left'].contacts > 0 and feet['right'].contacts > 0   # both skates down
     finally:
         run.close()
+
+
+# -- the loop alone (skate_ros/gait/speed.py) ----------------------------------------------
+def _loop(**kw):
+    args = {'gain': 8.0, 'integral_rate': 0.5, 'band_mps': 0.1, 'filter_hz': 0.5, 'dt': 0.005}
+    args.update(kw)
+    return SpeedLoop(**args)
+
+
+def test_the_effort_answers_the_error_at_once_in_proportion():
+    """0.05 m/s too slow, from a zero integral: the effort is the gain times the error."""
+    loop = _loop()
+    assert loop.update(0.45, 0.4) == pytest.approx(8.0 * 0.05 + 0.5 * 0.5 * 0.005)
+
+
+def test_the_integral_holds_the_effort_a_speed_needs():
+    """At the target the proportional part is 0 and the integral's effort remains."""
+    loop = _loop()
+    for _ in range(400):                    # 2 s at 0.02 m/s too slow
+        loop.update(0.42, 0.4)
+    held = loop.integral
+    assert held == pytest.approx(0.2 * 0.5 * 2.0, rel=0.02)
+    assert loop.update(0.4, 0.4) == pytest.approx(held)
+
+
+def test_the_integral_does_not_wind_up_while_the_effort_is_full():
+    """10 s far too slow (effort 1) leaves the integral at 0: at the target it glides."""
+    loop = _loop()
+    for _ in range(2000):
+        assert loop.update(0.6, 0.1) == 1.0
+    assert loop.integral == 0.0
+    loop.filter.value = 0.6
+    assert loop.update(0.6, 0.6) == 0.0
+
+
+def test_asked_to_stop_the_effort_is_0_at_once_and_the_integral_cleared():
+    loop = _loop()
+    loop.integral = 0.7
+    assert loop.update(0.0, 0.5) == 0.0
+    assert loop.integral == 0.0
+
+
+def test_the_speed_fed_back_is_low_passed():
+    """A 0.3 m/s jump moves the filtered speed by 1 - exp(-2 pi f dt) of it in one tick."""
+    loop = _loop()
+    loop.update(0.4, 0.4)
+    loop.update(0.4, 0.7)
+    assert loop.speed_mps == pytest.approx(0.4 + 0.3 * (1 - math.exp(-2 * math.pi * 0.5 * 0.005)))

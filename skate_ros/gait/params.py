@@ -35,10 +35,14 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'push_full_speed_mps': (0.0, 5.0, False, False, 'speed from which a stroke is full size'),
     'target_speed_mps': (0.0, 3.0, False, False,
                          'forward speed the strokes hold [m/s] (above it the skater glides)'),
+    'speed_effort_gain': (0.0, 100.0, False, False,
+                          "the strokes' effort (0..1) per m/s of speed error [s/m]"),
     'speed_band_mps': (0.0, 2.0, True, False,
-                       'speed error at which the effort changes fastest [m/s]'),
+                       "speed error at which the effort's integral changes fastest [m/s]"),
     'speed_effort_rate': (0.0, 10.0, False, False,
-                          'fastest change of the strokes effort (0..1) [1/s]'),
+                          "fastest change of the effort's integral (0..1) [1/s]"),
+    'speed_filter_hz': (0.0, 100.0, True, False,
+                        'low-pass on the speed the loop feeds back [Hz]'),
     'effort_min_scale': (0.0, 1.0, False, False,
                          "a stroke's D at the least effort above 0, share of full size"),
     'effort_min_target_mps': (0.0, 5.0, False, False,
@@ -100,8 +104,10 @@ class GaitParams:
     push_scale_at_rest: float
     push_full_speed_mps: float
     target_speed_mps: float
+    speed_effort_gain: float
     speed_band_mps: float
     speed_effort_rate: float
+    speed_filter_hz: float
     effort_min_scale: float
     effort_min_target_mps: float
     effort_full_target_mps: float

@@ -22,6 +22,7 @@ from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
 from skate_ros.gait.paths import d_offset, push_splay, smoothstep
 from skate_ros.gait.phase import GaitPhase, phase_at
+from skate_ros.gait.speed import SpeedLoop
 from skate_ros.readouts import ImuSample, JointReadout
 from skate_ros.robot import Robot, SIDES
 
@@ -93,8 +94,11 @@ class DShapeGait:
         self._splay = 0.0
         self._landing = 0.0
         self._landed = 0.0
-        self._effort = self._stroke_effort = 1.0
-        self._stroke_least = self.params.effort_min_scale
+        p = self.params
+        self.speed_loop = SpeedLoop(p.speed_effort_gain, p.speed_effort_rate,
+                                    p.speed_band_mps, p.speed_filter_hz, self.dt)
+        self._stroke_effort = 1.0
+        self._stroke_least = p.effort_min_scale
         # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
         # the parameter's. Kept across reset(): it is the driver's, not the gait's state.
         self.target_speed_mps = getattr(self, 'target_speed_mps', None)
@@ -222,7 +226,7 @@ class DShapeGait:
             grow = smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps) \
                 if p.push_full_speed_mps > 0 else 1.0
             self._speed_scale = p.push_scale_at_rest + (1.0 - p.push_scale_at_rest) * grow
-            self._stroke_effort = self._effort
+            self._stroke_effort = self.speed_loop.effort
             # The least D the effort may shrink this stroke to grows with the target
             # speed, from effort_min_scale up to effort_min_target_mps to full size from
             # effort_full_target_mps: at 0.2-0.6 m/s half-size strokes kept the runs up; at
@@ -234,15 +238,10 @@ class DShapeGait:
             fast = target - p.effort_min_target_mps
             fast = smoothstep(fast / span) if span > 0.0 else float(fast >= 0.0)
             self._stroke_least = p.effort_min_scale + (1.0 - p.effort_min_scale) * fast
-        # The speed loop: the strokes' effort (0..1) integrates the speed error, at most
-        # speed_effort_rate per second either way, so the pushes harden and soften
-        # smoothly; at 0 the skater glides on both skates.
+        # The speed loop (speed.py): the strokes' effort (0..1); at 0 (and at once when
+        # asked to stop) the skater glides on both skates from the next stroke on.
         target = p.target_speed_mps if self.target_speed_mps is None else self.target_speed_mps
-        error = target - speed_mps
-        rate = min(max(error / p.speed_band_mps, -1.0), 1.0) * p.speed_effort_rate
-        self._effort = min(max(self._effort + rate * self.dt, 0.0), 1.0)
-        if target <= 0.0:
-            self._effort = 0.0      # asked to stop: glide from the next stroke on
+        self.speed_loop.update(target, speed_mps)
         # The effort sets how hard the strokes push (their splay, _place_feet) and, down
         # to effort_min_scale of full size, how big they are: strokes shrunk to a fifth of
         # full size near a target below the default fell in 1 of 10 straight runs at

@@ -19,6 +19,7 @@ from skate_ros.drive import DriveCommand
 from skate_ros.gait.balance import LoadSharing, TiltCompensation
 from skate_ros.gait.params import balance_params, gait_params
 from skate_ros.gait.skating import DShapeGait, GaitCommand
+from skate_ros.gait.speed import SpeedLoop
 from skate_ros.interface import GAIT_READ_ONLY
 from skate_ros.lockstep import SampleSync
 from skate_ros.readouts import ImuSample, JointReadout
@@ -126,7 +127,8 @@ def retune(gait: DShapeGait, values: Mapping[str, Any], source: str = 'parameter
     Each value is checked as the configuration file's is (range, splay order), and the D
     they give must be within the legs' reach. Applied live: the gait and balance sections
     (read on every tick) and the loops built from them at reset (the tilt loop's gains and
-    filter, the load-sharing loop's gain and limit), whose state carries on.
+    filter, the load-sharing loop's gain and limit, the speed loop's gains and filter),
+    whose state carries on.
 
     :raises ConfigError: naming the first value refused and why; nothing changes then.
     """
@@ -146,11 +148,17 @@ def retune(gait: DShapeGait, values: Mapping[str, Any], source: str = 'parameter
 
 
 def _rebuild_loops(gait: DShapeGait) -> None:
-    """Rebuild the loops that copy balance values at reset, carrying their state over."""
-    old_tilt, old_load = gait.tilt, gait.load
+    """Rebuild the loops that copy parameters at reset, carrying their state over."""
+    old_tilt, old_load, old_speed = gait.tilt, gait.load, gait.speed_loop
     tilt = TiltCompensation(gait.balance, gait.dt)
     tilt.filter.value = old_tilt.filter.value
     tilt.roll, tilt.pitch = old_tilt.roll, old_tilt.pitch
     load = LoadSharing(gait.balance, gait.dt)
     load.delta = min(max(old_load.delta, -load.limit), load.limit)
-    gait.tilt, gait.load = tilt, load
+    p = gait.params
+    speed = SpeedLoop(p.speed_effort_gain, p.speed_effort_rate, p.speed_band_mps,
+                      p.speed_filter_hz, gait.dt)
+    speed.filter.value = old_speed.filter.value
+    speed.integral, speed.effort = old_speed.integral, old_speed.effort
+    speed.speed_mps = old_speed.speed_mps
+    gait.tilt, gait.load, gait.speed_loop = tilt, load, speed

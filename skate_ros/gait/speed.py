@@ -1,0 +1,63 @@
+"""
+The speed loop: the strokes' effort (0..1) from the speed error, proportional + integral.
+
+The effort says how hard the next stroke pushes (its splay's speed margin and its D's
+size; see :meth:`~skate_ros.gait.skating.DShapeGait._phase`). The skater's forward speed
+answers the effort slowly (a stroke latches it for 0.7 s; the speed then grows or decays
+over several strokes), so the speed acts like an integral of the effort: an integrator
+alone on the error (the loop of before) made a slow limit cycle, the effort swinging
+from 0 to 1 and back over about eight strokes and the speed at a 0.2 m/s target
+between 0.1 and 0.5 m/s. The proportional part damps it. The speed fed back is the
+wheel odometry's, low-passed (the strokes make it swing within each stroke). The
+integral does not wind up: it stops while the error holds the effort at 0 or 1.
+Plain Python; speeds in m/s, times in s.
+"""
+
+from skate_ros.gait.balance import LowPass
+
+
+class SpeedLoop:
+    """Proportional + integral effort (0..1) on a low-passed forward-speed error."""
+
+    def __init__(self, gain: float, integral_rate: float, band_mps: float,
+                 filter_hz: float, dt: float) -> None:
+        """
+        Set the loop up.
+
+        :param gain: effort per m/s of speed error (the proportional part) [1/(m/s)].
+        :param integral_rate: fastest change of the integral part [1/s], reached at an
+            error of ``band_mps`` [m/s] (below it, in proportion to the error).
+        :param filter_hz: cut-off of the low-pass on the measured speed [Hz].
+        :param dt: the period of :meth:`update` [s].
+        """
+        self.gain = gain
+        self.integral_rate = integral_rate
+        self.band_mps = band_mps
+        self.dt = dt
+        self.filter = LowPass(filter_hz, dt)
+        self.integral = 0.0
+        self.effort = 1.0
+        self.speed_mps = 0.0
+
+    def update(self, target_mps: float, speed_mps: float) -> float:
+        """
+        Take one tick's measured forward speed [m/s]; return the effort (0..1).
+
+        At a target of 0 or less (a stop) the effort is 0 and the integral is cleared.
+        """
+        v = self.speed_mps = self.filter(float(speed_mps))
+        if target_mps <= 0.0:
+            self.integral = 0.0
+            self.effort = 0.0
+            return 0.0
+        error = target_mps - v
+        p = self.gain * error
+        # Conditional integration: the integral stops while the error holds the effort at
+        # 1 (too slow) or at 0 (too fast). Run only within the band instead, the 0.2 and
+        # 0.3 m/s runs swung more and one of three at 0.3 m/s fell (seeds 0-2).
+        if not (self.integral + p >= 1.0 and error > 0.0
+                or self.integral + p <= 0.0 and error < 0.0):
+            rate = min(max(error / self.band_mps, -1.0), 1.0) * self.integral_rate
+            self.integral = min(max(self.integral + rate * self.dt, 0.0), 1.0)
+        self.effort = min(max(self.integral + p, 0.0), 1.0)
+        return self.effort
