@@ -94,6 +94,8 @@ class DShapeGait:
         self._splay = 0.0
         self._landing = 0.0
         self._landed = 0.0
+        self._scale = None          # the D's scale at the last tick; None: no tick yet
+        self._scale_from = None     # the last stroke's D scale; None: the first stroke's own
         p = self.params
         self.speed_loop = SpeedLoop(p.speed_effort_gain, p.speed_effort_rate,
                                     p.speed_band_mps, p.speed_filter_hz, self.dt)
@@ -258,6 +260,11 @@ class DShapeGait:
             # its landing offset is carried into this stroke and blended out.
             self._landed = self._landing
             self._landing = 0.0
+            # The D's scale changes from one stroke to the next (the speed loop's effort,
+            # the speed the stroke starts at); the CoM's sideways plan starts from the
+            # last stroke's (_plan_com) and blends to this one's.
+            self._scale_from = self._scale
+        self._scale = scale
         return ph, scale
 
     def _sense(self, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
@@ -321,12 +328,18 @@ class DShapeGait:
         skate that now pushes (continuous across the stroke boundary), and crosses to
         com_inside_m inside the stationary skate's line over com_shift_fraction of the
         push: the pushing skate carries weight while it pushes. In the air it stays there.
+        Both places are sized by the D's scale; the push starts from the last stroke's
+        place, sized by that stroke's scale, so the plan does not step when the scale
+        (the speed loop's effort) changes at the stroke change.
         """
         p = self.params
-        c_lift = (p.stance_width_m / 2.0 - p.com_inside_m) * scale
+        inside = p.stance_width_m / 2.0 - p.com_inside_m
+        c_lift = inside * scale
         if ph.in_air:
             return c_lift
-        return c_lift * (2.0 * smoothstep(ph.ground_phase / p.com_shift_fraction) - 1.0)
+        start = c_lift if self._scale_from is None else inside * self._scale_from
+        shift = smoothstep(ph.ground_phase / p.com_shift_fraction)
+        return c_lift * shift - start * (1.0 - shift)
 
     def _place_feet(self, time_s: float, ph: GaitPhase, scale: float, sense: '_Sensed',
                     c_target: float, foot_forces: Mapping[str, float],
