@@ -97,8 +97,7 @@ class DShapeGait:
         self._scale = None          # the D's scale at the last tick; None: no tick yet
         self._scale_from = None     # the last stroke's D scale; None: the first stroke's own
         p = self.params
-        self.speed_loop = SpeedLoop(p.speed_effort_gain, p.speed_effort_rate,
-                                    p.speed_band_mps, p.speed_filter_hz, self.dt)
+        self.speed_loop = SpeedLoop.from_params(p, self.dt)
         self._stroke_effort = 1.0
         self._stroke_least = p.effort_min_scale
         # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
@@ -216,13 +215,14 @@ class DShapeGait:
         start from the measured speed (full-size pushes from rest bounced the skater off
         its skates). The speed loop's effort (0..1), latched at the stroke's start, sets
         how hard the stroke pushes (:func:`~skate_ros.gait.paths.push_splay`): the effort
-        integrates the speed error against ``target_speed_mps``, at most
-        ``speed_effort_rate`` per second (reached at an error of ``speed_band_mps``); at 0
-        the skater glides. A disabled gait keeps the D at 0.
+        comes from the speed error against ``target_speed_mps``
+        (:class:`~skate_ros.gait.speed.SpeedLoop`); at 0 the skater glides. A disabled
+        gait keeps the D at 0.
         """
         p = self.params
         ph = self._advance_clock(time_s)
         scale = smoothstep(time_s / p.start_ramp_s) if p.start_ramp_s > 0 else 1.0
+        target = p.target_speed_mps if self.target_speed_mps is None else self.target_speed_mps
         if ph.stroke != self._sized_stroke:
             self._sized_stroke = ph.stroke
             grow = smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps) \
@@ -235,14 +235,11 @@ class DShapeGait:
             # 0.8 m/s strokes that could shrink to half fell 4 of 4, full-size ones 1 of 20
             # (60 s runs). Grown with the measured speed, 2 of 10 at 0.8 fell (gait.md).
             span = p.effort_full_target_mps - p.effort_min_target_mps
-            target = p.target_speed_mps if self.target_speed_mps is None \
-                else self.target_speed_mps
             fast = target - p.effort_min_target_mps
             fast = smoothstep(fast / span) if span > 0.0 else float(fast >= 0.0)
             self._stroke_least = p.effort_min_scale + (1.0 - p.effort_min_scale) * fast
         # The speed loop (speed.py): the strokes' effort (0..1); at 0 (and at once when
         # asked to stop) the skater glides on both skates from the next stroke on.
-        target = p.target_speed_mps if self.target_speed_mps is None else self.target_speed_mps
         self.speed_loop.update(target, speed_mps)
         # The effort sets how hard the strokes push (their splay, _place_feet) and, down
         # to effort_min_scale of full size, how big they are: strokes shrunk to a fifth of

@@ -14,6 +14,7 @@ Plain Python; speeds in m/s, times in s.
 """
 
 from skate_ros.gait.balance import LowPass
+from skate_ros.gait.params import GaitParams
 
 
 class SpeedLoop:
@@ -38,6 +39,12 @@ class SpeedLoop:
         self.integral = 0.0
         self.effort = 1.0
         self.speed_mps = 0.0
+
+    @classmethod
+    def from_params(cls, params: GaitParams, dt: float) -> 'SpeedLoop':
+        """Build the loop of the gait section's speed_* values, updated every ``dt`` [s]."""
+        return cls(params.speed_effort_gain, params.speed_effort_rate, params.speed_band_mps,
+                   params.speed_filter_hz, dt)
 
     def update(self, target_mps: float, speed_mps: float) -> float:
         """

@@ -155,9 +155,7 @@ def _rebuild_loops(gait: DShapeGait) -> None:
     tilt.roll, tilt.pitch = old_tilt.roll, old_tilt.pitch
     load = LoadSharing(gait.balance, gait.dt)
     load.delta = min(max(old_load.delta, -load.limit), load.limit)
-    p = gait.params
-    speed = SpeedLoop(p.speed_effort_gain, p.speed_effort_rate, p.speed_band_mps,
-                      p.speed_filter_hz, gait.dt)
+    speed = SpeedLoop.from_params(gait.params, gait.dt)
     speed.filter.value = old_speed.filter.value
     speed.integral, speed.effort = old_speed.integral, old_speed.effort
     speed.speed_mps = old_speed.speed_mps
