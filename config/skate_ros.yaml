@@ -19,8 +19,10 @@ gait_node:
   ros__parameters:
     config_file: ''
     enabled: true
+    sensor_sample: true         # the sample from /skate/sensor_sample (false: the standard topics)
 
 monitor_node:
   ros__parameters:
     config_file: ''
     rate_hz: 200.0
+    sensor_sample: true

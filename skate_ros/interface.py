@@ -24,6 +24,7 @@ QOS: Dict[str, str] = {
     'reliable': 'reliable, volatile, keep last 10',
     'sensor_data': 'best effort, volatile, keep last 5 (qos_profile_sensor_data)',
     'tf': 'reliable, volatile, keep last 100',
+    'latched': 'reliable, transient local, keep last 1',
 }
 
 
@@ -127,6 +128,11 @@ WRENCHES = tuple(
           f'{side}_foot_link', SAMPLE_RATE,
           "the skate's contact wrench about the ankle (mean since the last sample)")
     for side in ('left', 'right'))
+SENSOR_SAMPLE = Topic('skate/sensor_sample', 'std_msgs/msg/Float64MultiArray', 'reliable', '',
+                      SAMPLE_RATE, 'the same sample in one message (joints, IMU, foot wrenches, '
+                      'odometry, ground truth; its one dimension is labelled with each field '
+                      "and its size, skate_ros/sample.py): what the package's controller and "
+                      'monitor read')
 TF = Topic('/tf', 'tf2_msgs/msg/TFMessage', 'tf', 'odom → base_link', SAMPLE_RATE,
            'the odometry as a transform')
 CLOCK = Topic('/clock', 'rosgraph_msgs/msg/Clock', 'reliable', '', SAMPLE_RATE,
@@ -139,10 +145,25 @@ CMD_VEL = Topic('cmd_vel', 'geometry_msgs/msg/Twist', 'reliable', 'base_link', '
                 'forward speed (linear.x [m/s]) and yaw rate (angular.z [rad/s], + left) '
                 'the gait holds; a silence of cmd_vel_timeout_s means stop '
                 '(geometry_msgs/TwistStamped with cmd_vel_stamped)')
-GAIT_STEP = Topic('skate/gait_step', 'std_msgs/msg/UInt8', 'reliable', '', 'one per sample',
-                  'the gait step now, 1..6')
+GAIT_STEP = Topic('skate/gait_step', 'std_msgs/msg/UInt8', 'latched', '', 'on change',
+                  'the gait step now, 1..6 (sent when it changes; a late subscriber asking '
+                  'transient local gets the current one)')
 EQ17 = Topic('skate/eq17', 'std_msgs/msg/Float64MultiArray', 'reliable', '', 'rate_hz',
              "equation (17)'s terms, one labelled dimension per entry")
+
+#: The standard topics gait_node and monitor_node read in place of /skate/sensor_sample
+#: when their ``sensor_sample`` parameter is false.
+GAIT_SENSORS = (IMU, JOINT_STATES, ODOM) + WRENCHES
+MONITOR_SENSORS = (JOINT_STATES, IMU, TRUTH) + WRENCHES
+
+
+def sensor_sample_parameter(standard: Tuple[Topic, ...]) -> Parameter:
+    """Return the ``sensor_sample`` parameter of a node that reads ``standard`` without it."""
+    names = ', '.join(t.resolved for t in standard)
+    return Parameter('sensor_sample', True, 'read each sample from /skate/sensor_sample, one '
+                     f"message (true: sim_node's), or from {names} (false: another "
+                     'simulator or a robot)', read_only=True)
+
 
 SIM_NODE = NodeInterface(
     name='sim_node',
@@ -169,7 +190,8 @@ SIM_NODE = NodeInterface(
         Parameter('gait_reset_service', '/gait_node/reset', 'std_srvs/Trigger service that '
                   '~/reset calls to restart the controller first ("": none)'),
     ),
-    publishes=(JOINT_STATES, ODOM, TRUTH, IMU) + WRENCHES + (TF, CLOCK, DIAGNOSTICS),
+    publishes=((SENSOR_SAMPLE, JOINT_STATES, ODOM, TRUTH, IMU) + WRENCHES
+               + (TF, CLOCK, DIAGNOSTICS)),
     subscribes=(TRAJECTORY,),
     services=(
         Service('~/reset', 'std_srvs/srv/Trigger', 'restart the controller '
@@ -230,10 +252,11 @@ def gait_node_interface(gait_params: Any = None, balance_params: Any = None) -> 
             CONFIG_FILE,
             Parameter('enabled', True, 'skate (true), or stand still in the skating crouch '
                       '(false)'),
+            sensor_sample_parameter(GAIT_SENSORS),
         ) + DRIVE_PARAMETERS + _section('gait', GAIT_RANGES, gait_params, GAIT_READ_ONLY)
         + _section('balance', BALANCE_RANGES, balance_params),
         publishes=(TRAJECTORY, GAIT_STEP),
-        subscribes=(IMU, JOINT_STATES, ODOM) + WRENCHES + (CMD_VEL,),
+        subscribes=(SENSOR_SAMPLE, CMD_VEL),
         services=(Service('~/reset', 'std_srvs/srv/Trigger', 'start the gait again from '
                           'standing: phase clock, crouch, start ramp, filters'),),
     )
@@ -246,9 +269,10 @@ MONITOR_NODE = NodeInterface(
         CONFIG_FILE,
         Parameter('rate_hz', 200.0, 'sampling rate of the estimators [Hz of sim time]', 1.0,
                   2000.0, read_only=True),
+        sensor_sample_parameter(MONITOR_SENSORS),
     ),
     publishes=(EQ17, DIAGNOSTICS),
-    subscribes=(JOINT_STATES, IMU, TRUTH, GAIT_STEP) + WRENCHES,
+    subscribes=(SENSOR_SAMPLE, GAIT_STEP),
 )
 
 

@@ -1,7 +1,9 @@
 """
 launch_testing test of turning the skater with /cmd_vel under ROS 2 Jazzy (colcon test).
 
-Launches the installed skate.launch.py and drives it straight at linear.x 0.4 m/s until
+Launches the installed skate.launch.py, with gait_node and monitor_node reading the
+standard sensor topics (``sensor_sample`` false, as on another simulator or a robot)
+instead of /skate/sensor_sample, and drives it straight at linear.x 0.4 m/s until
 /ground_truth/odom shows 0.3 m/s; then publishes linear.x 0.4 with angular.z 0.3 rad/s (a
 left turn, REP 103). Within 10 s of sim time the torso's true heading must have turned
 left by at least 30° (0.3 rad/s would turn it 172°), without a fall; every process exits 0.
@@ -11,6 +13,7 @@ rclpy, launch_testing or launch_ros is not installed.
 
 import math
 import os
+import tempfile
 import unittest
 
 import pytest
@@ -30,6 +33,7 @@ import launch_testing.asserts  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rclpy.qos import QoSProfile  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
+import yaml  # noqa: E402
 
 from ros_listener import TopicListener  # noqa: E402, I100
 
@@ -43,9 +47,17 @@ MIN_TURN_DEG = 30.0
 
 @pytest.mark.launch_test
 def generate_test_description():
-    """Launch skate.launch.py as installed, with its default arguments and parameters."""
-    skate = IncludeLaunchDescription(PythonLaunchDescriptionSource(
-        os.path.join(get_package_share_directory('skate_ros'), 'launch', 'skate.launch.py')))
+    """Launch skate.launch.py as installed; the controller and monitor on the standard topics."""
+    share = get_package_share_directory('skate_ros')
+    with open(os.path.join(share, 'config', 'skate_ros.yaml')) as f:
+        params = yaml.safe_load(f)
+    for node in ('gait_node', 'monitor_node'):
+        params[node]['ros__parameters']['sensor_sample'] = False
+    with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as f:
+        yaml.safe_dump(params, f)
+    skate = IncludeLaunchDescription(
+        PythonLaunchDescriptionSource(os.path.join(share, 'launch', 'skate.launch.py')),
+        launch_arguments={'params_file': f.name}.items())
     return launch.LaunchDescription([skate, launch_testing.actions.ReadyToTest()]), {}
 
 

@@ -63,6 +63,7 @@ TOPICS = {    # topic: (type, QoS of its publisher)
     '/right_foot/wrench': (WrenchStamped, RELIABLE),
     '/clock': (Clock, RELIABLE),
     '/skate/gait_step': (UInt8, RELIABLE),
+    '/skate/sensor_sample': (Float64MultiArray, RELIABLE),
     '/skate/eq17': (Float64MultiArray, RELIABLE),
     '/joint_trajectory': (JointTrajectory, RELIABLE),
     '/diagnostics': (DiagnosticArray, RELIABLE),

@@ -33,11 +33,13 @@ import launch_testing  # noqa: E402
 import launch_testing.actions  # noqa: E402
 import launch_testing.asserts  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
+import numpy as np  # noqa: E402
 from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos import qos_profile_sensor_data, QoSProfile  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import Imu, JointState  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 from tf2_msgs.msg import TFMessage  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
@@ -46,6 +48,7 @@ import yaml  # noqa: E402
 from ros_listener import interface_mismatches, stamp_rate_hz, TopicListener  # noqa: E402, I100
 from skate_ros.interface import SIM_NODE  # noqa: E402
 from skate_ros.robot import load_robot  # noqa: E402
+from skate_ros.sample import SampleLayout  # noqa: E402
 
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {
@@ -58,6 +61,7 @@ TOPICS = {
     '/clock': (Clock, RELIABLE),
     '/tf': (TFMessage, QoSProfile(depth=100)),
     '/diagnostics': (DiagnosticArray, RELIABLE),
+    '/skate/sensor_sample': (Float64MultiArray, RELIABLE),
 }
 
 
@@ -175,6 +179,31 @@ class TestSimNode(TopicListener, unittest.TestCase):
         expected = float(self.params['publish_rate_hz'])
         self.assertAlmostEqual(rate, expected, delta=0.1 * expected,
                                msg=f'/joint_states at {rate:.1f} Hz')
+
+    def test_the_sensor_sample_carries_the_numbers_of_the_standard_topics(self):
+        """/skate/sensor_sample: the sample's joints, wrenches and truth, labelled, as sent."""
+        self.assertTrue(self.call('pause', SetBool.Request(data=True)).success)
+        try:
+            time.sleep(0.5)     # every latest message is of the one paused sample
+            js = self.wait_for('/joint_states')
+            truth = self.wait_for('/ground_truth/odom')
+            left = self.wait_for('/left_foot/wrench')
+            msg = self.wait_for('/skate/sensor_sample')
+        finally:
+            self.assertTrue(self.call('pause', SetBool.Request(data=False)).success)
+        layout = SampleLayout(js.name)
+        self.assertEqual([(d.label, d.size) for d in msg.layout.dim],
+                         [(layout.label, layout.size)])
+        sample = layout.unpack(np.array(msg.data))
+        self.assertEqual(sample.stamp_s, js.header.stamp.sec + js.header.stamp.nanosec * 1e-9)
+        np.testing.assert_array_equal(sample.joints.positions, js.position)
+        np.testing.assert_array_equal(sample.joints.velocities, js.velocity)
+        f = left.wrench.force
+        np.testing.assert_array_equal(sample.foot_forces['left'], [f.x, f.y, f.z])
+        p = truth.pose.pose.position
+        np.testing.assert_array_equal(sample.truth_position, [p.x, p.y, p.z])
+        v = truth.twist.twist.linear
+        np.testing.assert_array_equal(sample.truth_velocity_body, [v.x, v.y, v.z])
 
     # -- services --------------------------------------------------------------------------
     def test_pause_stops_sim_time_and_step_advances_exactly_step_count_steps(self):

@@ -26,8 +26,10 @@ from skate_ros.readouts import ImuSample, JointReadout
 from skate_ros.robot import Robot, SIDES
 from skate_ros.trajectory import command_points, Point
 
-#: The sensor sources of one sample, as gait_node names them.
+#: The sensor sources of one sample, as gait_node names them, from the standard topics.
 SOURCES: Tuple[str, ...] = ('imu', 'joints', 'odom') + SIDES
+#: The one source of a sample from /skate/sensor_sample.
+PACKED: Tuple[str, ...] = ('sample',)
 #: Control periods a command is continued for along its rates before it is held.
 PERIODS_AHEAD = 2
 
@@ -35,15 +37,19 @@ PERIODS_AHEAD = 2
 class GaitLoop:
     """The gait on complete sensor samples, with the answer to each sample."""
 
-    def __init__(self, gait: DShapeGait, drive: Optional[DriveCommand] = None) -> None:
+    def __init__(self, gait: DShapeGait, drive: Optional[DriveCommand] = None,
+                 sources: Tuple[str, ...] = SOURCES) -> None:
         """
         Run ``gait`` (its ``enabled`` flag is kept across restarts), driven by ``drive``.
 
         :param drive: the /cmd_vel commands whose targets the gait holds (None: the gait
             keeps its own targets).
+        :param sources: what brings a sample's parts (:data:`SOURCES`, or :data:`PACKED`
+            for one message a sample).
         """
         self.gait = gait
         self.drive = drive
+        self.sources = tuple(sources)
         self.restart()
 
     def restart(self) -> None:
@@ -59,7 +65,7 @@ class GaitLoop:
             self.drive.reset()
         self.gait.reset()
         self.gait.enabled = enabled
-        self.sync = SampleSync(SOURCES, self.gait.dt)
+        self.sync = SampleSync(self.sources, self.gait.dt)
         self.start_s: Optional[float] = None
         self.command: Optional[GaitCommand] = None
         self.points: List[Point] = []

@@ -1,19 +1,21 @@
 """
 gait_node: the six-step D-shape gait on /joint_trajectory, its balance loop closed over ROS.
 
-Subscribes /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom, and
-/cmd_vel (its linear.x and angular.z are the gait's speed and yaw-rate targets;
-skate_ros.drive checks them and times them out); publishes /joint_trajectory and the
-current step on /skate/gait_step; offers ``~/reset`` (std_srvs/Trigger: start again from
-standing). Its interface is
+Subscribes /skate/sensor_sample (sim_node's sample in one message; with ``sensor_sample``
+false, /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom instead,
+as from another simulator or a robot), and /cmd_vel (its linear.x and angular.z are the
+gait's speed and yaw-rate targets; skate_ros.drive checks them and times them out);
+publishes /joint_trajectory and, when it changes, the step on /skate/gait_step; offers
+``~/reset`` (std_srvs/Trigger: start again from standing). Its interface is
 skate_ros.interface.gait_node_interface; its logic skate_ros.nodes.gait_loop.GaitLoop
 over skate_ros.gait.skating.DShapeGait, exactly as ``skate run`` uses it.
 
 It runs on the sensor samples, as a robot's controller runs on its sensors' cycle: once
-every topic has brought the same stamp T, it computes a command (at most once per control
-period of sim time) and publishes it stamped T; a sample that comes sooner is answered
-with the last command, restamped. sim_node in lockstep waits for that answer before it
-steps on (skate_ros.lockstep), so over ROS the loop has the in-process run's timing.
+the sample stamped T is complete (its one message, or every topic with that stamp), it
+computes a command (at most once per control period of sim time) and publishes it
+stamped T; a sample that comes sooner is answered with the last command, restamped.
+sim_node in lockstep waits for that answer before it steps on (skate_ros.lockstep), so
+over ROS the loop has the in-process run's timing.
 """
 
 from array import array
@@ -26,13 +28,15 @@ from rclpy.node import Node
 from skate_ros.config import ConfigError
 from skate_ros.drive import DriveCommand, DriveLimits
 from skate_ros.interface import (CMD_VEL, CONFIG_FILE, DRIVE_PARAMETERS, gait_node_interface,
-                                 GAIT_STEP, IMU, JOINT_STATES, ODOM, TRAJECTORY)
+                                 GAIT_STEP, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE, TRAJECTORY)
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
-from skate_ros.nodes.gait_loop import build_gait, GaitLoop, PERIODS_AHEAD, retune
+from skate_ros.nodes.gait_loop import (build_gait, GaitLoop, PACKED, PERIODS_AHEAD, retune,
+                                       SOURCES)
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import ImuSample, JointReadout
+from skate_ros.sample import SampleError, SampleLayout
 from std_msgs.msg import UInt8
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -62,17 +66,23 @@ class GaitNode(Node):
                                               values['max_yaw_rate_radps'],
                                               values['cmd_vel_timeout_s']),
                                   idle_speed_mps=gait.params.target_speed_mps)
-        self.loop = GaitLoop(gait, self.drive)
+        packed = bool(values['sensor_sample'])
+        self.loop = GaitLoop(gait, self.drive, PACKED if packed else SOURCES)
         self.last_stamp = 0.0
         self.imu = None
         self.joints = None
         self._joint_names = None
         self.speed = 0.0
+        self.wrench = {}
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        subscription(self, IMU, self._on_imu)
-        subscription(self, JOINT_STATES, self._on_joints)
-        subscription(self, ODOM, self._on_odom)
-        self.wrench = subscribe_foot_forces(self, self._on_sample)
+        if packed:
+            self.layout = SampleLayout(robot.leg_joint_names + robot.wheel_joint_names)
+            subscription(self, SENSOR_SAMPLE, self._on_sensor_sample)
+        else:
+            subscription(self, IMU, self._on_imu)
+            subscription(self, JOINT_STATES, self._on_joints)
+            subscription(self, ODOM, self._on_odom)
+            self.wrench = subscribe_foot_forces(self, self._on_sample)
         stamped = bool(values['cmd_vel_stamped'])
         cmd_vel = replace(CMD_VEL, msg_type='geometry_msgs/msg/TwistStamped') if stamped \
             else CMD_VEL
@@ -88,6 +98,7 @@ class GaitNode(Node):
             self.msg.points.append(JointTrajectoryPoint(
                 time_from_start=Duration(sec=sec, nanosec=nanosec)))
         self.step_msg = UInt8()
+        self.step_sent = None
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         values = {q.name: q.value for q in params}
@@ -111,9 +122,22 @@ class GaitNode(Node):
 
     def _on_reset(self, request, response):
         self.loop.restart()             # the drive's command too
+        self.step_sent = None
         response.success = True
         response.message = 'gait restarted: standing, phase clock, crouch, ramp and filters'
         return response
+
+    def _on_sensor_sample(self, m) -> None:
+        try:
+            self.layout.check([(d.label, d.size) for d in m.layout.dim], len(m.data))
+        except SampleError as err:
+            self.get_logger().error(f'/skate/sensor_sample refused: {err}',
+                                    throttle_duration_sec=1.0)
+            return
+        sample = self.layout.unpack(np.frombuffer(m.data, dtype=np.float64))
+        self.imu, self.joints, self.speed = sample.imu, sample.joints, sample.odom[3]
+        self.wrench = sample.foot_forces
+        self._on_sample('sample', sample.stamp_s)
 
     def _on_imu(self, m) -> None:
         o, w, a = m.orientation, m.angular_velocity, m.linear_acceleration
@@ -162,11 +186,12 @@ class GaitNode(Node):
             for point, (pos, vel, _) in zip(msg.points, self.loop.points):
                 point.positions = array('d', pos)
                 point.velocities = array('d', vel)
-            self.step_msg.data = cmd.phase.step
         # Sooner than a control period: the last command, restamped.
         msg.header.stamp.sec, msg.header.stamp.nanosec = cv.stamp(stamp_s)
         self.pub_traj.publish(msg)
-        self.pub_step.publish(self.step_msg)
+        if what and cmd.phase.step != self.step_sent:
+            self.step_sent = self.step_msg.data = cmd.phase.step
+            self.pub_step.publish(self.step_msg)
 
 
 def main(args=None) -> None:

@@ -1,10 +1,12 @@
 """
 monitor_node: equation (17)'s terms live, on /skate/eq17, and their agreement on /diagnostics.
 
-Subscribes /joint_states, /imu/data, /ground_truth/odom (the measured torso motion),
-/left_foot/wrench, /right_foot/wrench and /skate/gait_step. The estimators are
-skate_ros.monitor.Eq17Monitor, exactly as ``skate run`` uses them, sampled at ``rate_hz``
-of sim time on the ground truth's stamps (sim_node publishes it after the sample's other
+Subscribes /skate/sensor_sample (sim_node's sample in one message, the ground truth, the
+measured torso motion, in it; with ``sensor_sample`` false /joint_states, /imu/data,
+/ground_truth/odom, /left_foot/wrench and /right_foot/wrench instead) and
+/skate/gait_step. The estimators are skate_ros.monitor.Eq17Monitor, exactly as ``skate
+run`` uses them, sampled at ``rate_hz`` of sim time on the samples' stamps (with the
+standard topics, on the ground truth's, which sim_node publishes after the sample's other
 sensors): no sim-time timer, whose wake-up on each /clock would cost the executor a wait.
 """
 
@@ -15,7 +17,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 from rclpy.node import Node
 from skate_ros.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
-                                 MONITOR_NODE, TRUTH)
+                                 MONITOR_NODE, SENSOR_SAMPLE, TRUTH)
 from skate_ros.lockstep import PeriodGate
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
@@ -24,6 +26,7 @@ from skate_ros.nodes.params import declare, load_robot_for, publisher, subscript
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import quat_to_matrix
 from skate_ros.robot import SIDES
+from skate_ros.sample import SampleError, SampleLayout
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 
@@ -42,11 +45,16 @@ class MonitorNode(Node):
         self.wheels = None
         self.orientation = None
         self.truth = None
-        subscription(self, JOINT_STATES, self._on_joints)
-        subscription(self, IMU, self._on_imu)
-        subscription(self, TRUTH, self._on_truth)
+        if p['sensor_sample']:
+            self.wrench = {}
+            self.layout = SampleLayout(robot.leg_joint_names + robot.wheel_joint_names)
+            subscription(self, SENSOR_SAMPLE, self._on_sensor_sample)
+        else:
+            subscription(self, JOINT_STATES, self._on_joints)
+            subscription(self, IMU, self._on_imu)
+            subscription(self, TRUTH, self._on_truth)
+            self.wrench = subscribe_foot_forces(self)
         subscription(self, GAIT_STEP, self._on_step)
-        self.wrench = subscribe_foot_forces(self)
         self.pub_terms = publisher(self, EQ17)
         self.pub_diag = publisher(self, DIAGNOSTICS)
         # One /skate/eq17 message, filled in place: one dimension per entry, so that each
@@ -57,12 +65,35 @@ class MonitorNode(Node):
         self.gate = PeriodGate(1.0 / p['rate_hz'])
         self.create_timer(1.0, self._publish_diagnostics)
 
-    def _on_joints(self, m) -> None:
-        legs = dict(zip(m.name, m.position))
-        rates = dict(zip(m.name, m.velocity))
-        self.legs = legs
+    def _on_sensor_sample(self, m) -> None:
+        try:
+            self.layout.check([(d.label, d.size) for d in m.layout.dim], len(m.data))
+            sample = self.layout.unpack(np.frombuffer(m.data, dtype=np.float64))
+        except SampleError as err:
+            self.get_logger().error(f'/skate/sensor_sample refused: {err}',
+                                    throttle_duration_sec=1.0)
+            return
+        joints = sample.joints
+        self.legs = dict(zip(joints.names, joints.positions.tolist()))
+        rates = dict(zip(joints.names, joints.velocities.tolist()))
+        self._keep_wheels(rates)
+        self.orientation = sample.imu.orientation
+        self.wrench = sample.foot_forces
+        self._keep_truth(sample.truth_orientation, sample.truth_velocity_body)
+        if self.gate.due(sample.stamp_s):
+            self._tick()
+
+    def _keep_wheels(self, rates) -> None:
         self.wheels = {s: (rates.get(f'{s}_front_wheel', 0.0), rates.get(f'{s}_rear_wheel', 0.0))
                        for s in SIDES}
+
+    def _keep_truth(self, q: np.ndarray, v_body: np.ndarray) -> None:
+        rot = quat_to_matrix(q)
+        self.truth = (rot @ v_body, math.atan2(rot[1, 0], rot[0, 0]))
+
+    def _on_joints(self, m) -> None:
+        self.legs = dict(zip(m.name, m.position))
+        self._keep_wheels(dict(zip(m.name, m.velocity)))
 
     def _on_imu(self, m) -> None:
         o = m.orientation
@@ -70,9 +101,7 @@ class MonitorNode(Node):
 
     def _on_truth(self, m) -> None:
         o, v = m.pose.pose.orientation, m.twist.twist.linear
-        q = np.array([o.x, o.y, o.z, o.w])
-        rot = quat_to_matrix(q)
-        self.truth = (rot @ np.array([v.x, v.y, v.z]), math.atan2(rot[1, 0], rot[0, 0]))
+        self._keep_truth(np.array([o.x, o.y, o.z, o.w]), np.array([v.x, v.y, v.z]))
         if self.gate.due(cv.seconds(m.header.stamp.sec, m.header.stamp.nanosec)):
             self._tick()
 

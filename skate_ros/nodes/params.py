@@ -6,7 +6,7 @@ from typing import Any, Callable, Dict, Iterable
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
-from rclpy.qos import qos_profile_sensor_data, QoSProfile
+from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 
 from skate_ros.config import ConfigError
 from skate_ros.interface import Parameter, Topic
@@ -17,6 +17,7 @@ QOS_PROFILES = {
     'reliable': QoSProfile(depth=10),
     'sensor_data': qos_profile_sensor_data,
     'tf': QoSProfile(depth=100),
+    'latched': QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL),
 }
 _NO_PUB_EVENTS = PublisherEventCallbacks(use_default_callbacks=False)
 _NO_SUB_EVENTS = SubscriptionEventCallbacks(use_default_callbacks=False)

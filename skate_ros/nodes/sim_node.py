@@ -2,7 +2,8 @@
 sim_node: the pybullet world in its own process, with ROS 2 sensors, /clock and a command.
 
 Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom, /imu/data,
-/left_foot/wrench, /right_foot/wrench, /clock and /diagnostics; follows /joint_trajectory;
+/left_foot/wrench, /right_foot/wrench, the same sample in one message on
+/skate/sensor_sample (skate_ros.sample), /clock and /diagnostics; follows /joint_trajectory;
 offers ``~/reset``, ``~/pause`` and ``~/step``. Its interface is
 skate_ros.interface.SIM_NODE. All physics lives in skate_ros.world; this file only moves
 numbers in and out.
@@ -31,16 +32,18 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from skate_ros.config import ConfigError
-from skate_ros.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SIM_NODE, TF,
-                                 TRAJECTORY, TRUTH, WRENCHES)
+from skate_ros.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE,
+                                 SIM_NODE, TF, TRAJECTORY, TRUTH, WRENCHES)
 from skate_ros.lockstep import Lockstep
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.overrides import with_physics_rate
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.spin import run
+from skate_ros.sample import SampleLayout
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool, Trigger
 from tf2_msgs.msg import TFMessage
 
@@ -66,6 +69,12 @@ class _Outbox:
     def __init__(self, joint_names) -> None:
         self.stamp = Time()
         n = len(joint_names)
+        self.layout = SampleLayout(joint_names)
+        self.sample = Float64MultiArray()
+        self.sample.layout.dim = [MultiArrayDimension(label=self.layout.label,
+                                                      size=self.layout.size,
+                                                      stride=self.layout.size)]
+        self.sample.data = array('d', bytes(8 * self.layout.size))
         self.clock = Clock(clock=self.stamp)
         self.joints = JointState(name=list(joint_names))
         self.joints.position = array('d', bytes(8 * n))
@@ -128,6 +137,7 @@ class SimNode(Node):
                                  tolerance_s=0.5 * self.world.dt)
         self.out = _Outbox(self.world.joint_names)
         self.publish_clock = bool(p['publish_clock'])
+        self.pub_sample = publisher(self, SENSOR_SAMPLE)
         self.pub_joints = publisher(self, JOINT_STATES)
         self.pub_odom = publisher(self, ODOM)
         self.pub_truth = publisher(self, TRUTH)
@@ -326,11 +336,11 @@ class SimNode(Node):
 
     def _publish(self) -> None:
         """
-        Publish one sample: first what a controller completes a sample with, then the rest.
+        Publish one sample: first what a controller computes from, then the rest.
 
-        Joints, IMU, both wrenches and odometry are filled first and then published back
-        to back, so that they reach a controller together (it wakes once or twice for them,
-        not once each); then the rest, /tf, the ground truth and /clock, goes out while it
+        Every readout is taken and filled first; the sample packed in one message goes out
+        first (gait_node and monitor_node read it), then the same numbers on the standard
+        topics, back to back, then /tf, the ground truth and /clock, while the controller
         computes. All share one stamp.
         """
         w, out = self.world, self.out
@@ -348,8 +358,9 @@ class SimNode(Node):
             imu.angular_velocity.tolist()
         m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \
             imu.linear_acceleration.tolist()
+        forces, torques = {}, {}
         for side, foot in w.foot_states().items():
-            force, torque = cv.wrench_in_foot(foot)
+            force, torque = forces[side], torques[side] = cv.wrench_in_foot(foot)
             ws = out.wrench[side].wrench
             ws.force.x, ws.force.y, ws.force.z = force.tolist()
             ws.torque.x, ws.torque.y, ws.torque.z = torque.tolist()
@@ -360,33 +371,44 @@ class SimNode(Node):
         r = o.pose.pose.orientation
         r.x, r.y, r.z, r.w = q
         o.twist.twist.linear.x, o.twist.twist.angular.z = odom.speed, odom.yaw_rate
+        t = w.torso_state()
+        truth = (t.position.tolist() + t.orientation.tolist()
+                 + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
+        out.layout.pack(np.frombuffer(out.sample.data, dtype=np.float64),
+                        cv.seconds(out.stamp.sec, out.stamp.nanosec), js, imu, forces,
+                        torques, (odom.x, odom.y, odom.yaw, odom.speed, odom.yaw_rate), truth)
+        self.pub_sample.publish(out.sample)
+        self.lockstep.published(now, time.monotonic())
         self.pub_joints.publish(out.joints)
         self.pub_imu.publish(m)
         for side, pub in self.pub_wrench.items():
             pub.publish(out.wrench[side])
         self.pub_odom.publish(o)
-        self.lockstep.published(now, time.monotonic())
-        self._publish_rest(odom.x, odom.y, q)
+        self._publish_rest(odom.x, odom.y, q, truth)
 
-    def _publish_rest(self, x: float, y: float, q) -> None:
-        """Publish /tf (odom → base_link at x, y [m], yaw quaternion q), the truth, /clock."""
+    def _publish_rest(self, x: float, y: float, q, truth) -> None:
+        """
+        Publish /tf (odom → base_link at x, y [m], yaw quaternion q), the truth, /clock.
+
+        ``truth``: the torso's position, orientation, and twist in base_link (13 numbers).
+        """
         out = self.out
         tf = out.tf.transforms[0].transform
         tf.translation.x, tf.translation.y = x, y
         r = tf.rotation
         r.x, r.y, r.z, r.w = q
         self.pub_tf.publish(out.tf)
-        t = self.world.torso_state()
-        truth = out.truth
-        pp, po = truth.pose.pose.position, truth.pose.pose.orientation
-        pp.x, pp.y, pp.z = t.position.tolist()
-        po.x, po.y, po.z, po.w = t.orientation.tolist()
+        msg = out.truth
+        pp, po = msg.pose.pose.position, msg.pose.pose.orientation
+        pp.x, pp.y, pp.z = truth[0:3]
+        po.x, po.y, po.z, po.w = truth[3:7]
         if self.view is not None:
+            t = self.world.torso_state()
             self.view.update(self.now(), t.position, t.yaw_rad)
-        tl, ta = truth.twist.twist.linear, truth.twist.twist.angular
-        tl.x, tl.y, tl.z = t.linear_velocity_body.tolist()
-        ta.x, ta.y, ta.z = t.angular_velocity_body.tolist()
-        self.pub_truth.publish(truth)
+        tl, ta = msg.twist.twist.linear, msg.twist.twist.angular
+        tl.x, tl.y, tl.z = truth[7:10]
+        ta.x, ta.y, ta.z = truth[10:13]
+        self.pub_truth.publish(msg)
         if self.publish_clock:
             self.pub_clock.publish(out.clock)
 
