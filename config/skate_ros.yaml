@@ -10,6 +10,7 @@ sim_node:
     real_time_factor: 1.0
     gui: false
     publish_clock: true
+    clock_rate_hz: 100.0        # /clock at most this often [Hz of sim time]
     step_count: 10
     lockstep: true              # wait for gait_node's answer to each sample (see README)
     lockstep_timeout_s: 0.25    # wall time [s] to wait for it before stepping on without

@@ -135,7 +135,7 @@ SENSOR_SAMPLE = Topic('skate/sensor_sample', 'std_msgs/msg/Float64MultiArray', '
                       'monitor read')
 TF = Topic('/tf', 'tf2_msgs/msg/TFMessage', 'tf', 'odom → base_link', SAMPLE_RATE,
            'the odometry as a transform')
-CLOCK = Topic('/clock', 'rosgraph_msgs/msg/Clock', 'reliable', '', SAMPLE_RATE,
+CLOCK = Topic('/clock', 'rosgraph_msgs/msg/Clock', 'reliable', '', 'clock_rate_hz',
               'sim time (monotonic across ~/reset), while publish_clock')
 DIAGNOSTICS = Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'reliable', '',
                     '1 Hz', 'status: refused trajectories, lockstep; eq. (17) agreement')
@@ -182,6 +182,9 @@ SIM_NODE = NodeInterface(
         Parameter('gui', False, 'open the pybullet GUI, its camera following the skater '
                   '(docs/viewer.md)', read_only=True),
         Parameter('publish_clock', True, 'publish sim time on /clock'),
+        Parameter('clock_rate_hz', 100.0, 'most /clock messages a second of sim time, with '
+                  'the samples (also on every paused tick and ~/step); every node on sim '
+                  'time wakes for each', 1.0, 2000.0),
         Parameter('step_count', 10, 'physics steps that ~/step advances', 1, 100000),
         Parameter('lockstep', True, 'wait for the answer to each sample of a controller that '
                   'answers every one (gait_node)'),

@@ -14,6 +14,7 @@ Skipped with the reason where rclpy, launch_testing or launch_ros is not install
 
 import math
 import os
+import statistics
 import time
 import unittest
 
@@ -204,6 +205,17 @@ class TestSimNode(TopicListener, unittest.TestCase):
         np.testing.assert_array_equal(sample.truth_position, [p.x, p.y, p.z])
         v = truth.twist.twist.linear
         np.testing.assert_array_equal(sample.truth_velocity_body, [v.x, v.y, v.z])
+
+    def test_clock_at_clock_rate_hz(self):
+        """/clock at clock_rate_hz of sim time within 10 % (its values' median spacing)."""
+        self.wait_for('/clock')
+        received = self.received_in('/clock', 2.0)
+        times = sorted({m.clock.sec + m.clock.nanosec * 1e-9 for m in received})
+        self.assertGreater(len(times), 5, '/clock stopped arriving')
+        rate = 1.0 / statistics.median(np.diff(times))
+        expected = float(self.params['clock_rate_hz'])
+        self.assertAlmostEqual(rate, expected, delta=0.1 * expected,
+                               msg=f'/clock at {rate:.1f} Hz of sim time')
 
     # -- services --------------------------------------------------------------------------
     def test_pause_stops_sim_time_and_step_advances_exactly_step_count_steps(self):

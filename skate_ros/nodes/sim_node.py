@@ -137,6 +137,8 @@ class SimNode(Node):
                                  tolerance_s=0.5 * self.world.dt)
         self.out = _Outbox(self.world.joint_names)
         self.publish_clock = bool(p['publish_clock'])
+        self.clock_period_s = 1.0 / p['clock_rate_hz']
+        self.clock_sent: Optional[float] = None     # sim time of the last /clock [s]
         self.pub_sample = publisher(self, SENSOR_SAMPLE)
         self.pub_joints = publisher(self, JOINT_STATES)
         self.pub_odom = publisher(self, ODOM)
@@ -202,6 +204,8 @@ class SimNode(Node):
             self._make_wake_timer()
         if 'publish_clock' in values:
             self.publish_clock = bool(values['publish_clock'])
+        if 'clock_rate_hz' in values:
+            self.clock_period_s = 1.0 / float(values['clock_rate_hz'])
         if 'gait_reset_service' in values:
             self._make_reset_client(values['gait_reset_service'])
         return SetParametersResult(successful=True)
@@ -336,21 +340,31 @@ class SimNode(Node):
 
     def _publish(self) -> None:
         """
-        Publish one sample: first what a controller computes from, then the rest.
+        Publish one sample: first what the controller computes from, then the rest.
 
-        Every readout is taken and filled first; the sample packed in one message goes out
-        first (gait_node and monitor_node read it), then the same numbers on the standard
-        topics, back to back, then /tf, the ground truth and /clock, while the controller
-        computes. All share one stamp.
+        The readouts are packed and the sample goes out in one message first (gait_node
+        and monitor_node read it); the standard topics are filled with the same numbers
+        and published after it, while the controller computes, then /tf, the ground truth
+        and /clock. All share one stamp.
         """
         w, out = self.world, self.out
         now = self.now()
         out.stamp.sec, out.stamp.nanosec = cv.stamp(now)
-        js = w.joint_state()
+        js, imu, feet, odom = w.joint_state(), w.imu(), w.foot_states(), w.odometry()
+        wrenches = {side: cv.wrench_in_foot(foot) for side, foot in feet.items()}
+        t = w.torso_state()
+        truth = (t.position.tolist() + t.orientation.tolist()
+                 + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
+        out.layout.pack(np.frombuffer(out.sample.data, dtype=np.float64),
+                        cv.seconds(out.stamp.sec, out.stamp.nanosec), js, imu,
+                        {side: f for side, (f, _) in wrenches.items()},
+                        {side: m for side, (_, m) in wrenches.items()},
+                        (odom.x, odom.y, odom.yaw, odom.speed, odom.yaw_rate), truth)
+        self.pub_sample.publish(out.sample)
+        self.lockstep.published(now, time.monotonic())
         _fill(out.joints.position, js.positions)
         _fill(out.joints.velocity, js.velocities)
         _fill(out.joints.effort, js.efforts)
-        imu = w.imu()
         m = out.imu
         (m.orientation.x, m.orientation.y, m.orientation.z,
          m.orientation.w) = imu.orientation.tolist()
@@ -358,27 +372,16 @@ class SimNode(Node):
             imu.angular_velocity.tolist()
         m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \
             imu.linear_acceleration.tolist()
-        forces, torques = {}, {}
-        for side, foot in w.foot_states().items():
-            force, torque = forces[side], torques[side] = cv.wrench_in_foot(foot)
+        for side, (force, torque) in wrenches.items():
             ws = out.wrench[side].wrench
             ws.force.x, ws.force.y, ws.force.z = force.tolist()
             ws.torque.x, ws.torque.y, ws.torque.z = torque.tolist()
-        odom = w.odometry()
         q = cv.yaw_quaternion(odom.yaw)
         o = out.odom
         o.pose.pose.position.x, o.pose.pose.position.y = odom.x, odom.y
         r = o.pose.pose.orientation
         r.x, r.y, r.z, r.w = q
         o.twist.twist.linear.x, o.twist.twist.angular.z = odom.speed, odom.yaw_rate
-        t = w.torso_state()
-        truth = (t.position.tolist() + t.orientation.tolist()
-                 + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
-        out.layout.pack(np.frombuffer(out.sample.data, dtype=np.float64),
-                        cv.seconds(out.stamp.sec, out.stamp.nanosec), js, imu, forces,
-                        torques, (odom.x, odom.y, odom.yaw, odom.speed, odom.yaw_rate), truth)
-        self.pub_sample.publish(out.sample)
-        self.lockstep.published(now, time.monotonic())
         self.pub_joints.publish(out.joints)
         self.pub_imu.publish(m)
         for side, pub in self.pub_wrench.items():
@@ -409,8 +412,11 @@ class SimNode(Node):
         tl.x, tl.y, tl.z = truth[7:10]
         ta.x, ta.y, ta.z = truth[10:13]
         self.pub_truth.publish(msg)
-        if self.publish_clock:
+        now, last = self.now(), self.clock_sent
+        if self.publish_clock and (last is None or self.paused or now < last
+                                   or now >= last + self.clock_period_s - 0.5 * self.world.dt):
             self.pub_clock.publish(out.clock)
+            self.clock_sent = now
 
     def _publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name='skate_ros: sim_node', hardware_id='pybullet')
