@@ -14,23 +14,16 @@ steps on; see skate_ros.lockstep. ``~/reset`` first restarts the controller thro
 ``std_srvs/Trigger`` service (``gait_reset_service``), then the world.
 """
 
-from array import array
 from collections import deque
 import statistics
 import time
 from typing import Optional
 
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import TransformStamped, WrenchStamped
-from nav_msgs.msg import Odometry
-import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.task import Future
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu, JointState
 from skate_ros.config import ConfigError
 from skate_ros.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE,
                                  SIM_NODE, TF, TRAJECTORY, TRUTH, WRENCHES)
@@ -38,70 +31,17 @@ from skate_ros.lockstep import Lockstep
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.overrides import with_physics_rate
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
+from skate_ros.nodes.sim_messages import SimMessages
 from skate_ros.nodes.spin import run
-from skate_ros.sample import SampleLayout
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from std_srvs.srv import SetBool, Trigger
-from tf2_msgs.msg import TFMessage
 
 #: Wall time [s] ~/reset waits for the controller's reset before it resets the world alone.
 CONTROLLER_RESET_TIMEOUT_S = 2.0
 #: Lockstep round trips kept for /diagnostics (sample published → its answer in).
 ROUND_TRIPS_KEPT = 1000
-
-
-def _fill(target: array, values: np.ndarray) -> None:
-    """Copy ``values`` into the float64 array ``target`` of a message, in place."""
-    np.frombuffer(target, dtype=np.float64)[:] = values
-
-
-class _Outbox:
-    """
-    One message of each kind sim_node publishes, made once and filled in place per sample.
-
-    Every header shares one stamp object, so a sample's stamp is written once; covariances
-    and frame names are set here once; array fields are filled in bulk from numpy.
-    """
-
-    def __init__(self, joint_names) -> None:
-        self.stamp = Time()
-        n = len(joint_names)
-        self.layout = SampleLayout(joint_names)
-        self.sample = Float64MultiArray()
-        self.sample.layout.dim = [MultiArrayDimension(label=self.layout.label,
-                                                      size=self.layout.size,
-                                                      stride=self.layout.size)]
-        self.sample.data = array('d', bytes(8 * self.layout.size))
-        self.clock = Clock(clock=self.stamp)
-        self.joints = JointState(name=list(joint_names))
-        self.joints.position = array('d', bytes(8 * n))
-        self.joints.velocity = array('d', bytes(8 * n))
-        self.joints.effort = array('d', bytes(8 * n))
-        self.joints.header.stamp = self.stamp
-        self.imu = Imu()
-        self.imu.header.stamp, self.imu.header.frame_id = self.stamp, IMU.frame
-        self.imu.orientation_covariance = cv.diagonal(cv.IMU_ORIENTATION_VARIANCE)
-        self.imu.angular_velocity_covariance = cv.diagonal(cv.IMU_GYRO_VARIANCE)
-        self.imu.linear_acceleration_covariance = cv.diagonal(cv.IMU_ACCEL_VARIANCE)
-        self.wrench = {}
-        for topic in WRENCHES:
-            w = WrenchStamped()
-            w.header.stamp, w.header.frame_id = self.stamp, topic.frame
-            self.wrench[topic.frame.split('_', 1)[0]] = w
-        self.odom = Odometry(child_frame_id='base_link')
-        self.odom.header.stamp, self.odom.header.frame_id = self.stamp, 'odom'
-        self.odom.pose.covariance = cv.diagonal(cv.ODOM_POSE_VARIANCE)
-        self.odom.twist.covariance = cv.diagonal(cv.ODOM_TWIST_VARIANCE)
-        tf = TransformStamped(child_frame_id='base_link')
-        tf.header.stamp, tf.header.frame_id = self.stamp, 'odom'
-        self.tf = TFMessage(transforms=[tf])
-        self.truth = Odometry(child_frame_id='base_link')
-        self.truth.header.stamp, self.truth.header.frame_id = self.stamp, 'odom'
-        self.truth.pose.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
-        self.truth.twist.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
 
 
 class SimNode(Node):
@@ -135,7 +75,7 @@ class SimNode(Node):
         self.round_trips = deque(maxlen=ROUND_TRIPS_KEPT)     # [s] wall
         self.lockstep = Lockstep(p['lockstep'], p['lockstep_timeout_s'],
                                  tolerance_s=0.5 * self.world.dt)
-        self.out = _Outbox(self.world.joint_names)
+        self.out = SimMessages(self.world.joint_names)
         self.publish_clock = bool(p['publish_clock'])
         self.clock_period_s = 1.0 / p['clock_rate_hz']
         self.clock_sent: Optional[float] = None     # sim time of the last /clock [s]
@@ -342,77 +282,27 @@ class SimNode(Node):
         """
         Publish one sample: first what the controller computes from, then the rest.
 
-        The readouts are packed and the sample goes out in one message first (gait_node
-        and monitor_node read it); the standard topics are filled with the same numbers
-        and published after it, while the controller computes, then /tf, the ground truth
-        and /clock. All share one stamp.
+        The sample goes out in one message first (gait_node and monitor_node read it);
+        the standard topics, filled with the same numbers, after it while the controller
+        computes, then /tf, the ground truth and /clock. All share one stamp.
         """
-        w, out = self.world, self.out
-        now = self.now()
-        out.stamp.sec, out.stamp.nanosec = cv.stamp(now)
-        js, imu, feet, odom = w.joint_state(), w.imu(), w.foot_states(), w.odometry()
-        wrenches = {side: cv.wrench_in_foot(foot) for side, foot in feet.items()}
-        t = w.torso_state()
-        truth = (t.position.tolist() + t.orientation.tolist()
-                 + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
-        out.layout.pack(np.frombuffer(out.sample.data, dtype=np.float64),
-                        cv.seconds(out.stamp.sec, out.stamp.nanosec), js, imu,
-                        {side: f for side, (f, _) in wrenches.items()},
-                        {side: m for side, (_, m) in wrenches.items()},
-                        (odom.x, odom.y, odom.yaw, odom.speed, odom.yaw_rate), truth)
+        out, now = self.out, self.now()
+        readouts = out.read(self.world, now)
         self.pub_sample.publish(out.sample)
         self.lockstep.published(now, time.monotonic())
-        _fill(out.joints.position, js.positions)
-        _fill(out.joints.velocity, js.velocities)
-        _fill(out.joints.effort, js.efforts)
-        m = out.imu
-        (m.orientation.x, m.orientation.y, m.orientation.z,
-         m.orientation.w) = imu.orientation.tolist()
-        m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = \
-            imu.angular_velocity.tolist()
-        m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \
-            imu.linear_acceleration.tolist()
-        for side, (force, torque) in wrenches.items():
-            ws = out.wrench[side].wrench
-            ws.force.x, ws.force.y, ws.force.z = force.tolist()
-            ws.torque.x, ws.torque.y, ws.torque.z = torque.tolist()
-        q = cv.yaw_quaternion(odom.yaw)
-        o = out.odom
-        o.pose.pose.position.x, o.pose.pose.position.y = odom.x, odom.y
-        r = o.pose.pose.orientation
-        r.x, r.y, r.z, r.w = q
-        o.twist.twist.linear.x, o.twist.twist.angular.z = odom.speed, odom.yaw_rate
+        out.fill_sensors(readouts)
         self.pub_joints.publish(out.joints)
-        self.pub_imu.publish(m)
+        self.pub_imu.publish(out.imu)
         for side, pub in self.pub_wrench.items():
             pub.publish(out.wrench[side])
-        self.pub_odom.publish(o)
-        self._publish_rest(odom.x, odom.y, q, truth)
-
-    def _publish_rest(self, x: float, y: float, q, truth) -> None:
-        """
-        Publish /tf (odom → base_link at x, y [m], yaw quaternion q), the truth, /clock.
-
-        ``truth``: the torso's position, orientation, and twist in base_link (13 numbers).
-        """
-        out = self.out
-        tf = out.tf.transforms[0].transform
-        tf.translation.x, tf.translation.y = x, y
-        r = tf.rotation
-        r.x, r.y, r.z, r.w = q
+        self.pub_odom.publish(out.odom)
+        out.fill_state(readouts)
         self.pub_tf.publish(out.tf)
-        msg = out.truth
-        pp, po = msg.pose.pose.position, msg.pose.pose.orientation
-        pp.x, pp.y, pp.z = truth[0:3]
-        po.x, po.y, po.z, po.w = truth[3:7]
+        self.pub_truth.publish(out.truth)
         if self.view is not None:
             t = self.world.torso_state()
-            self.view.update(self.now(), t.position, t.yaw_rad)
-        tl, ta = msg.twist.twist.linear, msg.twist.twist.angular
-        tl.x, tl.y, tl.z = truth[7:10]
-        ta.x, ta.y, ta.z = truth[10:13]
-        self.pub_truth.publish(msg)
-        now, last = self.now(), self.clock_sent
+            self.view.update(now, t.position, t.yaw_rad)
+        last = self.clock_sent
         if self.publish_clock and (last is None or self.paused or now < last
                                    or now >= last + self.clock_period_s - 0.5 * self.world.dt):
             self.pub_clock.publish(out.clock)

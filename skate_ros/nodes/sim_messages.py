@@ -1,0 +1,156 @@
+"""
+The messages sim_node publishes, made once and filled in place from the world's readouts.
+
+One message of each kind: every header shares one stamp object, so a sample's stamp is
+written once; covariances and frame names are set once; array fields are filled in bulk
+from numpy. :meth:`SimMessages.read` takes one sample's readouts from the world and packs
+them into the one-message sample (/skate/sensor_sample, skate_ros.sample) the controller
+reads first; :meth:`SimMessages.fill_sensors` and :meth:`SimMessages.fill_state` then put the
+same numbers into the standard messages, which sim_node publishes while the controller
+computes. Frames: REP 103/105/145 (see skate_ros.nodes.conversions).
+"""
+
+from array import array
+from dataclasses import dataclass
+from typing import Dict, List, Sequence, Tuple
+
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import TransformStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+import numpy as np
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+from skate_ros.interface import IMU, WRENCHES
+from skate_ros.nodes import conversions as cv
+from skate_ros.readouts import ImuSample, JointReadout, WheelOdometry
+from skate_ros.sample import SampleLayout
+from skate_ros.world import SkateWorld
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+from tf2_msgs.msg import TFMessage
+
+
+def _fill(target: array, values: np.ndarray) -> None:
+    """Copy ``values`` into the float64 array ``target`` of a message, in place."""
+    np.frombuffer(target, dtype=np.float64)[:] = values
+
+
+@dataclass
+class SampleReadouts:
+    """
+    One sample's readouts, as the messages are filled from them.
+
+    ``wrenches`` maps each side to its contact force [N] and moment about the ankle [N·m]
+    in ``<side>_foot_link``; ``truth`` holds the torso's position [m] and orientation
+    (x, y, z, w) in odom and its linear [m/s] and angular [rad/s] velocity in base_link,
+    13 numbers.
+    """
+
+    joints: JointReadout
+    imu: ImuSample
+    wrenches: Dict[str, Tuple[np.ndarray, np.ndarray]]
+    odom: WheelOdometry
+    truth: List[float]
+
+
+class SimMessages:
+    """One message of each kind sim_node publishes, filled in place per sample."""
+
+    def __init__(self, joint_names: Sequence[str]) -> None:
+        """Make the messages for a world whose joints are ``joint_names`` (in its order)."""
+        self.stamp = Time()
+        n = len(joint_names)
+        self.layout = SampleLayout(joint_names)
+        self.sample = Float64MultiArray()
+        self.sample.layout.dim = [MultiArrayDimension(label=self.layout.label,
+                                                      size=self.layout.size,
+                                                      stride=self.layout.size)]
+        self.sample.data = array('d', bytes(8 * self.layout.size))
+        self.clock = Clock(clock=self.stamp)
+        self.joints = JointState(name=list(joint_names))
+        self.joints.position = array('d', bytes(8 * n))
+        self.joints.velocity = array('d', bytes(8 * n))
+        self.joints.effort = array('d', bytes(8 * n))
+        self.joints.header.stamp = self.stamp
+        self.imu = Imu()
+        self.imu.header.stamp, self.imu.header.frame_id = self.stamp, IMU.frame
+        self.imu.orientation_covariance = cv.diagonal(cv.IMU_ORIENTATION_VARIANCE)
+        self.imu.angular_velocity_covariance = cv.diagonal(cv.IMU_GYRO_VARIANCE)
+        self.imu.linear_acceleration_covariance = cv.diagonal(cv.IMU_ACCEL_VARIANCE)
+        self.wrench = {}
+        for topic in WRENCHES:
+            w = WrenchStamped()
+            w.header.stamp, w.header.frame_id = self.stamp, topic.frame
+            self.wrench[topic.frame.split('_', 1)[0]] = w
+        self.odom = Odometry(child_frame_id='base_link')
+        self.odom.header.stamp, self.odom.header.frame_id = self.stamp, 'odom'
+        self.odom.pose.covariance = cv.diagonal(cv.ODOM_POSE_VARIANCE)
+        self.odom.twist.covariance = cv.diagonal(cv.ODOM_TWIST_VARIANCE)
+        tf = TransformStamped(child_frame_id='base_link')
+        tf.header.stamp, tf.header.frame_id = self.stamp, 'odom'
+        self.tf = TFMessage(transforms=[tf])
+        self.truth = Odometry(child_frame_id='base_link')
+        self.truth.header.stamp, self.truth.header.frame_id = self.stamp, 'odom'
+        self.truth.pose.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
+        self.truth.twist.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
+
+    def read(self, world: SkateWorld, now_s: float) -> SampleReadouts:
+        """
+        Stamp every message ``now_s`` [s of sim time], read the world, pack the sample.
+
+        The sample's ``stamp_s`` is the headers' stamp as a reader computes it from sec
+        and nanosec, so the controller runs on the same time from either.
+        """
+        self.stamp.sec, self.stamp.nanosec = cv.stamp(now_s)
+        r = SampleReadouts(
+            joints=world.joint_state(), imu=world.imu(),
+            wrenches={side: cv.wrench_in_foot(foot)
+                      for side, foot in world.foot_states().items()},
+            odom=world.odometry(), truth=[])
+        t = world.torso_state()
+        r.truth = (t.position.tolist() + t.orientation.tolist()
+                   + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
+        o = r.odom
+        self.layout.pack(np.frombuffer(self.sample.data, dtype=np.float64),
+                         cv.seconds(self.stamp.sec, self.stamp.nanosec), r.joints, r.imu,
+                         {side: f for side, (f, _) in r.wrenches.items()},
+                         {side: m for side, (_, m) in r.wrenches.items()},
+                         (o.x, o.y, o.yaw, o.speed, o.yaw_rate), r.truth)
+        return r
+
+    def fill_sensors(self, r: SampleReadouts) -> None:
+        """Fill /joint_states, /imu/data, both foot wrenches and /odom from ``r``."""
+        _fill(self.joints.position, r.joints.positions)
+        _fill(self.joints.velocity, r.joints.velocities)
+        _fill(self.joints.effort, r.joints.efforts)
+        m = self.imu
+        (m.orientation.x, m.orientation.y, m.orientation.z,
+         m.orientation.w) = r.imu.orientation.tolist()
+        m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = \
+            r.imu.angular_velocity.tolist()
+        m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \
+            r.imu.linear_acceleration.tolist()
+        for side, (force, torque) in r.wrenches.items():
+            ws = self.wrench[side].wrench
+            ws.force.x, ws.force.y, ws.force.z = force.tolist()
+            ws.torque.x, ws.torque.y, ws.torque.z = torque.tolist()
+        odom = r.odom
+        q = cv.yaw_quaternion(odom.yaw)
+        o = self.odom
+        o.pose.pose.position.x, o.pose.pose.position.y = odom.x, odom.y
+        rot = o.pose.pose.orientation
+        rot.x, rot.y, rot.z, rot.w = q
+        o.twist.twist.linear.x, o.twist.twist.angular.z = odom.speed, odom.yaw_rate
+
+    def fill_state(self, r: SampleReadouts) -> None:
+        """Fill /tf (odom → base_link, the odometry) and the ground truth from ``r``."""
+        tf = self.tf.transforms[0].transform
+        tf.translation.x, tf.translation.y = r.odom.x, r.odom.y
+        rot = tf.rotation
+        rot.x, rot.y, rot.z, rot.w = cv.yaw_quaternion(r.odom.yaw)
+        truth, msg = r.truth, self.truth
+        pp, po = msg.pose.pose.position, msg.pose.pose.orientation
+        pp.x, pp.y, pp.z = truth[0:3]
+        po.x, po.y, po.z, po.w = truth[3:7]
+        tl, ta = msg.twist.twist.linear, msg.twist.twist.angular
+        tl.x, tl.y, tl.z = truth[7:10]
+        ta.x, ta.y, ta.z = truth[10:13]
