@@ -37,12 +37,13 @@ import launch_testing  # noqa: E402
 import launch_testing.actions  # noqa: E402
 import launch_testing.asserts  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
+from rcl_interfaces.msg import Log  # noqa: E402
 from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos import qos_profile_sensor_data, QoSProfile  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import Imu, JointState  # noqa: E402
-from std_msgs.msg import Float64MultiArray, UInt8  # noqa: E402
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, UInt8  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E402
 import yaml  # noqa: E402
@@ -67,6 +68,7 @@ TOPICS = {    # topic: (type, QoS of its publisher)
     '/skate/eq17': (Float64MultiArray, RELIABLE),
     '/joint_trajectory': (JointTrajectory, RELIABLE),
     '/diagnostics': (DiagnosticArray, RELIABLE),
+    '/rosout': (Log, QoSProfile(depth=1000)),
 }
 STARTUP_TIMEOUT_S = 60.0
 
@@ -280,6 +282,31 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         stamp = self.latest('/joint_states').header.stamp
         self.assertGreater(stamp.sec + stamp.nanosec * 1e-9, before,
                            'sim time must advance after a refused trajectory')
+
+    def test_a_bad_sensor_sample_is_refused_by_name_and_the_loop_runs_on(self):
+        """A sample of another layout, one stamped NaN: both readers log why; gait answers on."""
+        good = self.wait_for('/skate/sensor_sample')
+        other = Float64MultiArray(data=[0.5, 0.0, 0.0, 0.0])
+        other.layout.dim = [MultiArrayDimension(label='stamp_s 1, speed 3', size=4, stride=4)]
+        nan = Float64MultiArray(data=[math.nan] + list(good.data[1:]))
+        nan.layout.dim = list(good.layout.dim)
+        pub = self.node.create_publisher(Float64MultiArray, '/skate/sensor_sample', RELIABLE)
+        for bad, words in ((other, "field 1 is 'speed 3'"), (nan, 'stamp must be finite')):
+            for node in ('gait_node', 'monitor_node'):
+                def logged():
+                    pub.publish(bad)
+                    with self.lock:
+                        return any(node in m.name and words in m.msg
+                                   for _, m in self.received['/rosout'])
+                self.wait_until(logged, 20.0, f'{node} to log refusing a sample ({words})')
+        self.node.destroy_publisher(pub)
+        # The loop runs on: gait_node keeps answering, its answers stamped later and later.
+        stamp = self.wait_for('/joint_trajectory').header.stamp
+        before = stamp.sec + stamp.nanosec * 1e-9
+        answers = self.received_in('/joint_trajectory', 1.0)
+        self.assertGreater(len(answers), 10, 'gait_node must keep answering after a bad sample')
+        stamp = answers[-1].header.stamp
+        self.assertGreater(stamp.sec + stamp.nanosec * 1e-9, before)
 
     def test_gait_parameters_are_checked_when_set(self):
         """Read-only and unreachable values are refused with a reason; a good one applies."""

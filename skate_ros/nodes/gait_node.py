@@ -130,11 +130,11 @@ class GaitNode(Node):
     def _on_sensor_sample(self, m) -> None:
         try:
             self.layout.check([(d.label, d.size) for d in m.layout.dim], len(m.data))
+            sample = self.layout.unpack(np.frombuffer(m.data, dtype=np.float64))
         except SampleError as err:
             self.get_logger().error(f'/skate/sensor_sample refused: {err}',
                                     throttle_duration_sec=1.0)
             return
-        sample = self.layout.unpack(np.frombuffer(m.data, dtype=np.float64))
         self.imu, self.joints, self.speed = sample.imu, sample.joints, sample.odom[3]
         self.wrench = sample.foot_forces
         self._on_sample('sample', sample.stamp_s)
