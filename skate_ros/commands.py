@@ -117,11 +117,8 @@ def write_outputs(summary: dict, record, out: Path, plots: bool = True,
     out.mkdir(parents=True, exist_ok=True)
     files = [write_run_csv(record, out / 'run.csv')]
     if plots:
-        from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
-        from skate_ros.plots import plot_run
-        files += plot_run(record, out, band)
-        files += [fig7_fig8_run(record, out / 'fig7_fig8_run.png'),
-                  overlay_model_vs_sim(record, out / 'eq17_overlay.png')]
+        from skate_ros.plots import render, run_figure_jobs
+        files += render(run_figure_jobs(record, out, band))
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     return files + [out / 'summary.json']
 

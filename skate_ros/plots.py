@@ -8,8 +8,10 @@ hip in the torso frame ``base_link`` (x forward, y left, z up); travel is odom x
 the paper's Y.
 """
 
+import multiprocessing
+import os
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import matplotlib
 matplotlib.use('Agg')
@@ -19,7 +21,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from skate_ros.csvio import Columns  # noqa: E402
-from skate_ros.figures import _agreement_text, _run_columns, _save, _shade_air  # noqa: E402
+from skate_ros.figures import (_agreement_text, _run_columns, _save, _shade_air,  # noqa: E402
+                               fig7_fig8_run, overlay_model_vs_sim)
 from skate_ros.schedule import expected_path, Pose  # noqa: E402
 from skate_ros.track import torso_heading  # noqa: E402
 
@@ -411,3 +414,52 @@ def plot_run(record: Columns, out_dir: Union[str, Path],
     return [plot_d_path(record, out / D_PATH_PNG), plot_speed(record, out / SPEED_PNG),
             plot_gait_step(record, out / GAIT_STEP_PNG), plot_eq17(record, out / EQ17_PNG),
             plot_balance(record, out / BALANCE_PNG, band_m), plot_path(record, out / PATH_PNG)]
+
+
+#: One figure to draw: the function and its arguments (the record, the path, ...).
+Job = Tuple[Callable[..., Path], Tuple[Any, ...]]
+_JOBS: List[Job] = []     # the jobs a forked worker inherits, by index
+
+
+def run_figure_jobs(record: Columns, out_dir: Union[str, Path],
+                    band_m: Optional[Tuple[float, float]] = None) -> List[Job]:
+    """
+    Return every figure ``skate run --out`` writes into ``out_dir``, as jobs for :func:`render`.
+
+    The six of :func:`plot_run` and the paper's run figures (``fig7_fig8_run.png``, the
+    torso's and wheels' accelerations, and ``eq17_overlay.png``, the models' ÿ over the
+    simulation's), in an order that shares them out evenly between two workers.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return [(plot_d_path, (record, out / D_PATH_PNG)), (plot_eq17, (record, out / EQ17_PNG)),
+            (fig7_fig8_run, (record, out / 'fig7_fig8_run.png')),
+            (overlay_model_vs_sim, (record, out / 'eq17_overlay.png')),
+            (plot_balance, (record, out / BALANCE_PNG, band_m)),
+            (plot_gait_step, (record, out / GAIT_STEP_PNG)),
+            (plot_speed, (record, out / SPEED_PNG)), (plot_path, (record, out / PATH_PNG))]
+
+
+def _draw(index: int) -> Path:
+    fn, args = _JOBS[index]
+    return fn(*args)
+
+
+def render(jobs: Sequence[Job], workers: Optional[int] = None) -> List[Path]:
+    """
+    Draw ``jobs`` and return their paths, in their order.
+
+    Matplotlib draws on one core; where the platform forks (Linux), the figures are shared
+    out to ``workers`` forked processes (default: up to two, as the cores allow), which
+    inherit the record instead of being sent it. Elsewhere, or with one worker, they are
+    drawn here one after the other.
+    """
+    workers = min(2, os.cpu_count() or 1) if workers is None else workers
+    if workers < 2 or len(jobs) < 2 or 'fork' not in multiprocessing.get_all_start_methods():
+        return [fn(*args) for fn, args in jobs]
+    _JOBS[:] = jobs
+    try:
+        with multiprocessing.get_context('fork').Pool(min(workers, len(jobs))) as pool:
+            return pool.map(_draw, range(len(jobs)), chunksize=1)
+    finally:
+        _JOBS.clear()

@@ -24,6 +24,8 @@ from skate_ros.plots import (
     plot_path,
     plot_run,
     plot_speed,
+    render,
+    run_figure_jobs,
     stroke_starts,
 )
 from skate_ros.runner import run_skating, RunOptions
@@ -126,6 +128,24 @@ def test_plot_run_writes_six_pngs(record, tmp_path, drawn_png):
                                        'eq17.png', 'balance.png', 'path.png']
     for p in paths:
         drawn_png(p)
+
+
+def test_render_in_two_forked_workers_draws_what_one_process_draws(record, tmp_path):
+    """Every figure of skate run --out, in their order, byte for byte the same PNGs."""
+    one = render(run_figure_jobs(record, tmp_path / 'one', (0.015, 0.08)), workers=1)
+    two = render(run_figure_jobs(record, tmp_path / 'two', (0.015, 0.08)), workers=2)
+    assert [p.name for p in two] == [p.name for p in one]
+    assert len({p.name for p in one}) == 8
+    assert {'fig7_fig8_run.png', 'eq17_overlay.png'} <= {p.name for p in one}
+    for a, b in zip(one, two):
+        assert a.parent != b.parent and a.read_bytes() == b.read_bytes(), a.name
+
+
+def test_a_figure_that_fails_in_a_worker_raises_here(tmp_path):
+    """A bad record is not lost in a worker: its error reaches the caller."""
+    jobs = [(plot_speed, ({}, tmp_path / 'a.png')), (plot_path, ({}, tmp_path / 'b.png'))]
+    with pytest.raises(ValueError, match='lacks the column'):
+        render(jobs, workers=2)
 
 
 @pytest.mark.parametrize('plot', [plot_speed, plot_gait_step, plot_eq17, plot_balance,
