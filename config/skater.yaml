@@ -85,13 +85,14 @@ balance:
   # heading integrates the rate, at most turn_lead_limit_rad ahead of the measured one;
   # each returning skate is set down along it plus rate x turn_lead_s, at most
   # turn_landing_limit_rad round from the torso (the outer skate of the turn with
-  # turn_outer_share of that), and the torso is turned back over its skate at
-  # turn_heading_gain.
+  # turn_outer_share of that, and turned by at most asin(turn_outer_shove_mps / v) at the
+  # odometry's speed v), and the torso is turned back over its skate at turn_heading_gain.
   turn_heading_gain: 3.0       # [1/s]
   turn_lead_limit_rad: 0.8     # [rad]
-  turn_lead_s: 0.0             # [s]
-  turn_landing_limit_rad: 0.27 # [rad]
-  turn_outer_share: 0.5        # [-]
+  turn_lead_s: 1.0             # [s]
+  turn_landing_limit_rad: 0.55 # [rad]
+  turn_outer_share: 0.7        # [-]
+  turn_outer_shove_mps: 0.06   # [m/s] (0: no such limit)
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
   lean_steer_speed_gain: 0.5   # ... plus this much per m/s of forward speed [rad s²/m²]

@@ -53,8 +53,10 @@ def test_the_commanded_heading_does_not_wind_up_ahead_of_a_skater_that_does_not_
 
 def test_the_outer_skate_lands_with_a_share_of_the_lead(robot, standing_inputs):
     # Turning left, the right skate is the outer one: set down with turn_outer_share of
-    # the lead the left one gets.
-    gait = DShapeGait(robot)
+    # the lead the left one gets (the limit on its sideways shove off: the next test).
+    from skate_ros.gait.params import with_changes
+    gait = DShapeGait(robot, balance=with_changes(
+        DShapeGait(robot).balance, 'test', turn_outer_shove_mps=0.0))
     gait.target_yaw_rate_radps = 0.3
     imu, joints, forces = standing_inputs
     landed = {}
@@ -113,3 +115,25 @@ def test_a_turn_lasts_until_the_heading_is_within_a_fixed_margin(robot):
     assert gait._turning
     gait._steer_heading(10.01, 0.2 - 0.5 * TURN_DONE_RAD, 1.0, 0.4)
     assert not gait._turning
+
+
+def test_the_outer_skate_lands_within_its_sideways_shove(robot, standing_inputs):
+    # With turn_outer_shove_mps set, the outer skate (the right one, turning left) is set
+    # down turned by at most asin(shove / v) at the odometry's speed v: at 0.6 m/s and
+    # 0.06 m/s, 0.1 rad, less than its share of the lead; the inner one keeps its lead.
+    from skate_ros.gait.params import with_changes
+    gait = DShapeGait(robot, balance=with_changes(
+        DShapeGait(robot).balance, 'test', turn_outer_shove_mps=0.06))
+    gait.target_yaw_rate_radps = 0.3
+    gait.target_speed_mps = 0.8     # above the speed it senses: it strokes
+    imu, joints, forces = standing_inputs
+    landed = {}
+    for k in range(int(12.0 / gait.dt)):
+        cmd = gait.command(k * gait.dt, imu, joints, forces, 0.6)
+        ph = cmd.phase
+        if ph.in_air and ph.air_phase > 0.75:
+            landed[ph.pushing] = (gait._rel_yaw[ph.pushing], gait._land_rel)
+    (left, lead_l), (right, lead_r) = landed['left'], landed['right']
+    assert left == pytest.approx(lead_l)
+    assert gait.balance.turn_outer_share * lead_r > math.asin(0.1) + 0.01
+    assert right == pytest.approx(math.asin(0.1))

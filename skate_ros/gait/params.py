@@ -69,6 +69,9 @@ BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                                'most a landing skate is set down turned from the torso [rad]'),
     'turn_outer_share': (0.0, 1.0, False, False,
                          "share of that lead the turn's outer skate lands with"),
+    'turn_outer_shove_mps': (0.0, 2.0, False, False,
+                             "most sideways speed v·sin(landing turn) the turn's outer skate "
+                             'is set down with [m/s] (0: no such limit)'),
     'steer_limit_rad': (0.0, 0.8, False, False, 'largest steering of the stance skate'),
     'lean_steer_gain': (0.0, 5.0, False, False, 'stance steering per lateral CoM speed'),
     'lean_steer_speed_gain': (0.0, 5.0, False, False,
@@ -134,6 +137,7 @@ class BalanceParams:
     turn_lead_s: float
     turn_landing_limit_rad: float
     turn_outer_share: float
+    turn_outer_shove_mps: float
     steer_limit_rad: float
     lean_steer_gain: float
     lean_steer_speed_gain: float

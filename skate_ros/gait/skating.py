@@ -108,6 +108,7 @@ class DShapeGait:
         self._heading = 0.0         # the commanded heading [rad], odom, unwrapped
         self._yaw = None            # the IMU's heading, unwrapped [rad]
         self._turning = False       # a turn asked and not yet caught up with
+        self._speed = 0.0           # the odometry's forward speed of this tick [m/s]
         self._land_rel = 0.0
         self._q_prev = None
         self._names_seen = None
@@ -178,6 +179,7 @@ class DShapeGait:
         :param speed_mps: forward speed from the wheel odometry [m/s].
         """
         dt = self._tick_period(time_s)
+        self._speed = speed_mps
         ph, scale = self._phase(time_s, speed_mps)
         if scale == 0.0:
             # A glide (above the target speed, or disabled): both skates stay down and the
@@ -453,6 +455,14 @@ class DShapeGait:
             # The skate on the outside of the turn lands with a share of the lead only:
             # set down along the full lead, the skater fell over it to the outside.
             land *= b.turn_outer_share
+            if b.turn_outer_shove_mps > 0.0:
+                # A skate set down turned by d from the way the body moves at v must turn
+                # it: a sideways shove of v·sin d at the floor, which rolls the body over
+                # the outer skate with no skate beyond it to catch it. Limited to
+                # turn_outer_shove_mps.
+                v = max(self._speed, b.turn_outer_shove_mps)
+                most = math.asin(b.turn_outer_shove_mps / v)
+                land = min(max(land, -most), most)
         gain = b.turn_heading_gain if turning else b.heading_gain
         for side in SIDES:
             if ph.in_air and side == push:
