@@ -137,3 +137,45 @@ def test_the_outer_skate_lands_within_its_sideways_shove(robot, standing_inputs)
     assert left == pytest.approx(lead_l)
     assert gait.balance.turn_outer_share * lead_r > math.asin(0.1) + 0.01
     assert right == pytest.approx(math.asin(0.1))
+
+
+def _turn(seed: int, speed: float, rate: float, turn_at: float, duration: float):
+    """Skate ``seed`` at ``speed``, ask ``rate`` from ``turn_at``; return (fell_at, t90)."""
+    run = SkateRun(RunOptions(duration_s=duration, seed=seed, target_speed_mps=speed))
+    try:
+        run.start()
+        heading, prev, at_turn, t90 = 0.0, 0.0, None, None
+        while True:
+            t = run.world.time_s
+            run.gait.target_yaw_rate_radps = rate if t >= turn_at else 0.0
+            going = run.tick()
+            yaw = run.world.torso_state().yaw_rad
+            heading += math.remainder(yaw - prev, 2 * math.pi)
+            prev = yaw
+            if t >= turn_at and at_turn is None:
+                at_turn = heading
+            if at_turn is not None and t90 is None and abs(heading - at_turn) >= math.pi / 2:
+                t90 = t - turn_at
+            if not going:
+                return run.fell_at, t90
+    finally:
+        run.close()
+
+
+def test_asked_for_0_3_rad_s_at_0_4_m_s_it_turns_90_degrees_in_the_time_the_rate_implies():
+    # Issue 11's goal on one of bench_turn's runs (seed 1, turning right, asked at
+    # 10.14 s): 90° within ±15 % of (π/2) / 0.3 = 5.24 s, with no fall. With the landings
+    # of before (limit 0.27 rad, no lead) it took 9.5-10.8 s.
+    fell_at, t90 = _turn(1, 0.4, -0.3, 10.14, 16.5)
+    assert fell_at is None, fell_at
+    implied = math.pi / 2 / 0.3
+    assert t90 is not None and abs(t90 - implied) <= 0.15 * implied, t90
+
+
+def test_turning_at_0_6_m_s_the_outer_skate_does_not_throw_the_skater_over():
+    # Seed 0 turning left at 0.6 m/s (bench_turn's run): with the same landings but the
+    # outer skate's not limited by its sideways shove (turn_outer_shove_mps 0), it fell
+    # at 11.45 s, 1.45 s into the turn.
+    fell_at, t90 = _turn(0, 0.6, 0.3, 10.0, 17.0)
+    assert fell_at is None, fell_at
+    assert t90 is not None and t90 <= 6.5, t90
