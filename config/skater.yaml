@@ -61,7 +61,9 @@ gait:
   # scales how hard a stroke pushes (the splay's speed margin) and its D, down to a least
   # size that grows with the target (set at each stroke's start): effort_min_scale of full
   # size up to effort_min_target_mps, full size from effort_full_target_mps; at 0 the
-  # skater glides on both skates.
+  # skater glides on both skates. At targets from effort_full_target_mps a stroke's effort
+  # differs from the last stroke's by at most effort_step_max (no limit up to
+  # effort_min_target_mps, the same smoothstep between; 1: no limit at all).
   target_speed_mps: 0.6        # forward speed the strokes hold [m/s]
   speed_effort_gain: 4.0       # [s/m]
   speed_band_mps: 0.1          # [m/s]
@@ -70,6 +72,15 @@ gait:
   effort_min_scale: 0.5        # [-]
   effort_min_target_mps: 0.6   # [m/s]
   effort_full_target_mps: 0.8  # [m/s]
+  effort_step_max: 1.0         # [-]
+  # Faster strokes for faster targets: a stroke lasts stroke_period_s for targets up to
+  # stroke_fast_from_mps and stroke_period_fast_s from stroke_fast_target_mps (a smoothstep
+  # between), set at each stroke's start; the D keeps its size, so it is pushed out faster
+  # and the splay stays wider at speed. 0: off, every stroke lasts stroke_period_s (at
+  # 1.0 m/s asked, 0.6-0.65 s strokes reached 0.92-0.97 m/s but fell: docs/gait.md).
+  stroke_period_fast_s: 0.0    # [s]
+  stroke_fast_from_mps: 0.8    # [m/s]
+  stroke_fast_target_mps: 1.0  # [m/s]
 
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).

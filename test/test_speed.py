@@ -12,6 +12,7 @@ import pytest
 
 from skate_ros.cli import main
 from skate_ros.config import ConfigError
+from skate_ros.gait.params import with_changes
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
 from skate_ros.robot import load_robot
@@ -159,3 +160,61 @@ def test_the_speed_fed_back_is_low_passed():
     loop.update(0.4, 0.4)
     loop.update(0.4, 0.7)
     assert loop.speed_mps == pytest.approx(0.4 + 0.3 * (1 - math.exp(-2 * math.pi * 0.5 * 0.005)))
+
+
+def test_at_fast_targets_a_stroke_s_effort_moves_by_steps():
+    """
+    From 0.8 m/s asked, a stroke latches an effort within effort_step_max (0.1) of the last.
+
+    None at 0.6 m/s and below, and none for a stop (a target of 0 glides at once).
+    """
+    robot = load_robot()
+    step = 0.1
+    gait = DShapeGait(robot, with_changes(DShapeGait(robot).params, effort_step_max=step))
+    for target, latched in ((0.6, 0.3), (0.8, 1.0 - step), (1.0, 1.0 - step), (0.0, 0.3)):
+        gait.reset()      # the last stroke's effort: 1
+        gait.target_speed_mps = target
+        gait.speed_loop.effort = 0.3
+        gait._phase(0.0, 0.0)
+        assert gait._stroke_effort == pytest.approx(latched)
+    gait.reset()
+    gait.target_speed_mps = 0.7
+    gait.speed_loop.effort = 0.3
+    gait._phase(0.0, 0.0)
+    assert 0.3 < gait._stroke_effort < 1.0 - step
+
+
+def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
+    """
+    With stroke_period_fast_s set, fast targets get shorter strokes, from the next stroke.
+
+    0.6 s strokes from 1.0 m/s asked, 0.7 s up to 0.8 m/s; a target changed mid-stroke
+    changes the period from the next stroke on, and the phase does not jump.
+    """
+    robot = load_robot()
+    params = with_changes(DShapeGait(robot).params, stroke_period_fast_s=0.6,
+                          stroke_fast_from_mps=0.8, stroke_fast_target_mps=1.0)
+    gait = DShapeGait(robot, params)
+    for target, period in ((0.6, 0.7), (0.8, 0.7), (1.0, 0.6), (1.2, 0.6)):
+        gait.reset()
+        gait.target_speed_mps = target
+        gait._phase(0.0, 0.0)
+        assert gait._stroke_params.stroke_period_s == pytest.approx(period)
+    gait.reset()
+    gait.target_speed_mps = 0.9
+    gait._phase(0.0, 0.0)
+    assert 0.6 < gait._stroke_params.stroke_period_s < 0.7
+    # Asked for 0.8 m/s, then for 1.0 m/s at 1.0 s (in the second stroke, 0.7-1.4 s): that
+    # stroke keeps its 0.7 s, the next ones last 0.6 s.
+    gait.reset()
+    gait.target_speed_mps = 0.8
+    starts, last = [], None
+    for k in range(int(round(2.65 / gait.dt))):
+        t = k * gait.dt
+        if t >= 1.0:
+            gait.target_speed_mps = 1.0
+        ph, _ = gait._phase(t, 0.5)
+        if ph.stroke != last:
+            starts.append(round(t, 3))
+            last = ph.stroke
+    assert starts == pytest.approx([0.0, 0.7, 1.4, 2.0, 2.6], abs=gait.dt + 1e-9)

@@ -49,6 +49,16 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                               'up to this target speed the least D is effort_min_scale [m/s]'),
     'effort_full_target_mps': (0.0, 5.0, False, False,
                                'from this target speed the least D is full size [m/s]'),
+    'effort_step_max': (0.0, 1.0, False, False,
+                        "most a stroke's effort differs from the last's at fast targets "
+                        '(1: no limit)'),
+    'stroke_period_fast_s': (0.0, 10.0, False, False,
+                             'one stroke at targets from stroke_fast_target_mps [s]; 0: off'),
+    'stroke_fast_from_mps': (0.0, 5.0, False, False,
+                             'up to this target speed a stroke lasts stroke_period_s [m/s]'),
+    'stroke_fast_target_mps': (0.0, 5.0, False, False,
+                               'from this target speed a stroke lasts stroke_period_fast_s '
+                               '[m/s]'),
 }
 BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
@@ -111,6 +121,10 @@ class GaitParams:
     effort_min_scale: float
     effort_min_target_mps: float
     effort_full_target_mps: float
+    effort_step_max: float
+    stroke_period_fast_s: float
+    stroke_fast_from_mps: float
+    stroke_fast_target_mps: float
 
     @property
     def cycle_period_s(self) -> float:
@@ -169,6 +183,10 @@ def gait_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> GaitPara
         raise ConfigError(f'{source}: gait.effort_min_target_mps '
                           f'({params.effort_min_target_mps:g}) must not exceed '
                           f'gait.effort_full_target_mps ({params.effort_full_target_mps:g})')
+    if params.stroke_fast_from_mps > params.stroke_fast_target_mps:
+        raise ConfigError(f'{source}: gait.stroke_fast_from_mps '
+                          f'({params.stroke_fast_from_mps:g}) must not exceed '
+                          f'gait.stroke_fast_target_mps ({params.stroke_fast_target_mps:g})')
     return params
 
 

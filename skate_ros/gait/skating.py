@@ -9,6 +9,7 @@ masses), then mapped into the torso frame by the tilt loop, then through the clo
 leg inverse kinematics. Nothing here touches the simulator.
 """
 
+from dataclasses import replace
 import math
 from typing import Dict, Mapping, NamedTuple, Optional, Tuple
 
@@ -100,6 +101,11 @@ class DShapeGait:
         self.speed_loop = SpeedLoop.from_params(p, self.dt)
         self._stroke_effort = 1.0
         self._stroke_least = p.effort_min_scale
+        # This stroke's parameters: the configured ones with its period
+        # (stroke_period_fast_s for fast targets); the clock runs at the configured period's
+        # pace times _clock_rate, so the phase stays continuous when the period changes.
+        self._stroke_params = p
+        self._clock_rate = 1.0
         # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
         # the parameter's. Kept across reset(): it is the driver's, not the gait's state.
         self.target_speed_mps = getattr(self, 'target_speed_mps', None)
@@ -153,7 +159,7 @@ class DShapeGait:
         dt = max(time_s - (self._last_time or 0.0), 0.0)
         self._last_time = time_s
         now = phase_at(p, self._clock)
-        ahead = phase_at(p, self._clock + dt)
+        ahead = phase_at(p, self._clock + dt * self._clock_rate)
         lifting = ahead.in_air and not now.in_air and ahead.stroke == now.stroke
         xi = self._capture_inside
         ready = xi is None or b.capture_min_m <= xi <= b.capture_max_m
@@ -163,7 +169,7 @@ class DShapeGait:
             return now
         if not ahead.in_air and ahead.ground_phase < 0.5:
             self._waited = 0.0
-        self._clock += dt
+        self._clock += dt * self._clock_rate
         return ahead
 
     def command(self, time_s: float, imu: ImuSample, joints: JointReadout,
@@ -228,7 +234,7 @@ class DShapeGait:
             grow = smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps) \
                 if p.push_full_speed_mps > 0 else 1.0
             self._speed_scale = p.push_scale_at_rest + (1.0 - p.push_scale_at_rest) * grow
-            self._stroke_effort = self.speed_loop.effort
+            last = self._stroke_effort
             # The least D the effort may shrink this stroke to grows with the target
             # speed, from effort_min_scale up to effort_min_target_mps to full size from
             # effort_full_target_mps: at 0.2-0.6 m/s half-size strokes kept the runs up; at
@@ -238,6 +244,11 @@ class DShapeGait:
             fast = target - p.effort_min_target_mps
             fast = smoothstep(fast / span) if span > 0.0 else float(fast >= 0.0)
             self._stroke_least = p.effort_min_scale + (1.0 - p.effort_min_scale) * fast
+            # At fast targets the latched effort moves at most effort_step_max from one
+            # stroke to the next (none at effort_min_target_mps and below).
+            step = 1.0 - (1.0 - p.effort_step_max) * fast
+            self._stroke_effort = min(max(self.speed_loop.effort, last - step), last + step)
+            self._set_stroke_period(target)
         # The speed loop (speed.py): the strokes' effort (0..1); at 0 (and at once when
         # asked to stop) the skater glides on both skates from the next stroke on.
         self.speed_loop.update(target, speed_mps)
@@ -263,6 +274,30 @@ class DShapeGait:
             self._scale_from = self._scale
         self._scale = scale
         return ph, scale
+
+    def _set_stroke_period(self, target_mps: float) -> None:
+        """
+        Set the period of the stroke that starts now from the target speed [m/s].
+
+        ``stroke_period_s`` up to ``stroke_fast_from_mps``, ``stroke_period_fast_s`` from
+        ``stroke_fast_target_mps``, a smoothstep between (``stroke_period_fast_s`` 0, the
+        default: always ``stroke_period_s``). The D keeps its size, so a
+        shorter stroke pushes it out faster and the splay stays wider at speed (at
+        0.9 m/s the 0.7 s stroke's splay had shrunk to 0.17 rad). The phase carries on
+        where it is: the clock's pace changes, not its place in the stroke.
+        """
+        p = self.params
+        period = p.stroke_period_s
+        if p.stroke_period_fast_s > 0.0:
+            span = p.stroke_fast_target_mps - p.stroke_fast_from_mps
+            fast = target_mps - p.stroke_fast_from_mps
+            fast = smoothstep(fast / span) if span > 0.0 else float(fast >= 0.0)
+            period += (p.stroke_period_fast_s - p.stroke_period_s) * fast
+        if period == p.stroke_period_s:
+            self._stroke_params, self._clock_rate = p, 1.0
+        else:
+            self._stroke_params = replace(p, stroke_period_s=period)
+            self._clock_rate = p.stroke_period_s / period
 
     def _sense(self, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
                dt: float) -> '_Sensed':
@@ -351,7 +386,7 @@ class DShapeGait:
         p, b = self.params, self.balance
         stat, push = ph.stationary, ph.pushing
         s_sign = SIGN[stat]
-        offset = d_offset(p, ph.ground_phase, ph.air_phase, ph.in_air, scale)
+        offset = d_offset(self._stroke_params, ph.ground_phase, ph.air_phase, ph.in_air, scale)
         # Lateral places [m] of the skates relative to the CoM, level frame. The stationary
         # skate's landing offset fades over the first LANDING_BLEND of the push.
         carried = self._landed * (1.0 - smoothstep(ph.ground_phase / LANDING_BLEND)) \
@@ -365,7 +400,8 @@ class DShapeGait:
             self._landing = b.capture_gain * cap * smoothstep(ph.air_phase / 0.5) * scale
         y_push = y_push_home - s_sign * (offset.out + self._landing)
         if not ph.in_air:
-            self._splay = push_splay(p, offset, speed_mps, self._stroke_effort) * scale
+            self._splay = push_splay(self._stroke_params, offset, speed_mps,
+                                     self._stroke_effort) * scale
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
