@@ -72,7 +72,7 @@ gait:
   effort_min_scale: 0.5        # [-]
   effort_min_target_mps: 0.6   # [m/s]
   effort_full_target_mps: 0.8  # [m/s]
-  effort_step_max: 0.1         # [-]
+  effort_step_max: 1.0         # [-]
   # Faster strokes for faster targets: a stroke lasts stroke_period_s for targets up to
   # stroke_fast_from_mps and stroke_period_fast_s from stroke_fast_target_mps (a smoothstep
   # between), set at each stroke's start; the D keeps its size, so it is pushed out faster

@@ -42,8 +42,8 @@ def test_thirty_seconds_asked_for_0_8_mps():
     Asked for 0.8 m/s (full-size strokes), a seeded 30 s run holds it: no fall, lifted return.
 
     The issue asks this of the default; the default stays 0.6 m/s: at 0.8 m/s 1 of 20
-    seeded 60 s runs fell before the effort's step limit (docs/gait.md, the speed loop), and
-    the 20 with it are not all measured yet. The floor is the target less 10 %.
+    seeded 60 s runs fell, with the effort's step limit as without (docs/gait.md, the speed
+    loop). The floor is the target less 10 %.
     """
     summary, _ = run_skating(RunOptions(duration_s=30.0, seed=0, target_speed_mps=0.8))
     assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
