@@ -28,15 +28,16 @@ from rclpy.node import Node
 from skate_ros.config import ConfigError
 from skate_ros.drive import DriveCommand, DriveLimits
 from skate_ros.interface import (CMD_VEL, CONFIG_FILE, DRIVE_PARAMETERS, gait_node_interface,
-                                 GAIT_STEP, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE, TRAJECTORY)
+                                 GAIT_STEP, IMU, JOINT_STATES, ODOM, TRAJECTORY)
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.gait_loop import (build_gait, GaitLoop, PACKED, PERIODS_AHEAD, retune,
                                        SOURCES)
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
+from skate_ros.nodes.sensor_sample import subscribe_sensor_sample
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import ImuSample, JointReadout
-from skate_ros.sample import SampleError, SampleLayout
+from skate_ros.sample import SensorSample
 from std_msgs.msg import UInt8
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -76,8 +77,7 @@ class GaitNode(Node):
         self.wrench = {}
         self.add_on_set_parameters_callback(self._on_set_parameters)
         if packed:
-            self.layout = SampleLayout(robot.leg_joint_names + robot.wheel_joint_names)
-            subscription(self, SENSOR_SAMPLE, self._on_sensor_sample)
+            subscribe_sensor_sample(self, robot, self._on_sensor_sample)
         else:
             subscription(self, IMU, self._on_imu)
             subscription(self, JOINT_STATES, self._on_joints)
@@ -127,14 +127,7 @@ class GaitNode(Node):
         response.message = 'gait restarted: standing, phase clock, crouch, ramp and filters'
         return response
 
-    def _on_sensor_sample(self, m) -> None:
-        try:
-            self.layout.check([(d.label, d.size) for d in m.layout.dim], len(m.data))
-            sample = self.layout.unpack(np.frombuffer(m.data, dtype=np.float64))
-        except SampleError as err:
-            self.get_logger().error(f'/skate/sensor_sample refused: {err}',
-                                    throttle_duration_sec=1.0)
-            return
+    def _on_sensor_sample(self, sample: SensorSample) -> None:
         self.imu, self.joints, self.speed = sample.imu, sample.joints, sample.odom[3]
         self.wrench = sample.foot_forces
         self._on_sample('sample', sample.stamp_s)

@@ -17,16 +17,17 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 from rclpy.node import Node
 from skate_ros.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
-                                 MONITOR_NODE, SENSOR_SAMPLE, TRUTH)
+                                 MONITOR_NODE, TRUTH)
 from skate_ros.lockstep import PeriodGate
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
+from skate_ros.nodes.sensor_sample import subscribe_sensor_sample
 from skate_ros.nodes.spin import run
 from skate_ros.readouts import quat_to_matrix
 from skate_ros.robot import SIDES
-from skate_ros.sample import SampleError, SampleLayout
+from skate_ros.sample import SensorSample
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 
@@ -47,8 +48,7 @@ class MonitorNode(Node):
         self.truth = None
         if p['sensor_sample']:
             self.wrench = {}
-            self.layout = SampleLayout(robot.leg_joint_names + robot.wheel_joint_names)
-            subscription(self, SENSOR_SAMPLE, self._on_sensor_sample)
+            subscribe_sensor_sample(self, robot, self._on_sensor_sample)
         else:
             subscription(self, JOINT_STATES, self._on_joints)
             subscription(self, IMU, self._on_imu)
@@ -65,14 +65,7 @@ class MonitorNode(Node):
         self.gate = PeriodGate(1.0 / p['rate_hz'])
         self.create_timer(1.0, self._publish_diagnostics)
 
-    def _on_sensor_sample(self, m) -> None:
-        try:
-            self.layout.check([(d.label, d.size) for d in m.layout.dim], len(m.data))
-            sample = self.layout.unpack(np.frombuffer(m.data, dtype=np.float64))
-        except SampleError as err:
-            self.get_logger().error(f'/skate/sensor_sample refused: {err}',
-                                    throttle_duration_sec=1.0)
-            return
+    def _on_sensor_sample(self, sample: SensorSample) -> None:
         joints = sample.joints
         self.legs = dict(zip(joints.names, joints.positions.tolist()))
         rates = dict(zip(joints.names, joints.velocities.tolist()))
