@@ -14,18 +14,18 @@ from the repository::
 """
 
 import argparse
+from dataclasses import asdict
 import math
 from multiprocessing import Pool
 from pathlib import Path
 import sys
-from typing import Optional
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
-from skate_ros.runner import RunOptions, SkateRun  # noqa: E402
+from skate_ros.turn_trial import turn_trial  # noqa: E402
 
 
 PHASE_STEP_S = 0.14   # seed k asks for the turn (k mod 10) x this later: a stroke pair
@@ -36,31 +36,10 @@ def turn_run(seed: int, speed: float, rate: float, turn_at: float, duration: flo
     Skate seed ``seed`` at ``speed`` [m/s]; from ``turn_at`` [s] ask for ``rate`` [rad/s].
 
     Returns the fall time (None), the time to turn 90° after ``turn_at`` (None if not
-    reached) and the heading change [rad] from ``turn_at`` to the end.
+    reached) and the heading change [rad] from ``turn_at`` to the end
+    (skate_ros.turn_trial).
     """
-    run = SkateRun(RunOptions(duration_s=duration, seed=seed, target_speed_mps=speed))
-    try:
-        run.start()
-        heading, prev = 0.0, 0.0
-        at_turn: Optional[float] = None
-        t90: Optional[float] = None
-        while True:
-            t = run.world.time_s
-            run.gait.target_yaw_rate_radps = rate if t >= turn_at else 0.0
-            going = run.tick()
-            yaw = run.world.torso_state().yaw_rad
-            heading += math.remainder(yaw - prev, 2 * math.pi)
-            prev = yaw
-            if t >= turn_at and at_turn is None:
-                at_turn = heading
-            if at_turn is not None and t90 is None and abs(heading - at_turn) >= math.pi / 2:
-                t90 = t - turn_at
-            if not going:
-                break
-        return {'fell_at': run.fell_at, 't90': t90,
-                'turned': heading - (at_turn or 0.0), 'turn_s': run.world.time_s - turn_at}
-    finally:
-        run.close()
+    return asdict(turn_trial(seed, speed, rate, turn_at, duration))
 
 
 def _one(args: tuple) -> dict:

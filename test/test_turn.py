@@ -7,6 +7,7 @@ import pytest
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot import load_robot
 from skate_ros.runner import run_skating, RunOptions, SkateRun
+from skate_ros.turn_trial import turn_trial
 
 
 @pytest.fixture(scope='module')
@@ -51,6 +52,22 @@ def test_the_commanded_heading_does_not_wind_up_ahead_of_a_skater_that_does_not_
     assert cmd.heading_rad == pytest.approx(b.turn_lead_limit_rad, abs=1e-3)
 
 
+def _landings(gait, standing_inputs, speed_mps):
+    """
+    Run ``gait`` 12 s on the standing inputs at odometry speed ``speed_mps``.
+
+    Returns each skate's (turn relative to the torso, lead asked) as it is set down
+    (late in its air phase): ``(left, right)``.
+    """
+    imu, joints, forces = standing_inputs
+    landed = {}
+    for k in range(int(12.0 / gait.dt)):
+        ph = gait.command(k * gait.dt, imu, joints, forces, speed_mps).phase
+        if ph.in_air and ph.air_phase > 0.75:
+            landed[ph.pushing] = (gait._rel_yaw[ph.pushing], gait._land_rel)
+    return landed['left'], landed['right']
+
+
 def test_the_outer_skate_lands_with_a_share_of_the_lead(robot, standing_inputs):
     # Turning left, the right skate is the outer one: set down with turn_outer_share of
     # the lead the left one gets (the limit on its sideways shove off: the next test).
@@ -58,14 +75,7 @@ def test_the_outer_skate_lands_with_a_share_of_the_lead(robot, standing_inputs):
     gait = DShapeGait(robot, balance=with_changes(
         DShapeGait(robot).balance, 'test', turn_outer_shove_mps=0.0))
     gait.target_yaw_rate_radps = 0.3
-    imu, joints, forces = standing_inputs
-    landed = {}
-    for k in range(int(12.0 / gait.dt)):
-        cmd = gait.command(k * gait.dt, imu, joints, forces, 0.4)
-        ph = cmd.phase
-        if ph.in_air and ph.air_phase > 0.75:
-            landed[ph.pushing] = (gait._rel_yaw[ph.pushing], gait._land_rel)
-    (left, lead_l), (right, lead_r) = landed['left'], landed['right']
+    (left, lead_l), (right, lead_r) = _landings(gait, standing_inputs, 0.4)
     assert left == pytest.approx(lead_l)
     assert right == pytest.approx(gait.balance.turn_outer_share * lead_r)
     assert left > 0.0 and right > 0.0
@@ -126,47 +136,18 @@ def test_the_outer_skate_lands_within_its_sideways_shove(robot, standing_inputs)
         DShapeGait(robot).balance, 'test', turn_outer_shove_mps=0.06))
     gait.target_yaw_rate_radps = 0.3
     gait.target_speed_mps = 0.8     # above the speed it senses: it strokes
-    imu, joints, forces = standing_inputs
-    landed = {}
-    for k in range(int(12.0 / gait.dt)):
-        cmd = gait.command(k * gait.dt, imu, joints, forces, 0.6)
-        ph = cmd.phase
-        if ph.in_air and ph.air_phase > 0.75:
-            landed[ph.pushing] = (gait._rel_yaw[ph.pushing], gait._land_rel)
-    (left, lead_l), (right, lead_r) = landed['left'], landed['right']
+    (left, lead_l), (right, lead_r) = _landings(gait, standing_inputs, 0.6)
     assert left == pytest.approx(lead_l)
     assert gait.balance.turn_outer_share * lead_r > math.asin(0.1) + 0.01
     assert right == pytest.approx(math.asin(0.1))
-
-
-def _turn(seed: int, speed: float, rate: float, turn_at: float, duration: float):
-    """Skate ``seed`` at ``speed``, ask ``rate`` from ``turn_at``; return (fell_at, t90)."""
-    run = SkateRun(RunOptions(duration_s=duration, seed=seed, target_speed_mps=speed))
-    try:
-        run.start()
-        heading, prev, at_turn, t90 = 0.0, 0.0, None, None
-        while True:
-            t = run.world.time_s
-            run.gait.target_yaw_rate_radps = rate if t >= turn_at else 0.0
-            going = run.tick()
-            yaw = run.world.torso_state().yaw_rad
-            heading += math.remainder(yaw - prev, 2 * math.pi)
-            prev = yaw
-            if t >= turn_at and at_turn is None:
-                at_turn = heading
-            if at_turn is not None and t90 is None and abs(heading - at_turn) >= math.pi / 2:
-                t90 = t - turn_at
-            if not going:
-                return run.fell_at, t90
-    finally:
-        run.close()
 
 
 def test_asked_for_0_3_rad_s_at_0_4_m_s_it_turns_90_degrees_in_the_time_the_rate_implies():
     # Issue 11's goal on one of bench_turn's runs (seed 1, turning right, asked at
     # 10.14 s): 90° within ±15 % of (π/2) / 0.3 = 5.24 s, with no fall. With the landings
     # of before (limit 0.27 rad, no lead) it took 9.5-10.8 s.
-    fell_at, t90 = _turn(1, 0.4, -0.3, 10.14, 16.5)
+    trial = turn_trial(1, 0.4, -0.3, 10.14, 16.5)
+    fell_at, t90 = trial.fell_at, trial.t90
     assert fell_at is None, fell_at
     implied = math.pi / 2 / 0.3
     assert t90 is not None and abs(t90 - implied) <= 0.15 * implied, t90
@@ -176,6 +157,7 @@ def test_turning_at_0_6_m_s_the_outer_skate_does_not_throw_the_skater_over():
     # Seed 0 turning left at 0.6 m/s (bench_turn's run): with the same landings but the
     # outer skate's not limited by its sideways shove (turn_outer_shove_mps 0), it fell
     # at 11.45 s, 1.45 s into the turn.
-    fell_at, t90 = _turn(0, 0.6, 0.3, 10.0, 17.0)
+    trial = turn_trial(0, 0.6, 0.3, 10.0, 17.0)
+    fell_at, t90 = trial.fell_at, trial.t90
     assert fell_at is None, fell_at
     assert t90 is not None and t90 <= 6.5, t90
