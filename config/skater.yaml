@@ -110,5 +110,12 @@ balance:
   capture_min_m: 0.015         # lift off only with the CoM's capture point this far inside
   capture_max_m: 0.08          #   the stationary skate's line, and at most this far [m]
   max_wait_s: 0.5              # longest a lift-off waits for that [s]
+  # In mid-push (0.2-0.9 of the ground phase) the push waits while the stationary skate
+  # carries less than push_hold_share of the skates' load, at most push_hold_max_s a
+  # stroke: pushed on with the body wholly on the pushing skate, the push shoved it over
+  # the stationary skate at 0.3 m/s sideways (the falls at 0.8 m/s, docs/balance.md).
+  push_hold_share: 0.1         # [-] (0: the push never waits)
+  push_hold_max_s: 0.3         # [s]
+  push_hold_from_mps: 0.3      # [m/s] only for target speeds from this
   fallen_tilt_rad: 0.6         # a run counts as fallen beyond this torso tilt
   fallen_height_m: 0.25        # ... or with the torso origin below this height

@@ -175,6 +175,52 @@ def test_ik_round_trip_across_the_path(robot, standing_inputs):
     assert worst < 1e-3
 
 
+def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
+    """
+    Return each full stroke's length [s] of a gait fed standing readouts.
+
+    In mid-push (0.3-0.85 of the ground phase, by the last command) the stationary skate
+    carries ``stationary_share`` of the 43 N; elsewhere the two share it evenly.
+    """
+    imu, joints, _ = standing_inputs
+    base = DShapeGait(robot)
+    gait = DShapeGait(robot, with_changes(base.params, start_ramp_s=0.0, crouch_time_s=0.0),
+                      replace(base.balance, push_hold_share=hold_share))
+    starts, cmd, t = [], None, 0.0
+    while t < 4 * (gait.params.stroke_period_s + gait.balance.push_hold_max_s) + 0.1:
+        forces = {'left': 21.5, 'right': 21.5}
+        if cmd is not None and not cmd.phase.in_air and 0.3 < cmd.phase.ground_phase < 0.85:
+            forces = {cmd.phase.stationary: 43.0 * stationary_share,
+                      cmd.phase.pushing: 43.0 * (1.0 - stationary_share)}
+        new = gait.command(t, imu, joints, forces, 0.5)
+        if cmd is not None and new.phase.stroke != cmd.phase.stroke:
+            starts.append(t)
+        cmd = new
+        t += gait.dt
+    return np.diff(starts)
+
+
+def test_a_push_waits_while_the_stationary_skate_is_unloaded(robot, standing_inputs):
+    """
+    Unloaded in mid-push, the stationary skate makes the push wait push_hold_max_s.
+
+    With the body wholly on the pushing skate, pushing on shoved it over the stationary
+    skate (the falls at 0.8 m/s, docs/balance.md): the gait's clock stops until the
+    stationary skate carries push_hold_share of the load, for at most push_hold_max_s a
+    stroke. Loaded, or with the rule off (share 0), every stroke lasts its period.
+    """
+    balance = DShapeGait(robot).balance
+    period = DShapeGait(robot).params.stroke_period_s
+    wait = balance.push_hold_max_s
+    assert balance.push_hold_share > 0.0 and wait > 0.0      # on by default
+    unloaded = _stroke_times(robot, standing_inputs, balance.push_hold_share, 0.0)
+    assert len(unloaded) >= 3
+    np.testing.assert_allclose(unloaded, period + wait, atol=0.011)
+    for hold_share, stationary_share in ((balance.push_hold_share, 0.7), (0.0, 0.0)):
+        times = _stroke_times(robot, standing_inputs, hold_share, stationary_share)
+        np.testing.assert_allclose(times, period, atol=0.006)
+
+
 @pytest.mark.parametrize('field, value', [
     ('stroke_period_s', -0.7), ('ground_fraction', 0.0), ('ground_fraction', 1.0),
     ('ground_fraction', 1.5), ('push_width_m', float('nan')), ('com_shift_fraction', 0.0),

@@ -37,15 +37,15 @@ def test_speed_0_4_is_held_over_the_last_10_s():
     assert summary['air_fraction'] >= 0.1
 
 
-def test_thirty_seconds_asked_for_0_8_mps():
+@pytest.mark.parametrize('seed', [0, 17])
+def test_thirty_seconds_asked_for_0_8_mps(seed):
     """
     Asked for 0.8 m/s (full-size strokes), a seeded 30 s run holds it: no fall, lifted return.
 
-    The issue asks this of the default; the default stays 0.6 m/s: at 0.8 m/s 1 of 20
-    seeded 60 s runs fell, with the effort's step limit as without (docs/gait.md, the speed
-    loop). The floor is the target less 10 %.
+    Seed 17 fell at 27.5 s before a push waited for the stationary skate's load
+    (balance.push_hold_share, docs/balance.md). The floor is the target less 10 %.
     """
-    summary, _ = run_skating(RunOptions(duration_s=30.0, seed=0, target_speed_mps=0.8))
+    summary, _ = run_skating(RunOptions(duration_s=30.0, seed=seed, target_speed_mps=0.8))
     assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
     assert summary['sustained_speed_mps'] >= 0.9 * 0.8
     assert summary['air_fraction'] >= 0.1

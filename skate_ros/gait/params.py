@@ -90,6 +90,11 @@ BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                       'inside the stance line [m]'),
     'capture_max_m': (-0.2, 0.3, False, False, '... and at most this far inside [m]'),
     'max_wait_s': (0.0, 2.0, False, False, 'longest hold of a lift-off for balance [s]'),
+    'push_hold_share': (0.0, 1.0, False, False, 'the push waits while the stationary skate '
+                        'carries less than this share of the load (0: never)'),
+    'push_hold_max_s': (0.0, 2.0, False, False, 'longest a push waits for that, a stroke [s]'),
+    'push_hold_from_mps': (0.0, 5.0, False, False, 'a push waits so only for target speeds '
+                           'from this [m/s]'),
     'fallen_tilt_rad': (0.0, math.pi, True, False, 'tilt beyond which a run has fallen'),
     'fallen_height_m': (0.0, 1.0, False, False, 'torso height below which it has fallen'),
 }
@@ -158,6 +163,9 @@ class BalanceParams:
     capture_min_m: float
     capture_max_m: float
     max_wait_s: float
+    push_hold_share: float
+    push_hold_max_s: float
+    push_hold_from_mps: float
     fallen_tilt_rad: float
     fallen_height_m: float
 

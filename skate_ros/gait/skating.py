@@ -32,6 +32,10 @@ LANDING_BLEND = 0.3     # share of the push over which a landing offset fades
 #: A turn ends once a landing would be within this of the commanded heading [rad]. Not a
 #: share of turn_landing_limit_rad: at half a limit of 0.55 rad a 52° turn stopped 17° short.
 TURN_DONE_RAD = 0.1
+#: The share of the ground phase in which a push waits for the stationary skate's load
+#: (balance.push_hold_share): not its start, where the load passes from the landed skate,
+#: nor its end, where the lift-off gate takes over.
+PUSH_HOLD_PHASES = (0.2, 0.9)
 
 
 class GaitCommand(NamedTuple):
@@ -45,6 +49,7 @@ class GaitCommand(NamedTuple):
     load_delta_m: float
     capture_inside_m: float = float('nan')   # capture point inside the stance line [m]
     holding: bool = False                    # the lift-off is held for balance
+    push_held: bool = False                  # the push waits for the stationary skate's load
     roll_rad: float = 0.0                    # the IMU's torso roll [rad]
     heading_rad: float = 0.0                 # the commanded heading (odom, unwrapped) [rad]
 
@@ -89,6 +94,9 @@ class DShapeGait:
         self._last_time = None
         self._waited = 0.0
         self._holding = False
+        self._push_held = 0.0       # how long this stroke's push has waited [s]
+        self._push_holding = False
+        self._stat_share = 1.0      # the stationary skate's share of the load, last tick
         self._stroke = 0
         self._sized_stroke = -1
         self._speed_scale = 1.0
@@ -155,11 +163,28 @@ class DShapeGait:
         mass lies inside the stationary skate's line by ``capture_min_m`` to
         ``capture_max_m`` (it will then fall toward the returning skate, not over the
         stationary one); until then, for at most ``max_wait_s``, both skates stay down.
+
+        In mid-push (:data:`PUSH_HOLD_PHASES` of the ground phase) the push waits, for at
+        most ``push_hold_max_s`` a stroke, while the stationary skate carries less than
+        ``push_hold_share`` of the load (measured at the last tick), for targets from
+        ``push_hold_from_mps``: the body has rolled onto the pushing skate, and pushed on,
+        the leg's extension shoves it sideways over the stationary skate with nothing to
+        take the load (falls at 0.8 m/s asked). Held, the body settles back onto the
+        stationary skate before the push goes on.
         """
         p, b = self.params, self.balance
         dt = max(time_s - (self._last_time or 0.0), 0.0)
         self._last_time = time_s
         now = phase_at(p, self._clock)
+        lo, hi = PUSH_HOLD_PHASES
+        self._push_holding = (not now.in_air and lo < now.ground_phase < hi
+                              and self._stat_share < b.push_hold_share
+                              and self._target_mps() >= b.push_hold_from_mps
+                              and self._push_held < b.push_hold_max_s)
+        if self._push_holding:
+            self._push_held += dt
+            self._holding = False
+            return now
         ahead = phase_at(p, self._clock + dt * self._clock_rate)
         lifting = ahead.in_air and not now.in_air and ahead.stroke == now.stroke
         xi = self._capture_inside
@@ -168,6 +193,8 @@ class DShapeGait:
         if self._holding:
             self._waited += dt
             return now
+        if ahead.stroke != now.stroke:
+            self._push_held = 0.0
         if not ahead.in_air and ahead.ground_phase < 0.5:
             self._waited = 0.0
         self._clock += dt * self._clock_rate
@@ -202,6 +229,7 @@ class DShapeGait:
         return GaitCommand(positions=positions, velocities=velocities, phase=ph,
                            splay_rad=splay, feet_level=feet, load_delta_m=delta,
                            capture_inside_m=self._capture_inside, holding=self._holding,
+                           push_held=self._push_holding,
                            roll_rad=sense.roll, heading_rad=self._heading)
 
     # -- the steps of one tick ------------------------------------------------------------
@@ -230,7 +258,7 @@ class DShapeGait:
         p = self.params
         ph = self._advance_clock(time_s)
         scale = smoothstep(time_s / p.start_ramp_s) if p.start_ramp_s > 0 else 1.0
-        target = p.target_speed_mps if self.target_speed_mps is None else self.target_speed_mps
+        target = self._target_mps()
         if ph.stroke != self._sized_stroke:
             self._sized_stroke = ph.stroke
             grow = smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps) \
@@ -276,6 +304,11 @@ class DShapeGait:
             self._scale_from = self._scale
         self._scale = scale
         return ph, scale
+
+    def _target_mps(self) -> float:
+        """Return the speed target [m/s]: the driver's, else ``gait.target_speed_mps``."""
+        t = self.target_speed_mps
+        return self.params.target_speed_mps if t is None else t
 
     def _set_stroke_period(self, target_mps: float) -> None:
         """
@@ -416,6 +449,7 @@ class DShapeGait:
         f_push = max(float(foot_forces.get(push, 0.0)), 0.0)
         total = f_stat + f_push
         share = f_stat / total if total > 1e-3 else share_wanted
+        self._stat_share = share if total > 1.0 else 1.0
         delta = self.load.update(share_wanted, share, not ph.in_air and total > 1.0)
         # The skater crouches from its standing pose to hip_height_m over crouch_time_s
         # (at once it jolted the start); it stays crouched while the gait is disabled.
