@@ -64,7 +64,8 @@ gait:
   # skater glides on both skates. At targets from effort_full_target_mps a stroke's effort
   # differs from the last stroke's by at most effort_step_max (no limit up to
   # effort_min_target_mps, the same smoothstep between; 1: no limit at all).
-  target_speed_mps: 0.6        # forward speed the strokes hold [m/s]
+  target_speed_mps: 1.0        # forward speed the strokes hold [m/s]; 1.0 is the top of
+                               # what they can: 0.89-0.96 m/s held (docs/gait.md)
   speed_effort_gain: 4.0       # [s/m]
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
@@ -76,9 +77,11 @@ gait:
   # Faster strokes for faster targets: a stroke lasts stroke_period_s for targets up to
   # stroke_fast_from_mps and stroke_period_fast_s from stroke_fast_target_mps (a smoothstep
   # between), set at each stroke's start; the D keeps its size, so it is pushed out faster
-  # and the splay stays wider at speed. 0: off, every stroke lasts stroke_period_s (at
-  # 1.0 m/s asked, 0.6-0.65 s strokes reached 0.92-0.97 m/s but fell: docs/gait.md).
-  stroke_period_fast_s: 0.0    # [s]
+  # and the splay stays wider at speed. 0: off, every stroke lasts stroke_period_s. Before
+  # a push waited for the stationary skate's load (balance.push_hold_share), 0.6 s strokes
+  # at 1.0 m/s fell 2 of 4 seeded 30 s runs; since, 0 of 20 seeded minutes (docs/gait.md).
+  # 0.5-0.55 s strokes were slower (0.47-0.59 m/s).
+  stroke_period_fast_s: 0.6    # [s]
   stroke_fast_from_mps: 0.8    # [m/s]
   stroke_fast_target_mps: 1.0  # [m/s]
 

@@ -23,7 +23,7 @@ class DriveLimits(NamedTuple):
 
 #: gait_node's default limits (its parameters max_speed_mps, max_yaw_rate_radps and
 #: cmd_vel_timeout_s); ``skate run --yaw-rate`` is held to the same largest yaw rate.
-DEFAULT_LIMITS = DriveLimits(max_speed_mps=0.6, max_yaw_rate_radps=0.5, timeout_s=0.5)
+DEFAULT_LIMITS = DriveLimits(max_speed_mps=1.0, max_yaw_rate_radps=0.5, timeout_s=0.5)
 
 
 class DriveTarget(NamedTuple):

@@ -89,7 +89,8 @@ def test_planned_feet_do_not_jump_when_the_skates_swap_roles(robot):
     standing readout alone would hide the landing offset, which follows the CoM's
     sideways speed).
     """
-    gait = DShapeGait(robot)
+    # Strokes of stroke_period_s, as the sway is timed (not the fast targets' shorter ones).
+    gait = DShapeGait(robot, with_changes(DShapeGait(robot).params, stroke_period_fast_s=0.0))
     p = gait.params
     readouts = _swaying_readouts(robot, gait)
     t, prev, jumps = p.start_ramp_s + p.stroke_period_s - 20 * gait.dt, None, []
@@ -184,7 +185,8 @@ def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
     """
     imu, joints, _ = standing_inputs
     base = DShapeGait(robot)
-    gait = DShapeGait(robot, with_changes(base.params, start_ramp_s=0.0, crouch_time_s=0.0),
+    gait = DShapeGait(robot, with_changes(base.params, start_ramp_s=0.0, crouch_time_s=0.0,
+                                          stroke_period_fast_s=0.0),
                       replace(base.balance, push_hold_share=hold_share))
     starts, cmd, t = [], None, 0.0
     while t < 4 * (gait.params.stroke_period_s + gait.balance.push_hold_max_s) + 0.1:

@@ -160,16 +160,19 @@ LIVE_CHANGES = [
 @pytest.mark.parametrize('changes', LIVE_CHANGES, ids=lambda c: ','.join(c))
 def test_a_gait_retuned_live_answers_as_one_built_with_the_values(robot, joints, changes):
     dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
-    tuned = DShapeGait(robot)
+    # At a target the speed loop regulates (0.4 m/s, SPEED fed): at the default 1.0 m/s its
+    # effort is held at 1 and its gains would change nothing.
+    base = with_changes(DShapeGait(robot).params, target_speed_mps=0.4)
+    tuned = DShapeGait(robot, base)
     g = {k[5:]: v for k, v in changes.items() if k.startswith('gait.')}
     b = {k[8:]: v for k, v in changes.items() if k.startswith('balance.')}
-    built = DShapeGait(robot, with_changes(tuned.params, **g), with_changes(tuned.balance, **b))
+    built = DShapeGait(robot, with_changes(base, **g), with_changes(tuned.balance, **b))
     loop = GaitLoop(tuned)      # the loop resets the gait: tune it after, as the node does
     retune(tuned, changes)
     times = stamps(0.0, 3.0, dt)
     a = feed(loop, joints, times)
     b = feed(GaitLoop(built), joints, times)
-    c = feed(GaitLoop(DShapeGait(robot)), joints, times)
+    c = feed(GaitLoop(DShapeGait(robot, base)), joints, times)
     np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
     assert np.max(np.abs(a - c)) > 1e-4, f'{changes} changed nothing'
 
