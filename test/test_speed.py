@@ -37,6 +37,20 @@ def test_speed_0_4_is_held_over_the_last_10_s():
     assert summary['air_fraction'] >= 0.1
 
 
+def test_thirty_seconds_at_the_default_settings_reach_0_8_mps():
+    """
+    At the default settings a seeded 30 s run from rest reaches 0.8 m/s sustained.
+
+    The issue's floor: its last 5 s at 0.8 m/s or more, the lifted return (air fraction at
+    least 0.1), no fall. The default target is 1.0 m/s, the top of what the strokes can do
+    (0.885-0.957 m/s over the last 5 s of 20 seeded minutes, docs/gait.md).
+    """
+    summary, _ = run_skating(RunOptions(duration_s=30.0, seed=0))
+    assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
+    assert summary['sustained_speed_mps'] >= 0.8
+    assert summary['air_fraction'] >= 0.1
+
+
 @pytest.mark.parametrize('seed', [0, 17])
 def test_thirty_seconds_asked_for_0_8_mps(seed):
     """
