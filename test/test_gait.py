@@ -7,7 +7,7 @@ import pytest
 
 from skate_ros.config import ConfigError
 from skate_ros.gait.kinematics import LegKinematics
-from skate_ros.gait.params import gait_params, with_changes
+from skate_ros.gait.params import balance_params, gait_params, with_changes
 from skate_ros.gait.paths import d_offset
 from skate_ros.gait.phase import phase_at
 from skate_ros.gait.skating import DShapeGait
@@ -202,7 +202,7 @@ def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
     return np.diff(starts)
 
 
-def test_a_push_waits_while_the_stationary_skate_is_unloaded(robot, standing_inputs):
+def test_a_push_waits_while_the_stationary_skate_is_unloaded(robot, params, standing_inputs):
     """
     Unloaded in mid-push, the stationary skate makes the push wait push_hold_max_s.
 
@@ -211,8 +211,8 @@ def test_a_push_waits_while_the_stationary_skate_is_unloaded(robot, standing_inp
     stationary skate carries push_hold_share of the load, for at most push_hold_max_s a
     stroke. Loaded, or with the rule off (share 0), every stroke lasts its period.
     """
-    balance = DShapeGait(robot).balance
-    period = DShapeGait(robot).params.stroke_period_s
+    balance = balance_params(robot.config.raw)
+    period = params.stroke_period_s
     wait = balance.push_hold_max_s
     assert balance.push_hold_share > 0.0 and wait > 0.0      # on by default
     unloaded = _stroke_times(robot, standing_inputs, balance.push_hold_share, 0.0)
