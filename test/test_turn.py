@@ -117,13 +117,13 @@ def test_a_turn_lasts_until_the_heading_is_within_a_fixed_margin(robot):
     gait = DShapeGait(robot, balance=with_changes(
         DShapeGait(robot).balance, 'test', turn_landing_limit_rad=0.55))
     gait.target_yaw_rate_radps = 0.3
-    gait._steer_heading(10.0, 0.0, 1.0, 0.4)
+    gait._steer_heading(10.0, 0.0, 0.4)
     assert gait._turning
     gait.target_yaw_rate_radps = None
     gait._heading = 0.2     # the skater 0.2 rad short of the heading it was asked for
-    assert gait._steer_heading(10.005, 0.0, 1.0, 0.4) == pytest.approx(0.2)
+    assert gait._steer_heading(10.005, 0.0, 0.4) == pytest.approx(0.2)
     assert gait._turning
-    gait._steer_heading(10.01, 0.2 - 0.5 * TURN_DONE_RAD, 1.0, 0.4)
+    gait._steer_heading(10.01, 0.2 - 0.5 * TURN_DONE_RAD, 0.4)
     assert not gait._turning
 
 
@@ -161,3 +161,21 @@ def test_turning_at_0_6_m_s_the_outer_skate_does_not_throw_the_skater_over():
     fell_at, t90 = trial.fell_at, trial.t90
     assert fell_at is None, fell_at
     assert t90 is not None and t90 <= 6.5, t90
+
+
+def test_a_turn_asked_while_the_skater_glides_is_not_lost(robot, standing_inputs):
+    # Faster than its target (odometry 0.6 m/s, target 0.2), the speed loop lets the
+    # skater glide: no strokes. A yaw rate asked then still turns the commanded heading at
+    # that rate (it had stood still, and a 90° turn begun gliding ended 10° short). The
+    # IMU never turns here; 2 s at 0.3 rad/s stay within turn_lead_limit_rad.
+    gait = DShapeGait(robot)
+    gait.target_speed_mps = 0.2
+    imu, joints, forces = standing_inputs
+    settle = 2.0 * gait.params.start_ramp_s + 1.0   # the rate is taken in fully by then
+    t = 0.0
+    for k in range(int((settle + 2.0) / gait.dt)):
+        t = k * gait.dt
+        gait.target_yaw_rate_radps = 0.3 if t >= settle else 0.0
+        cmd = gait.command(t, imu, joints, forces, 0.6)
+    assert gait.speed_loop.effort == 0.0            # it glides
+    assert cmd.heading_rad == pytest.approx(0.3 * (t - settle + gait.dt), abs=0.01)

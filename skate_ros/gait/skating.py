@@ -219,7 +219,7 @@ class DShapeGait:
             # balance loops run as in double support, though the clock runs on.
             ph = ph._replace(in_air=False, ground_phase=1.0, air_phase=0.0)
         sense = self._sense(imu, joints, ph, dt)
-        self._land_rel = self._steer_heading(time_s, sense.yaw, scale, speed_mps)
+        self._land_rel = self._steer_heading(time_s, sense.yaw, speed_mps)
         c_target = self._plan_com(ph, scale)
         feet, yaws, splay, delta = self._place_feet(time_s, ph, scale, sense, c_target,
                                                     foot_forces, speed_mps)
@@ -466,15 +466,16 @@ class DShapeGait:
         splay = yaw_push if not ph.in_air else self._splay
         return feet, yaws, splay, delta
 
-    def _steer_heading(self, time_s: float, imu_yaw: float, scale: float,
-                       speed_mps: float) -> float:
+    def _steer_heading(self, time_s: float, imu_yaw: float, speed_mps: float) -> float:
         """
         Integrate the commanded heading; return the landing skate's yaw to the torso [rad].
 
-        The commanded heading (odom, unwrapped) integrates the driver's yaw rate while the
-        gait strokes, held within ``turn_lead_limit_rad`` of the IMU's (unwrapped) heading
-        so that it cannot wind up far ahead of a skater that turns slower than asked, yet
-        a turn that ends is completed. A skate in the air is set down along it, plus the
+        The commanded heading (odom, unwrapped) integrates the driver's yaw rate, gliding
+        too (a stroke at an effort of 0: its heading had been lost, 10° of a 90° turn
+        begun while the speed loop let the skater glide), held within
+        ``turn_lead_limit_rad`` of the IMU's (unwrapped) heading so that it cannot wind up
+        far ahead of a skater that turns slower than asked, yet a turn that ends is
+        completed. A skate in the air is set down along it, plus the
         rate times ``turn_lead_s`` (where the heading will be by the time the skate
         carries the skater), at most ``turn_landing_limit_rad`` round from the torso.
         From the start the rate is taken in only once the strokes are full-size, over a
@@ -492,8 +493,7 @@ class DShapeGait:
             rate *= smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps)
         if rate and p.start_ramp_s > 0.0:
             rate *= smoothstep(time_s / p.start_ramp_s - 1.0)
-        if scale > 0.0:
-            self._heading += rate * self.dt
+        self._heading += rate * self.dt
         lim = self.balance.turn_lead_limit_rad
         self._heading = min(max(self._heading, self._yaw - lim), self._yaw + lim)
         land = self._heading + rate * self.balance.turn_lead_s - self._yaw
