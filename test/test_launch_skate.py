@@ -84,7 +84,8 @@ def generate_test_description():
     skate = IncludeLaunchDescription(
         PythonLaunchDescriptionSource(share_path('launch', 'skate.launch.py')))
     return launch.LaunchDescription([
-        # A crash of a node then prints its Python stack (exit -11 once, not reproduced).
+        # A crash of a node then prints its Python stacks (an exit -11 at shutdown, once:
+        # rclpy's signal thread, see skate_ros/nodes/spin.py).
         SetEnvironmentVariable('PYTHONFAULTHANDLER', '1'),
         skate,
         launch_testing.actions.ReadyToTest(),

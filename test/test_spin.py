@@ -104,3 +104,26 @@ def test_run_reports_a_runtime_error_before_any_sigint_as_a_crash(tmp_path):
     proc = _run_probe(tmp_path, 'raise', crash)
     assert proc.returncode == 1, proc.stderr
     assert 'RuntimeError' in proc.stderr
+
+
+def test_rclpy_s_signal_thread_is_stopped_before_the_nodes_are_destroyed(tmp_path):
+    # rclpy's SIGINT handler wakes a thread that triggers the executors' guard conditions
+    # unlocked: still to run when the executor is shut down, it triggers a freed one (a
+    # SIGSEGV at shutdown, once in a CI run). By the time a node is destroyed, after the
+    # executor's shutdown, rclpy's handlers must be uninstalled (its thread joined).
+    init = "        super().__init__('spin_probe')"
+    probe = NODE.replace(init, init + """
+        import rclpy.signals
+        self.signals = rclpy.signals""").replace('\n\nrun(Probe)', """
+
+    def destroy_node(self):
+        print('handlers at destroy:', self.signals.get_current_signal_handlers_options(),
+              file=sys.stderr)
+        super().destroy_node()
+
+
+import sys
+run(Probe)""")
+    proc = _run_probe(tmp_path, 'raise', probe)
+    assert proc.returncode == 0, proc.stderr
+    assert 'handlers at destroy: SignalHandlerOptions.NO' in proc.stderr, proc.stderr

@@ -8,6 +8,7 @@ from typing import Callable, List, Optional, Sequence
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import uninstall_signal_handlers
 
 from skate_ros.nodes.shutdown import is_shutdown_error
 
@@ -74,6 +75,11 @@ def _spin(makers: Sequence[Callable[[], Node]], args: Optional[List[str]]) -> in
                   file=sys.stderr, flush=True)
             code = 1
     finally:
+        # rclpy's SIGINT handler wakes a thread of its own that triggers the executors'
+        # guard conditions without a lock; shut down while it is still to run, it
+        # triggers a freed one (a sim_node died of SIGSEGV 19 ms after a Ctrl-C, in a
+        # thread other than Python's). Uninstalling the handlers joins that thread first.
+        uninstall_signal_handlers()
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         executor.shutdown(timeout_sec=0.0)
         for node in reversed(nodes):
