@@ -41,7 +41,7 @@ def test_other_errors_are_crashes_even_after_a_sigint():
 
 
 NODE = """
-import os, signal, time
+import os, signal, sys, time
 from rclpy.node import Node
 from skate_ros.nodes.spin import run
 
@@ -122,7 +122,6 @@ def test_rclpy_s_signal_thread_is_stopped_before_the_nodes_are_destroyed(tmp_pat
         super().destroy_node()
 
 
-import sys
 run(Probe)""")
     proc = _run_probe(tmp_path, 'raise', probe)
     assert proc.returncode == 0, proc.stderr
