@@ -475,9 +475,9 @@ class DShapeGait:
         begun while the speed loop let the skater glide), held within
         ``turn_lead_limit_rad`` of the IMU's (unwrapped) heading so that it cannot wind up
         far ahead of a skater that turns slower than asked, yet a turn that ends is
-        completed. A skate in the air is set down along it, plus the
-        rate times ``turn_lead_s`` (where the heading will be by the time the skate
-        carries the skater), at most ``turn_landing_limit_rad`` round from the torso.
+        completed. A skate in the air is set down along it, plus the rate times
+        ``turn_lead_s`` (where the heading will be by the time the skate carries the
+        skater), at most ``turn_landing_limit_rad`` round from the torso.
         From the start the rate is taken in only once the strokes are full-size, over a
         second ``start_ramp_s``, and with the speed (a smoothstep of it over
         ``push_full_speed_mps``): turned skates set down while the strokes grew threw
