@@ -59,6 +59,7 @@ class RawSkater:
         pb.setGravity(0, 0, -wc.gravity_mps2, physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=self.dt,
                                      numSolverIterations=wc.solver_iterations,
+                                     contactBreakingThreshold=wc.contact_breaking_threshold_m,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self.floor = pb.createMultiBody(0, plane, physicsClientId=c)

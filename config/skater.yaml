@@ -16,6 +16,11 @@ world:
   # whole weight on one skate and flip it to the other every few tens of ms.
   wheel_stiffness_npm: 30000.0 # contact stiffness per wheel [N/m]
   wheel_damping_nspm: 300.0    # contact damping per wheel [N s/m]
+  # Bullet merges a new contact point into a cached one closer than this, and keeps a
+  # point until it separates by more. Its default (0.02 m) lets a fast-rolling wheel keep
+  # up to 4 points, the old ones rotated away from the bottom: the sphere then brakes and
+  # grips like a patch (docs/contact.md). 0.1 m keeps one point per wheel to 3 m/s.
+  contact_breaking_threshold_m: 0.1  # [m] (0, 1]
 
 servo:
   # Leg joints are position servos (pybullet POSITION_CONTROL) limited to the URDF's
@@ -36,24 +41,27 @@ initial_pose:
 
 gait:
   # The six-step D-shape skating gait (skate_ros/gait). Lengths [m], times [s], angles [rad].
+  # The D, splay, CoM and balance-gain values with six digits are those `skate tune` found
+  # after the wheel contact was made one point (docs/contact.md; docs/tune.md has the
+  # study): skate tune --generations 8 --seeds 2 --duration 25 --workers 2, generation 2.
   control_rate_hz: 200.0       # gait and balance loop rate; physics_rate_hz / this is whole
   stroke_period_s: 0.7         # one stroke = three steps of one leg; a cycle is two strokes
-  ground_fraction: 0.8         # share of a stroke the pushing skate is on the floor, (0, 1)
-  push_width_m: 0.07           # how far the pushing skate is pushed out sideways
-  push_length_m: 0.02          # how far back (relative to the hip) it travels in the push
+  ground_fraction: 0.818059    # share of a stroke the pushing skate is on the floor, (0, 1)
+  push_width_m: 0.0706804      # how far the pushing skate is pushed out sideways
+  push_length_m: 0.0196521     # how far back (relative to the hip) it travels in the push
   lift_height_m: 0.02          # wheel clearance at the top of the air return
-  hip_height_m: 0.19           # hip joints above the floor (leg length 0.25 m): a crouch
+  hip_height_m: 0.189666       # hip joints above the floor (leg length 0.25 m): a crouch
   stance_width_m: 0.085        # distance between the two skates' lines when together
-  splay_max_rad: 0.7           # toe-out of the pushing skate from rest
-  splay_min_rad: 0.0           # least toe-out once the push moves (0: none; see gait.md)
-  speed_margin_mps: 0.3        # splay is set so the push can reach measured speed + this
-  com_inside_m: 0.03           # CoM inside the stance skate's line when the other lifts
+  splay_max_rad: 0.596569      # toe-out of the pushing skate from rest
+  splay_min_rad: 0.00290765    # least toe-out once the push moves (0: none; see gait.md)
+  speed_margin_mps: 0.282458   # splay is set so the push can reach measured speed + this
+  com_inside_m: 0.040153       # CoM inside the stance skate's line when the other lifts
   com_shift_fraction: 1.0      # share of the push over which the CoM crosses from the pushing
                                # skate's side to com_inside_m inside the stance skate's, (0, 1]
   start_ramp_s: 4.0            # the gait grows from standing to full strokes over this
   crouch_time_s: 1.0           # ... and crouches from the standing pose to hip_height_m
   push_scale_at_rest: 0.7      # each stroke's D is sized at its start: this share of full
-  push_full_speed_mps: 0.3     #   size at rest, growing to full size at this speed [m/s]
+  push_full_speed_mps: 0.290906 #   size at rest, growing to full size at this speed [m/s]
   # Speed loop (skate_ros/gait/speed.py): the strokes' effort (0..1) is
   # speed_effort_gain times the error of the wheel odometry's speed (low-passed at
   # speed_filter_hz) against the target, plus an integral of that error changing at
@@ -88,11 +96,11 @@ gait:
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).
   tilt_gain: 0.5               # see balance.py
-  single_support_roll_gain: 0.5   # roll feedback in single support (foot under the lean)
+  single_support_roll_gain: 0.47228 # roll feedback in single support (foot under the lean)
   tilt_filter_hz: 20.0         # low-pass on the measured tilt [Hz]
   load_share_gain: 0.0          # off: the compliant wheels share the load by themselves
   load_share_limit_m: 0.008    # largest leg-length difference the loop may use
-  capture_gain: 1.0            # landing offset per capture-point offset [-]
+  capture_gain: 0.951916       # landing offset per capture-point offset [-]
   heading_gain: 1.0            # rate the torso is turned back over its skate [1/s]; a
                                # returning skate lands along the commanded heading
   # Turning (a yaw-rate target: skate run --yaw-rate, /cmd_vel angular.z): the commanded
@@ -110,8 +118,8 @@ balance:
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
   lean_steer_speed_gain: 0.5   # ... plus this much per m/s of forward speed [rad s²/m²]
-  capture_min_m: 0.015         # lift off only with the CoM's capture point this far inside
-  capture_max_m: 0.08          #   the stationary skate's line, and at most this far [m]
+  capture_min_m: 0.0140472     # lift off only with the CoM's capture point this far inside
+  capture_max_m: 0.0780641     #   the stationary skate's line, and at most this far [m]
   max_wait_s: 0.5              # longest a lift-off waits for that [s]
   # In mid-push (0.2-0.9 of the ground phase) the push waits while the stationary skate
   # carries less than push_hold_share of the skates' load, at most push_hold_max_s a

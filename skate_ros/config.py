@@ -90,6 +90,7 @@ class WorldConfig:
     solver_iterations: int
     wheel_stiffness_npm: float
     wheel_damping_nspm: float
+    contact_breaking_threshold_m: float
 
 
 @dataclass(frozen=True)
@@ -135,6 +136,8 @@ def load_config(path: PathLike) -> SkateConfig:
         solver_iterations=int(number(w, 'solver_iterations', where, 1, 1000, default=50)),
         wheel_stiffness_npm=number(w, 'wheel_stiffness_npm', where, 0.0, 1e8, low_open=True),
         wheel_damping_nspm=number(w, 'wheel_damping_nspm', where, 0.0, 1e6),
+        contact_breaking_threshold_m=number(w, 'contact_breaking_threshold_m', where, 0.0,
+                                            1.0, low_open=True, default=0.1),
     )
     s = section(data, 'servo', src)
     where = f'{src}: servo'

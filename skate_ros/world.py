@@ -10,7 +10,9 @@ collides as a sphere of the wheel's radius with ``rollingFriction = C_rr · r``.
 gives Bullet one clean contact per wheel where a cylinder chatters, and Bullet's rolling
 friction is a torque bounded by that coefficient times the normal force, so a freely
 rolling skater decelerates at C_rr · g whatever its load (joint damping would instead
-brake in proportion to speed). Wheel joints have no motor and no damping.
+brake in proportion to speed). Wheel joints have no motor and no damping. The contact
+breaking threshold (config ``world.contact_breaking_threshold_m``) keeps that contact one
+point while the wheel rolls fast (docs/contact.md).
 """
 
 import math
@@ -24,6 +26,10 @@ from skate_ros.readouts import FootState, ImuSample, JointReadout, TorsoState, W
 from skate_ros.robot import load_robot, Robot, SIDES, WHEELS
 
 Targets = Union[Mapping[str, float], Sequence[float], np.ndarray]
+
+#: A cached contact point counts as touching within this separation [m] (Bullet keeps a
+#: point until it separates by the breaking threshold; a wheel reset onto the floor is 0).
+TOUCH_M = 5e-4
 
 
 def _clip(values: List[float], lower: List[float], upper: List[float]) -> List[float]:
@@ -52,6 +58,7 @@ class SkateWorld:
         pb.setGravity(0, 0, -wc.gravity_mps2, physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=self.dt,
                                      numSolverIterations=wc.solver_iterations,
+                                     contactBreakingThreshold=wc.contact_breaking_threshold_m,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self.floor = pb.createMultiBody(0, plane, physicsClientId=c)
@@ -302,8 +309,9 @@ class SkateWorld:
         z_left = z_right = 0.0
         for pt in points:
             k = link_side.get(pt[3])
+            touching = pt[8] <= TOUCH_M     # a cached point may be up to the threshold apart
             if k is None:
-                others += 1
+                others += touching
                 continue
             px, py, pz = pt[6]
             nx, ny, nz = pt[7]
@@ -314,10 +322,10 @@ class SkateWorld:
             fy = fn * ny + f1 * d1y + f2 * d2y
             fz = fn * nz + f1 * d1z + f2 * d2z
             if k == 0:
-                n_left += 1
+                n_left += touching
                 z_left += fn
             else:
-                n_right += 1
+                n_right += touching
                 z_right += fn
             a = sums[k]
             a[0] += fx
@@ -381,7 +389,7 @@ class SkateWorld:
         ``force``, ``torque`` and ``cop`` are the means over the physics steps since the
         previous call (the contact of one step, read alone, is a biased sample: the first
         step after a new servo target carries most of its correction); ``contacts`` is the
-        last step's count of contact points.
+        last step's count of contact points that touch (separation ≤ ``TOUCH_M``).
         """
         c = self._cid
         if self._contact_window == 0:
@@ -423,11 +431,11 @@ class SkateWorld:
         return self._odom.state()
 
     def other_contacts(self) -> int:
-        """Return how many contact points the floor has with links other than the skates."""
+        """Return how many points of links other than the skates touch the floor (``TOUCH_M``)."""
         if self._last_points is None:   # no step since the reset: look now
             return sum(1 for pt in pb.getContactPoints(self.body, self.floor,
                                                        physicsClientId=self._cid)
-                       if pt[3] not in self._link_side)
+                       if pt[3] not in self._link_side and pt[8] <= TOUCH_M)
         return self._other_points
 
     def close(self) -> None:

@@ -207,8 +207,9 @@ def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
     changes the period from the next stroke on, and the phase does not jump.
     """
     robot = load_robot()
-    params = with_changes(DShapeGait(robot).params, stroke_period_fast_s=0.6,
-                          stroke_fast_from_mps=0.8, stroke_fast_target_mps=1.0)
+    params = with_changes(DShapeGait(robot).params, stroke_period_s=0.7,
+                          stroke_period_fast_s=0.6, stroke_fast_from_mps=0.8,
+                          stroke_fast_target_mps=1.0)
     gait = DShapeGait(robot, params)
     for target, period in ((0.6, 0.7), (0.8, 0.7), (1.0, 0.6), (1.2, 0.6)):
         gait.reset()

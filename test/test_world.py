@@ -209,8 +209,9 @@ def roll_1mps(world):
     """
     Return the record of a 4 s free roll from 1 m/s (the world is reset after).
 
-    It slows to about 0.6 m/s, through the band of speeds (about 0.7-0.87 m/s) in which
-    the rolling friction brakes less than C_rr·g (docs/contact.md).
+    It slows to about 0.6 m/s, through the band of speeds (about 0.7-0.87 m/s) in which,
+    with several points per wheel, the rolling friction braked less than C_rr·g
+    (docs/contact.md).
     """
     record = free_roll(world, 1.0, 4.0)
     world.reset()
@@ -245,32 +246,47 @@ def test_free_roll_stays_upright_on_both_skates(roll_1mps):
     assert min(roll_1mps['contacts']) > 0, 'a skate left the floor'
 
 
-def test_free_roll_decelerates_at_c_rr_g_but_less_in_the_drift_band(world, roll_1mps):
+def test_free_roll_decelerates_at_c_rr_g_at_every_speed(world, roll_1mps):
     """
-    From 1 m/s to 0.6 m/s over 4 s: C_rr·g outside 0.68-0.9 m/s, 70-102 % of it inside.
+    From 1 m/s to 0.6 m/s over 4 s, every 0.4 s window decelerates at C_rr·g (2 %).
 
     The whole roll (0.2 s on: the first 0.2 s are the reset's contacts settling) is one
-    record. Every 0.4 s window of it decelerates at 0.70 to 1.02 times C_rr·g; the
-    windows whose speeds all lie above 0.9 m/s or below 0.68 m/s decelerate at
-    :func:`rolling_deceleration` within 2 %; a line fitted to the whole roll, at 0.85 to
-    1.0 times C_rr·g. Between about 0.87 and 0.7 m/s a wheel's load comes to be shared
-    among several of its contact manifold's points, and the braking drops to about 0.77
-    of C_rr·g (docs/contact.md): the drift bound here is the one the docs state.
+    record, each window's deceleration :func:`rolling_deceleration` within 2 %. With
+    Bullet's default contact breaking threshold (0.02 m) a wheel kept up to four contact
+    points from about 0.7 m/s on, and between 0.87 and 0.7 m/s the braking fell to 0.77
+    of C_rr·g (docs/contact.md).
     """
-    crr_g = world.robot.c_rr * world.robot.gravity_mps2
     exact = rolling_deceleration(world)
-    t, vx = roll_1mps['t'], roll_1mps['vx']
-    outside = 0
+    t = roll_1mps['t']
     for t0 in np.arange(0.2, t[-1] - 0.4 + 1e-9, 0.1):
-        window = (t >= t0) & (t <= t0 + 0.4)
         a = deceleration(roll_1mps, t0, t0 + 0.4)
-        assert 0.70 * crr_g <= a <= 1.02 * crr_g, (t0, a / crr_g)
-        if vx[window].min() > 0.9 or vx[window].max() < 0.68:
-            outside += 1
-            assert a == pytest.approx(exact, rel=0.02), (t0, a / crr_g)
-    assert outside >= 5, 'the roll must also run outside the drift band'
-    whole = deceleration(roll_1mps, 0.2, t[-1])
-    assert 0.85 * crr_g <= whole <= 1.0 * crr_g, whole / crr_g
+        assert a == pytest.approx(exact, rel=0.02), (t0, a / exact)
+
+
+@pytest.mark.parametrize('speed', [0.3, 1.0, 2.5])
+def test_a_rolling_wheel_touches_the_floor_at_one_point(world, speed):
+    """
+    Rolling at ``speed`` [m/s] each wheel's contact manifold holds one point, its lowest.
+
+    A sphere touches a plane at one point. Bullet caches a manifold's points from step to
+    step; with its default breaking threshold a fast wheel kept up to four, the older ones
+    rotated away from the bottom with the wheel (a patch, not a sphere).
+    """
+    world.reset(forward_speed=speed)
+    c = world.client_id
+    wheels = [world._index[n] for n in world.robot.wheel_joint_names]
+    for k in range(300):
+        world.step(1)
+        if k % 20:
+            continue
+        for link in wheels:
+            points = pb.getContactPoints(world.body, world.floor, linkIndexA=link,
+                                         physicsClientId=c)
+            assert len(points) == 1, (speed, k, link, len(points))
+            centre_z = pb.getLinkState(world.body, link, physicsClientId=c)[0][2]
+            assert points[0][5][2] == pytest.approx(centre_z - world.robot.wheel_radius_m,
+                                                    abs=1e-3)
+    world.reset()
 
 
 def test_wheel_odometry_agrees_with_the_true_displacement(roll_1mps):
@@ -300,7 +316,7 @@ def test_fast_free_roll_wheels_keep_up(world):
     v_end = record['vx'][-1]
     np.testing.assert_allclose(record['wheel_rates'], v_end / world.robot.wheel_radius_m,
                                rtol=0.02)
-    # The whole roll after the reset's first 0.1 s, far above the drift band.
+    # The whole roll after the reset's first 0.1 s.
     assert deceleration(record, 0.1, record['t'][-1]) == pytest.approx(
         rolling_deceleration(world), rel=0.02)
 
