@@ -73,7 +73,7 @@ gait:
   # differs from the last stroke's by at most effort_step_max (no limit up to
   # effort_min_target_mps, the same smoothstep between; 1: no limit at all).
   target_speed_mps: 1.0        # forward speed the strokes hold [m/s]; 1.0 is the top of
-                               # what they can: 0.89-0.96 m/s held (docs/gait.md)
+                               # what they can: 0.90-0.93 m/s held (docs/gait.md)
   speed_effort_gain: 4.0       # [s/m]
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
