@@ -41,21 +41,20 @@ initial_pose:
 
 gait:
   # The six-step D-shape skating gait (skate_ros/gait). Lengths [m], times [s], angles [rad].
-  # The D, splay, CoM and balance-gain values with six digits are those `skate tune` found
-  # after the wheel contact was made one point (docs/contact.md; docs/tune.md has the
-  # study): skate tune --generations 8 --seeds 2 --duration 25 --workers 2, generation 2.
+  # The values with six digits are those two `skate tune` studies found after the wheel
+  # contact was made one point (docs/contact.md; docs/tune.md has both studies).
   control_rate_hz: 200.0       # gait and balance loop rate; physics_rate_hz / this is whole
   stroke_period_s: 0.7         # one stroke = three steps of one leg; a cycle is two strokes
-  ground_fraction: 0.818059    # share of a stroke the pushing skate is on the floor, (0, 1)
-  push_width_m: 0.0706804      # how far the pushing skate is pushed out sideways
+  ground_fraction: 0.840215    # share of a stroke the pushing skate is on the floor, (0, 1)
+  push_width_m: 0.0700927      # how far the pushing skate is pushed out sideways
   push_length_m: 0.0196521     # how far back (relative to the hip) it travels in the push
   lift_height_m: 0.02          # wheel clearance at the top of the air return
-  hip_height_m: 0.189666       # hip joints above the floor (leg length 0.25 m): a crouch
+  hip_height_m: 0.180128       # hip joints above the floor (leg length 0.25 m): a crouch
   stance_width_m: 0.085        # distance between the two skates' lines when together
-  splay_max_rad: 0.596569      # toe-out of the pushing skate from rest
+  splay_max_rad: 0.680404      # toe-out of the pushing skate from rest
   splay_min_rad: 0.00290765    # least toe-out once the push moves (0: none; see gait.md)
-  speed_margin_mps: 0.282458   # splay is set so the push can reach measured speed + this
-  com_inside_m: 0.040153       # CoM inside the stance skate's line when the other lifts
+  speed_margin_mps: 0.35376    # splay is set so the push can reach measured speed + this
+  com_inside_m: 0.0471857      # CoM inside the stance skate's line when the other lifts
   com_shift_fraction: 1.0      # share of the push over which the CoM crosses from the pushing
                                # skate's side to com_inside_m inside the stance skate's, (0, 1]
   start_ramp_s: 4.0            # the gait grows from standing to full strokes over this
@@ -73,7 +72,7 @@ gait:
   # differs from the last stroke's by at most effort_step_max (no limit up to
   # effort_min_target_mps, the same smoothstep between; 1: no limit at all).
   target_speed_mps: 1.0        # forward speed the strokes hold [m/s]; 1.0 is the top of
-                               # what they can: 0.90-0.93 m/s held (docs/gait.md)
+                               # what they can: 0.98-1.04 m/s held (docs/gait.md)
   speed_effort_gain: 4.0       # [s/m]
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
@@ -89,18 +88,18 @@ gait:
   # a push waited for the stationary skate's load (balance.push_hold_share), 0.6 s strokes
   # at 1.0 m/s fell 2 of 4 seeded 30 s runs; since, 0 of 20 seeded minutes (docs/gait.md).
   # 0.5-0.55 s strokes were slower (0.47-0.59 m/s).
-  stroke_period_fast_s: 0.6    # [s]
+  stroke_period_fast_s: 0.567079 # [s]
   stroke_fast_from_mps: 0.8    # [m/s]
   stroke_fast_target_mps: 1.0  # [m/s]
 
 balance:
   # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).
   tilt_gain: 0.5               # see balance.py
-  single_support_roll_gain: 0.47228 # roll feedback in single support (foot under the lean)
+  single_support_roll_gain: 0.583604 # roll feedback in single support (foot under the lean)
   tilt_filter_hz: 20.0         # low-pass on the measured tilt [Hz]
   load_share_gain: 0.0          # off: the compliant wheels share the load by themselves
   load_share_limit_m: 0.008    # largest leg-length difference the loop may use
-  capture_gain: 0.951916       # landing offset per capture-point offset [-]
+  capture_gain: 1.19947        # landing offset per capture-point offset [-]
   heading_gain: 1.0            # rate the torso is turned back over its skate [1/s]; a
                                # returning skate lands along the commanded heading
   # Turning (a yaw-rate target: skate run --yaw-rate, /cmd_vel angular.z): the commanded
