@@ -57,13 +57,14 @@ gait:
   com_inside_m: 0.0471857      # CoM inside the stance skate's line when the other lifts
   com_shift_fraction: 1.0      # share of the push over which the CoM crosses from the pushing
                                # skate's side to com_inside_m inside the stance skate's, (0, 1]
-  start_ramp_s: 4.0            # the gait grows from standing to full strokes over this
-  crouch_time_s: 1.0           # ... and crouches from the standing pose to hip_height_m
-  push_scale_at_rest: 0.7      # each stroke's D is sized at its start: this share of full
+  start_ramp_s: 2.0            # the gait grows from standing to full strokes over this
+  crouch_time_s: 0.5           # ... and crouches from the standing pose to hip_height_m
+  push_scale_at_rest: 1.0      # each stroke's D is sized at its start: this share of full
   push_full_speed_mps: 0.290906 #   size at rest, growing to full size at this speed [m/s]
+                               #   (1.0: full size from rest; see docs/gait.md)
   # Speed loop (skate_ros/gait/speed.py): the strokes' effort (0..1) is
   # speed_effort_gain times the error of the wheel odometry's speed (low-passed at
-  # speed_filter_hz) against the target, plus an integral of that error changing at
+  # speed_filter_hz; the splay follows that speed too) against the target, plus an integral of that error changing at
   # speed_effort_rate per second at most (reached at an error of speed_band_mps). It
   # scales how hard a stroke pushes (the splay's speed margin) and its D, down to a least
   # size that grows with the target (set at each stroke's start): effort_min_scale of full

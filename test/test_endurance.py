@@ -17,7 +17,7 @@ def test_a_seeded_minute_of_skating_does_not_fall(seed):
     summary, _ = run_skating(RunOptions(duration_s=60.0, seed=seed))
     assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
     assert summary['sim_time_s'] == pytest.approx(60.0)
-    # It skated the minute at about the target (0.6 m/s), not standing or creeping.
+    # It skated the minute at about the target (1.0 m/s), not standing or creeping.
     assert summary['distance_m'] > 25.0
     assert summary['speed_error_mps'] < 0.1
     assert summary['air_fraction'] >= 0.1

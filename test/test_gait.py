@@ -12,7 +12,7 @@ from skate_ros.gait.paths import d_offset
 from skate_ros.gait.phase import phase_at
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot import load_robot
-from skate_ros.runner import run_skating, RunOptions
+from skate_ros.runner import run_skating, RunOptions, SkateRun
 from skate_ros.world import SkateWorld
 
 # A run has fallen when the torso tilts beyond balance.fallen_tilt_rad (0.6 rad = 34°) or
@@ -253,6 +253,35 @@ def test_ten_second_run_skates_forward_with_a_lifted_return():
     assert 0.05 < summary['push_friction_use'] <= 1.02 * mu_f
     steps = set(np.asarray(record.columns['step']).astype(int).tolist())
     assert steps == {1, 2, 3, 4, 5, 6}
+
+
+@pytest.mark.parametrize('seed', range(3))
+def test_from_rest_the_pushing_skate_turns_out_smoothly_and_the_skater_starts_straight(seed):
+    """
+    From rest the splay moves at most 0.03 rad a tick on the floor; the heading stays 15°.
+
+    The splay is set from the skater's speed. Fed the raw wheel odometry, which swings
+    within a stroke (at 0.2 m/s from -0.1 to 0.5 m/s tick to tick), it jumped by up to
+    0.37 rad in one 5 ms tick, and the hip yaw's reaction turned the skater up to 20° off
+    its heading in the first 6 s (seeds 0-2; 0.009 rad and 8.6-11.3° since).
+    """
+    run = SkateRun(RunOptions(duration_s=6.0, seed=seed))
+    try:
+        run.start()
+        prev, steps, yaws = None, [], []
+        while run.tick():
+            cmd = run.last_command
+            if (prev is not None and cmd.phase.pushing == prev.phase.pushing
+                    and not (cmd.phase.in_air or prev.phase.in_air)):
+                steps.append(abs(cmd.splay_rad - prev.splay_rad))
+            yaws.append(run.world.torso_state().yaw_rad)
+            prev = cmd
+        summary = run.finish()
+    finally:
+        run.close()
+    assert not summary['fell']
+    assert max(steps) < 0.03, f'the splay moved {max(steps):.3f} rad in one tick'
+    assert np.degrees(np.max(np.abs(yaws))) < 15.0
 
 
 @pytest.mark.parametrize('seed', range(1, 7))

@@ -42,7 +42,7 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'speed_effort_rate': (0.0, 10.0, False, False,
                           "fastest change of the effort's integral (0..1) [1/s]"),
     'speed_filter_hz': (0.0, 100.0, True, False,
-                        'low-pass on the speed the loop feeds back [Hz]'),
+                        'low-pass on the speed the loop feeds back and the splay follows [Hz]'),
     'effort_min_scale': (0.0, 1.0, False, False,
                          "a stroke's D at the least effort above 0, share of full size"),
     'effort_min_target_mps': (0.0, 5.0, False, False,

@@ -248,9 +248,10 @@ class DShapeGait:
         Advance the gait's clock; return the phase and the D's scale (0..1) for this tick.
 
         From rest the strokes grow over ``start_ramp_s``; each stroke's D is sized at its
-        start from the measured speed (full-size pushes from rest bounced the skater off
-        its skates). The speed loop's effort (0..1), latched at the stroke's start, sets
-        how hard the stroke pushes (:func:`~skate_ros.gait.paths.push_splay`): the effort
+        start from the measured speed (``push_scale_at_rest`` of full size at rest; full
+        size since the splay follows the low-passed speed, docs/gait.md). The speed
+        loop's effort (0..1), latched at the stroke's start, sets how hard the stroke
+        pushes (:func:`~skate_ros.gait.paths.push_splay`): the effort
         comes from the speed error against ``target_speed_mps``
         (:class:`~skate_ros.gait.speed.SpeedLoop`); at 0 the skater glides. A disabled
         gait keeps the D at 0.
@@ -435,7 +436,11 @@ class DShapeGait:
             self._landing = b.capture_gain * cap * smoothstep(ph.air_phase / 0.5) * scale
         y_push = y_push_home - s_sign * (offset.out + self._landing)
         if not ph.in_air:
-            self._splay = push_splay(self._stroke_params, offset, speed_mps,
+            # The splay follows the skater's speed, the speed loop's low-passed odometry:
+            # the raw odometry swings within a stroke, at 0.2 m/s from -0.1 to 0.5 m/s
+            # tick to tick, and turned the pushing skate by 0.4 rad in 5 ms; the hip yaw's
+            # reaction turned the skater 10-20° off its heading (docs/gait.md).
+            self._splay = push_splay(self._stroke_params, offset, self.speed_loop.speed_mps,
                                      self._stroke_effort) * scale
             yaw_push = self._splay
         else:
