@@ -111,10 +111,17 @@ balance:
   # odometry's speed v), and the torso is turned back over its skate at turn_heading_gain.
   turn_heading_gain: 3.0       # [1/s]
   turn_lead_limit_rad: 0.8     # [rad]
-  turn_lead_s: 1.0             # [s]
+  turn_lead_s: 1.5             # [s]
   turn_landing_limit_rad: 0.55 # [rad]
   turn_outer_share: 0.7        # [-]
   turn_outer_shove_mps: 0.06   # [m/s] (0: no such limit)
+  # While turning, the pushing skate on the floor is turned toward the stationary skate's
+  # heading at this rate, not held along the heading it had: after a turned landing it
+  # pointed 0.3-0.4 rad further out than its splay, a plough that braked the turn.
+  turn_push_align_gain: 4.0    # [1/s] (0: the pushing skate holds its heading)
+  # The skater turns by its landings; gliding (the speed loop's effort at 0, above the
+  # target) it made none, and a turn asked then waited up to 1.5 s.
+  turn_effort_min: 0.2         # [-] least effort of a stroke while turning (0..1)
   steer_limit_rad: 0.3         # largest steering angle of the stationary skate
   lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
   lean_steer_speed_gain: 0.5   # ... plus this much per m/s of forward speed [rad s²/m²]

@@ -2,9 +2,9 @@
 ``skate run --scenario course`` in process: the runner gives the gait each segment's targets.
 
 One real run of the course's first 12.5 s (pybullet DIRECT): through its first change, from
-the straight to the left turn. Whether the skater follows the turn is the gait's business
-(and the bench's); this checks that the targets it is given, and the record of them, are
-the course's at every tick.
+the straight to the left turn. It checks that the targets the gait is given, and the record
+of them, are the course's at every tick. A second runs the whole course, seed 0, against a
+floor of how near its targets' end it stops (the bench measures the goal).
 """
 
 import math
@@ -14,7 +14,7 @@ import pytest
 
 from skate_ros.course import COURSE
 from skate_ros.csvio import read_run_csv, write_run_csv
-from skate_ros.runner import RunOptions, SkateRun
+from skate_ros.runner import DEFAULT_DURATION_S, run_skating, RunOptions, SkateRun
 from skate_ros.track import drive_summary
 
 
@@ -61,3 +61,19 @@ def test_the_record_and_the_summary_carry_the_course(course_run, tmp_path):
     again = drive_summary(columns, COURSE)
     for key, value in again.items():
         assert summary[key] == pytest.approx(value, rel=1e-12), key
+
+
+def test_the_whole_course_ends_standing_near_where_its_targets_put_it():
+    """
+    The whole course, seed 0: no fall, stopped, the end within 1.2 m of the targets'.
+
+    A floor, not the goal (1 m; ``bench/bench_course.py --seeds 10`` measures it): until
+    2026-12-18 the slow start and the turns' speed loss put seed 0's end 1.44 m off (0.79 m
+    since).
+    """
+    summary, _ = run_skating(RunOptions(duration_s=DEFAULT_DURATION_S['course'],
+                                        scenario='course'))
+    assert not summary['fell'], summary['fell_at_s']
+    assert summary['stopped_at_s'] is not None
+    assert abs(summary['heading_change_deg']) < 15.0
+    assert summary['end_error_m'] < 1.2, summary['end_error_m']

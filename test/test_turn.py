@@ -18,8 +18,8 @@ def robot():
 @pytest.mark.parametrize('rate, seed', [(0.3, 1), (-0.3, 2)])
 def test_a_yaw_rate_turns_the_skater_that_way_without_a_fall(rate, seed):
     # From rest at the default speed, asked for 0.3 rad/s from the start: the turn is
-    # taken in once the strokes are full-size (from 4 s); it must turn at least 45° that
-    # way in 14 s, and not fall.
+    # taken in once the strokes are full-size (from start_ramp_s, 2 s); it must turn at
+    # least 45° that way in 14 s, and not fall.
     summary, _ = run_skating(RunOptions(duration_s=14.0, seed=seed,
                                         target_yaw_rate_radps=rate))
     assert not summary['fell'], summary['fell_at_s']
@@ -140,6 +140,58 @@ def test_the_outer_skate_lands_within_its_sideways_shove(robot, standing_inputs)
     assert left == pytest.approx(lead_l)
     assert gait.balance.turn_outer_share * lead_r > math.asin(0.1) + 0.01
     assert right == pytest.approx(math.asin(0.1))
+
+
+@pytest.mark.parametrize('gain, most', [(4.0, 0.1), (0.0, None)])
+def test_turning_the_pushing_skate_is_turned_toward_the_stationary_one(
+        robot, standing_inputs, gain, most):
+    """
+    Turning, by mid-push the two skates on the floor point within 0.1 rad of each other.
+
+    Apart from the splay, that is: each landing skate is set down turned round, and the
+    pushing skate, held along the heading it had, pointed up to 0.27 rad further out
+    than its splay (a plough; turn_push_align_gain 0). Turned toward the stationary
+    skate at 4 /s, at most 0.05 rad.
+    """
+    from skate_ros.gait.params import with_changes
+    gait = DShapeGait(robot, balance=with_changes(
+        DShapeGait(robot).balance, 'test', turn_push_align_gain=gain))
+    gait.target_yaw_rate_radps = 0.3
+    imu, joints, forces = standing_inputs
+    apart = []
+    for k in range(int(12.0 / gait.dt)):
+        ph = gait.command(k * gait.dt, imu, joints, forces, 0.5).phase
+        if k * gait.dt > 6.0 and not ph.in_air and 0.45 < ph.ground_phase < 0.55:
+            apart.append(abs(gait._rel_yaw[ph.pushing] - gait._rel_yaw[ph.stationary]))
+    if most is not None:
+        assert max(apart) < most, max(apart)
+    else:
+        assert max(apart) > 0.2, max(apart)     # the plough this rule takes out
+
+
+@pytest.mark.parametrize('rate', [0.3, 0.0])
+def test_turning_the_skater_keeps_stroking_above_its_target(robot, standing_inputs, rate):
+    """
+    Above its target speed the skater glides, but not while it turns.
+
+    The landings turn it, and a glide makes none: a turn asked at the moment the speed
+    loop let the skater glide waited up to 1.5 s (bench_turn seeds 2, 6 and 16 at 0.4 m/s
+    took 7.2-7.4 s for 90°). While turning, a stroke's effort is at least
+    balance.turn_effort_min.
+    """
+    gait = DShapeGait(robot)
+    gait.target_speed_mps = 0.4
+    gait.target_yaw_rate_radps = rate
+    imu, joints, forces = standing_inputs
+    scales = []
+    for k in range(int(10.0 / gait.dt)):
+        gait.command(k * gait.dt, imu, joints, forces, 0.6)   # 0.2 m/s above the target
+        if k * gait.dt > 6.0:
+            scales.append(gait._scale)
+    if rate:
+        assert min(scales) > 0.5, min(scales)
+    else:
+        assert max(scales) == 0.0
 
 
 def test_asked_for_0_3_rad_s_at_0_4_m_s_it_turns_90_degrees_in_the_time_the_rate_implies():

@@ -82,6 +82,12 @@ BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'turn_outer_shove_mps': (0.0, 2.0, False, False,
                              "most sideways speed v·sin(landing turn) the turn's outer skate "
                              'is set down with [m/s] (0: no such limit)'),
+    'turn_push_align_gain': (0.0, 50.0, False, False,
+                             'rate the pushing skate is turned to the stationary one while '
+                             'turning [1/s] (0: it holds its heading)'),
+    'turn_effort_min': (0.0, 1.0, False, False,
+                        'least effort (0..1) of a stroke while turning: a glide makes no '
+                        'landings, and the landings turn the skater'),
     'steer_limit_rad': (0.0, 0.8, False, False, 'largest steering of the stance skate'),
     'lean_steer_gain': (0.0, 5.0, False, False, 'stance steering per lateral CoM speed'),
     'lean_steer_speed_gain': (0.0, 5.0, False, False,
@@ -157,6 +163,8 @@ class BalanceParams:
     turn_landing_limit_rad: float
     turn_outer_share: float
     turn_outer_shove_mps: float
+    turn_push_align_gain: float
+    turn_effort_min: float
     steer_limit_rad: float
     lean_steer_gain: float
     lean_steer_speed_gain: float

@@ -278,7 +278,11 @@ class DShapeGait:
             # At fast targets the latched effort moves at most effort_step_max from one
             # stroke to the next (none at effort_min_target_mps and below).
             step = 1.0 - (1.0 - p.effort_step_max) * fast
-            self._stroke_effort = min(max(self.speed_loop.effort, last - step), last + step)
+            effort = self.speed_loop.effort
+            if self._turning and target > 0.0:
+                # A turn is made by the landings, and a glide makes none.
+                effort = max(effort, self.balance.turn_effort_min)
+            self._stroke_effort = min(max(effort, last - step), last + step)
             self._set_stroke_period(target)
         # The speed loop (speed.py): the strokes' effort (0..1); at 0 (and at once when
         # asked to stop) the skater glides on both skates from the next stroke on.
@@ -520,7 +524,9 @@ class DShapeGait:
         A skate in the air is set down pointing along the commanded heading (the start
         heading while no turn was asked; see :meth:`_steer_heading`); a skate on the floor
         holds its heading in the world while the torso is turned back over it, its
-        relative yaw decaying at heading_gain [1/s] (turn_heading_gain while turning).
+        relative yaw decaying at heading_gain [1/s] (turn_heading_gain while turning);
+        while turning, the pushing skate is turned toward the stationary skate's yaw at
+        turn_push_align_gain [1/s] instead.
         """
         b, push = self.balance, ph.pushing
         land = self._land_rel
@@ -543,6 +549,12 @@ class DShapeGait:
             if ph.in_air and side == push:
                 w = smoothstep(ph.air_phase / 0.7)
                 rel = (1 - w) * self._rel_lift + w * land
+            elif turning and side == push and b.turn_push_align_gain > 0.0:
+                # Turning, the pushing skate is turned toward the stationary one: held
+                # along its old heading, it pointed 0.3-0.4 rad further out than its
+                # splay after a turned landing, and ploughed (docs/balance.md).
+                rel = self._rel_yaw[side] + b.turn_push_align_gain * self.dt * (
+                    self._rel_yaw[ph.stationary] - self._rel_yaw[side])
             else:
                 rel = self._rel_yaw[side] - gain * self._rel_yaw[side] * self.dt
             self._rel_yaw[side] = min(max(rel, -limit), limit)
