@@ -78,7 +78,7 @@ gait:
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
   speed_filter_hz: 0.5         # [Hz]
-  effort_min_scale: 0.5        # [-]
+  effort_min_scale: 0.4        # [-]
   effort_min_target_mps: 0.6   # [m/s]
   effort_full_target_mps: 0.8  # [m/s]
   effort_step_max: 1.0         # [-]

@@ -37,6 +37,18 @@ def test_speed_0_4_is_held_over_the_last_10_s():
     assert summary['air_fraction'] >= 0.1
 
 
+def test_speed_0_2_is_held_over_the_last_10_s():
+    """
+    Asked for 0.2 m/s, seed 0 holds 0.18-0.22 m/s over the last 10 s of 30 s.
+
+    With the least stroke at half size (effort_min_scale 0.5) it held 0.225 m/s: even the
+    least stroke gave more than a glide takes off (0.210 since, at 0.4).
+    """
+    summary, record = run_skating(RunOptions(duration_s=30.0, seed=0, target_speed_mps=0.2))
+    assert not summary['fell']
+    assert 0.18 <= last_window_speed(record, 10.0) <= 0.22
+
+
 def test_thirty_seconds_at_the_default_settings_reach_0_8_mps():
     """
     At the default settings a seeded 30 s run from rest reaches 0.8 m/s sustained.
@@ -66,9 +78,11 @@ def test_thirty_seconds_asked_for_0_8_mps(seed):
 
 
 def test_the_least_stroke_grows_with_the_target():
-    """Half-size strokes at the least up to 0.6 m/s asked, full-size ones from 0.8 m/s."""
+    """Strokes of effort_min_scale at the least up to 0.6 m/s asked, full size from 0.8."""
     gait = DShapeGait(load_robot())
-    for target, least in ((0.3, 0.5), (0.6, 0.5), (0.8, 1.0), (1.0, 1.0)):
+    small = gait.params.effort_min_scale
+    assert 0.0 < small < 1.0
+    for target, least in ((0.3, small), (0.6, small), (0.8, 1.0), (1.0, 1.0)):
         gait.reset()
         gait.target_speed_mps = target
         gait._phase(0.0, 0.0)
@@ -76,7 +90,7 @@ def test_the_least_stroke_grows_with_the_target():
     gait.target_speed_mps = 0.7
     gait.reset()
     gait._phase(0.0, 0.0)
-    assert 0.5 < gait._stroke_least < 1.0
+    assert small < gait._stroke_least < 1.0
 
 
 def test_above_the_target_it_glides():

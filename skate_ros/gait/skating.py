@@ -268,7 +268,7 @@ class DShapeGait:
             last = self._stroke_effort
             # The least D the effort may shrink this stroke to grows with the target
             # speed, from effort_min_scale up to effort_min_target_mps to full size from
-            # effort_full_target_mps: at 0.2-0.6 m/s half-size strokes kept the runs up; at
+            # effort_full_target_mps: at 0.2-0.6 m/s strokes of 0.4-0.5 size kept the runs up; at
             # 0.8 m/s strokes that could shrink to half fell 4 of 4, full-size ones 1 of 20
             # (60 s runs). Grown with the measured speed, 2 of 10 at 0.8 fell (gait.md).
             span = p.effort_full_target_mps - p.effort_min_target_mps
