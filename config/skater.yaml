@@ -54,6 +54,9 @@ gait:
   splay_max_rad: 0.680404      # toe-out of the pushing skate from rest
   splay_min_rad: 0.00290765    # least toe-out once the push moves (0: none; see gait.md)
   speed_margin_mps: 0.35376    # splay is set so the push can reach measured speed + this
+  speed_margin_fast_mps: 0.24  # ... this from a measured speed of margin_fast_at_mps (a
+  margin_fast_from_mps: 0.8    #   smoothstep from margin_fast_from_mps [m/s]): turned out
+  margin_fast_at_mps: 1.0      #   further, the push drives harder at speed (docs/gait.md)
   com_inside_m: 0.0471857      # CoM inside the stance skate's line when the other lifts
   com_shift_fraction: 1.0      # share of the push over which the CoM crosses from the pushing
                                # skate's side to com_inside_m inside the stance skate's, (0, 1]
@@ -72,11 +75,16 @@ gait:
   # skater glides on both skates. At targets from effort_full_target_mps a stroke's effort
   # differs from the last stroke's by at most effort_step_max (no limit up to
   # effort_min_target_mps, the same smoothstep between; 1: no limit at all).
-  target_speed_mps: 1.0        # forward speed the strokes hold [m/s]; 1.0 is the top of
-                               # what they can: 0.98-1.04 m/s held (docs/gait.md)
+  target_speed_mps: 1.0        # forward speed the strokes hold [m/s]; at an effort of 1
+                               # they reach about 1.08 (docs/gait.md)
   speed_effort_gain: 4.0       # [s/m]
   speed_band_mps: 0.1          # [m/s]
   speed_effort_rate: 0.5       # [1/s]
+  # ... and from effort_full_target_mps (a smoothstep from effort_min_target_mps), where
+  # the effort no longer sizes the D, only its push: a larger proportional part and a
+  # slower integral, or the speed swings ±5 % over some 9 s (speed.py, docs/gait.md).
+  speed_effort_gain_fast: 8.0  # [s/m]
+  speed_effort_rate_fast: 0.2  # [1/s]
   speed_filter_hz: 0.5         # [Hz]
   effort_min_scale: 0.4        # [-]
   effort_min_target_mps: 0.6   # [m/s]

@@ -204,12 +204,16 @@ def test_a_live_change_keeps_the_speed_loops_state(robot, joints):
     assert gait.speed_loop is not speed and gait.speed_loop.gain == 2.0
     assert gait.speed_loop.filter.value == filtered
     assert gait.speed_loop.integral == 0.3
+    retune(gait, {'gait.speed_effort_gain_fast': 6.0})
+    assert gait.speed_loop.gain_fast == 6.0
 
 
 @pytest.mark.parametrize('changes, words', [
     ({'balance.tilt_gain': 5.0}, 'balance.tilt_gain'),
     ({'balance.tilt_filter_hz': 0.0}, 'balance.tilt_filter_hz'),
     ({'gait.splay_min_rad': 1.0}, 'splay_min_rad'),
+    ({'gait.margin_fast_from_mps': 1.5}, 'margin_fast_from_mps'),
+    ({'gait.speed_effort_rate_fast': -1.0}, 'speed_effort_rate_fast'),
     ({'gait.push_width_m': 0.15, 'gait.hip_height_m': 0.3}, 'beyond the leg'),
     ({'gait.control_rate_hz': 100.0}, 'read-only'),
     ({'balance.no_such_gain': 1.0}, 'no_such_gain'),

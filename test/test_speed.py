@@ -13,6 +13,7 @@ import pytest
 from skate_ros.cli import main
 from skate_ros.config import ConfigError
 from skate_ros.gait.params import with_changes
+from skate_ros.gait.paths import FootOffset, push_splay
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
 from skate_ros.robot import load_robot
@@ -49,18 +50,44 @@ def test_speed_0_2_is_held_over_the_last_10_s():
     assert 0.18 <= last_window_speed(record, 10.0) <= 0.22
 
 
-def test_thirty_seconds_at_the_default_settings_reach_0_8_mps():
+@pytest.fixture(scope='module')
+def default_30s():
+    """Run 30 s from rest at the default settings, seed 0; return the summary and record."""
+    return run_skating(RunOptions(duration_s=30.0, seed=0))
+
+
+def test_thirty_seconds_at_the_default_settings_reach_0_8_mps(default_30s):
     """
     At the default settings a seeded 30 s run from rest reaches 0.8 m/s sustained.
 
     The issue's floor: its last 5 s at 0.8 m/s or more, the lifted return (air fraction at
-    least 0.1), no fall. The default target is 1.0 m/s, the top of what the strokes can do
-    (0.885-0.957 m/s over the last 5 s of 20 seeded minutes, docs/gait.md).
+    least 0.1), no fall. The default target is 1.0 m/s (docs/gait.md).
     """
-    summary, _ = run_skating(RunOptions(duration_s=30.0, seed=0))
+    summary, _ = default_30s
     assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
     assert summary['sustained_speed_mps'] >= 0.8
     assert summary['air_fraction'] >= 0.1
+
+
+def test_at_the_default_target_the_speed_settles_and_does_not_swing(default_30s):
+    """
+    Asked for 1.0 m/s, from 18 s on every second's mean speed is within 0.98-1.03 m/s.
+
+    With the slow targets' gains at the fast target the loop swung: seed 0's second means
+    ran 0.95-1.04 m/s over 18-30 s, the last 5 s at 0.988 (the integral wound up on the
+    way, then overshot). With speed_effort_gain_fast and speed_effort_rate_fast it settles
+    by about 15 s (docs/gait.md).
+    """
+    summary, record = default_30s
+    assert not summary['fell']
+    t, x = record.array('time_s'), record.array('x_m')
+    means = []
+    for start in range(18, 30):
+        k0, k1 = np.searchsorted(t, [start, start + 1.0 - 1e-9])
+        k1 = min(k1, len(t) - 1)
+        means.append((x[k1] - x[k0]) / (t[k1] - t[k0]))
+    assert 0.98 <= min(means) and max(means) <= 1.03, [round(m, 3) for m in means]
+    assert summary['sustained_speed_mps'] >= 0.99
 
 
 @pytest.mark.parametrize('seed', [0, 17])
@@ -181,6 +208,49 @@ def test_asked_to_stop_the_effort_is_0_at_once_and_the_integral_cleared():
     loop.integral = 0.7
     assert loop.update(0.0, 0.5) == 0.0
     assert loop.integral == 0.0
+
+
+def test_near_the_top_speed_the_push_aims_the_fast_margin_ahead():
+    """
+    The splay asks for the measured speed plus effort x margin, a margin scheduled on speed.
+
+    speed_margin_mps up to margin_fast_from_mps, speed_margin_fast_mps from
+    margin_fast_at_mps, a blend between.
+    """
+    robot = load_robot()
+    params = with_changes(DShapeGait(robot).params, speed_margin_mps=0.35,
+                          speed_margin_fast_mps=0.24, margin_fast_from_mps=0.8,
+                          margin_fast_at_mps=1.0)
+    offset = FootOffset(back=0.0, out=0.5 * params.push_width_m, up=0.0, back_rate=0.01,
+                        out_rate=0.2, up_rate=0.0)
+    for speed, margin in ((0.5, 0.35), (0.8, 0.35), (1.0, 0.24), (1.1, 0.24)):
+        for effort in (1.0, 0.5):
+            expected = math.atan2(0.2, speed + margin * effort - 0.01)
+            assert push_splay(params, offset, speed, effort) == pytest.approx(expected)
+    between = push_splay(params, offset, 0.9, 1.0)
+    assert math.atan2(0.2, 0.9 + 0.35 - 0.01) < between < math.atan2(0.2, 0.9 + 0.24 - 0.01)
+
+
+def test_at_fast_targets_the_loop_uses_its_fast_gains():
+    """
+    From effort_full_target_mps the proportional gain and the integral's rate are the fast ones.
+
+    Up to effort_min_target_mps the slow ones, a smoothstep between (here 0.6 and 0.8 m/s).
+    """
+    def first_effort(target, speed, **kw):
+        loop = _loop(gain=4.0, integral_rate=0.5, gain_fast=8.0, integral_rate_fast=0.2,
+                     fast_from_mps=0.6, fast_full_mps=0.8, **kw)
+        loop.filter.value = speed
+        return loop.update(target, speed), loop.integral
+
+    dt = 0.005
+    # 0.05 m/s too slow (within the band: half the integral's fastest rate).
+    assert first_effort(1.0, 0.95)[0] == pytest.approx(8.0 * 0.05 + 0.2 * 0.5 * dt)
+    assert first_effort(0.8, 0.75)[0] == pytest.approx(8.0 * 0.05 + 0.2 * 0.5 * dt)
+    assert first_effort(0.6, 0.55)[0] == pytest.approx(4.0 * 0.05 + 0.5 * 0.5 * dt)
+    effort, integral = first_effort(0.7, 0.65)
+    assert 4.0 * 0.05 < effort - integral < 8.0 * 0.05
+    assert 0.2 * 0.5 * dt < integral < 0.5 * 0.5 * dt
 
 
 def test_the_speed_fed_back_is_low_passed():

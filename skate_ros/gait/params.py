@@ -26,6 +26,15 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
     'splay_min_rad': (0.0, 1.2, False, False,
                       'least toe-out of the pushing skate once the push moves'),
     'speed_margin_mps': (0.0, 5.0, False, False, 'speed the push aims above the measured'),
+    'speed_margin_fast_mps': (0.0, 5.0, False, False,
+                              'speed_margin_mps from a measured speed of margin_fast_at_mps '
+                              '(a smoothstep from margin_fast_from_mps) [m/s]'),
+    'margin_fast_from_mps': (0.0, 5.0, False, False,
+                             'up to this measured speed the push aims speed_margin_mps '
+                             'ahead [m/s]'),
+    'margin_fast_at_mps': (0.0, 5.0, False, False,
+                           'from this measured speed the push aims speed_margin_fast_mps '
+                           'ahead [m/s]'),
     'com_inside_m': (-0.1, 0.1, False, False, 'CoM inside the stance line at lift-off'),
     'com_shift_fraction': (0.0, 1.0, True, False,
                            'share of the push over which the CoM crosses to the stance skate'),
@@ -41,6 +50,12 @@ GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                        "speed error at which the effort's integral changes fastest [m/s]"),
     'speed_effort_rate': (0.0, 10.0, False, False,
                           "fastest change of the effort's integral (0..1) [1/s]"),
+    'speed_effort_gain_fast': (0.0, 100.0, False, False,
+                               'speed_effort_gain at targets from effort_full_target_mps '
+                               '(a smoothstep from effort_min_target_mps) [s/m]'),
+    'speed_effort_rate_fast': (0.0, 10.0, False, False,
+                               'speed_effort_rate at targets from effort_full_target_mps '
+                               '(a smoothstep from effort_min_target_mps) [1/s]'),
     'speed_filter_hz': (0.0, 100.0, True, False,
                         'low-pass on the speed the loop feeds back and the splay follows [Hz]'),
     'effort_min_scale': (0.0, 1.0, False, False,
@@ -121,6 +136,9 @@ class GaitParams:
     splay_max_rad: float
     splay_min_rad: float
     speed_margin_mps: float
+    speed_margin_fast_mps: float
+    margin_fast_from_mps: float
+    margin_fast_at_mps: float
     com_inside_m: float
     com_shift_fraction: float
     start_ramp_s: float
@@ -131,6 +149,8 @@ class GaitParams:
     speed_effort_gain: float
     speed_band_mps: float
     speed_effort_rate: float
+    speed_effort_gain_fast: float
+    speed_effort_rate_fast: float
     speed_filter_hz: float
     effort_min_scale: float
     effort_min_target_mps: float
@@ -203,6 +223,10 @@ def gait_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> GaitPara
         raise ConfigError(f'{source}: gait.effort_min_target_mps '
                           f'({params.effort_min_target_mps:g}) must not exceed '
                           f'gait.effort_full_target_mps ({params.effort_full_target_mps:g})')
+    if params.margin_fast_from_mps > params.margin_fast_at_mps:
+        raise ConfigError(f'{source}: gait.margin_fast_from_mps '
+                          f'({params.margin_fast_from_mps:g}) must not exceed '
+                          f'gait.margin_fast_at_mps ({params.margin_fast_at_mps:g})')
     if params.stroke_fast_from_mps > params.stroke_fast_target_mps:
         raise ConfigError(f'{source}: gait.stroke_fast_from_mps '
                           f'({params.stroke_fast_from_mps:g}) must not exceed '

@@ -40,6 +40,18 @@ def smoothstep(x: float) -> float:
     return x * x * (3.0 - 2.0 * x)
 
 
+def blend(x: float, low: float, high: float) -> float:
+    """
+    Return 0 for ``x`` up to ``low``, 1 from ``high``, a smoothstep between.
+
+    With ``low`` equal to ``high``, a step: 1 from ``low`` on. Used to schedule a setting
+    on a speed [m/s]: on the target (the least D, the stroke's period, the speed loop's
+    gains) or on the measured speed (the push's speed margin).
+    """
+    span = high - low
+    return smoothstep((x - low) / span) if span > 0.0 else float(x >= low)
+
+
 def _push_profile(tau: float) -> tuple:
     """Return e(τ) = (3τ² − τ³)/2 and de/dτ: from rest at 0 to 1 with slope 1.5 at τ = 1."""
     return 0.5 * (3.0 * tau * tau - tau ** 3), 0.5 * (6.0 * tau - 3.0 * tau * tau)
@@ -92,12 +104,17 @@ def push_splay(params: GaitParams, offset: FootOffset, speed_mps: float,
     v = back_rate + out_rate / tan β. Choosing tan β = out_rate / (v_meas + effort ·
     margin − back_rate) makes the push ask for a little more than the present speed, so
     it accelerates the skater; ``effort`` (0..1, the speed loop's) scales that margin:
-    at 0 the push only keeps pace. β is kept within [splay_min, splay_max] once the push
-    moves.
+    at 0 the push only keeps pace. The margin is ``speed_margin_mps`` up to a measured
+    speed of ``margin_fast_from_mps`` and ``speed_margin_fast_mps`` from
+    ``margin_fast_at_mps`` (a smoothstep between): near the top speed a smaller margin
+    turns the skate out further, and pushes harder there (docs/gait.md). β is kept
+    within [splay_min, splay_max] once the push moves.
     """
     if offset.out_rate <= 1e-6:
         return 0.0
-    aim = max(speed_mps + params.speed_margin_mps * effort - offset.back_rate, 1e-3)
+    margin = params.speed_margin_mps + (params.speed_margin_fast_mps - params.speed_margin_mps) \
+        * blend(speed_mps, params.margin_fast_from_mps, params.margin_fast_at_mps)
+    aim = max(speed_mps + margin * effort - offset.back_rate, 1e-3)
     beta = math.atan2(offset.out_rate, aim)
     # The floor on β grows with the push so the skate turns out smoothly from parallel.
     grown = smoothstep(offset.out / (0.2 * params.push_width_m)) if params.push_width_m else 0

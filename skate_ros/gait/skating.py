@@ -21,7 +21,7 @@ from skate_ros.gait.balance import (capture_offset, lever_share, LoadSharing, Lo
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
-from skate_ros.gait.paths import d_offset, push_splay, smoothstep
+from skate_ros.gait.paths import blend, d_offset, push_splay, smoothstep
 from skate_ros.gait.phase import GaitPhase, phase_at
 from skate_ros.gait.speed import SpeedLoop
 from skate_ros.readouts import ImuSample, JointReadout
@@ -271,9 +271,7 @@ class DShapeGait:
             # effort_full_target_mps: at 0.2-0.6 m/s strokes of 0.4-0.5 size kept the runs up; at
             # 0.8 m/s strokes that could shrink to half fell 4 of 4, full-size ones 1 of 20
             # (60 s runs). Grown with the measured speed, 2 of 10 at 0.8 fell (gait.md).
-            span = p.effort_full_target_mps - p.effort_min_target_mps
-            fast = target - p.effort_min_target_mps
-            fast = smoothstep(fast / span) if span > 0.0 else float(fast >= 0.0)
+            fast = blend(target, p.effort_min_target_mps, p.effort_full_target_mps)
             self._stroke_least = p.effort_min_scale + (1.0 - p.effort_min_scale) * fast
             # At fast targets the latched effort moves at most effort_step_max from one
             # stroke to the next (none at effort_min_target_mps and below).
@@ -320,8 +318,8 @@ class DShapeGait:
         Set the period of the stroke that starts now from the target speed [m/s].
 
         ``stroke_period_s`` up to ``stroke_fast_from_mps``, ``stroke_period_fast_s`` from
-        ``stroke_fast_target_mps``, a smoothstep between (``stroke_period_fast_s`` 0, the
-        default: always ``stroke_period_s``). The D keeps its size, so a
+        ``stroke_fast_target_mps``, a smoothstep between (``stroke_period_fast_s`` 0:
+        always ``stroke_period_s``). The D keeps its size, so a
         shorter stroke pushes it out faster and the splay stays wider at speed (at
         0.9 m/s the 0.7 s stroke's splay had shrunk to 0.17 rad). The phase carries on
         where it is: the clock's pace changes, not its place in the stroke.
@@ -329,9 +327,7 @@ class DShapeGait:
         p = self.params
         period = p.stroke_period_s
         if p.stroke_period_fast_s > 0.0:
-            span = p.stroke_fast_target_mps - p.stroke_fast_from_mps
-            fast = target_mps - p.stroke_fast_from_mps
-            fast = smoothstep(fast / span) if span > 0.0 else float(fast >= 0.0)
+            fast = blend(target_mps, p.stroke_fast_from_mps, p.stroke_fast_target_mps)
             period += (p.stroke_period_fast_s - p.stroke_period_s) * fast
         if period == p.stroke_period_s:
             self._stroke_params, self._clock_rate = p, 1.0

@@ -10,18 +10,31 @@ from 0 to 1 and back over about eight strokes and the speed at a 0.2 m/s target
 between 0.1 and 0.5 m/s. The proportional part damps it. The speed fed back is the
 wheel odometry's, low-passed (the strokes make it swing within each stroke). The
 integral does not wind up: it stops while the error holds the effort at 0 or 1.
+
+The gains are scheduled on the target. Up to ``effort_min_target_mps`` the effort sizes
+the D as well as its push, a strong lever; from ``effort_full_target_mps`` the D is full
+size and the effort sets only the splay's speed margin, a lever about half as strong
+(near 1 m/s an effort of 1 gains some 0.02 m/s per s, one of 0.2 loses 0.03). With the
+slow targets' gains there the loop was underdamped: at a 1.0 m/s target the speed swung
+0.94-1.04 m/s over about 9 s. The fast targets' gains (``speed_effort_gain_fast``, a
+larger proportional part, and ``speed_effort_rate_fast``, a slower integral) damp it.
 Plain Python; speeds in m/s, times in s.
 """
 
+import math
+
 from skate_ros.gait.balance import LowPass
 from skate_ros.gait.params import GaitParams
+from skate_ros.gait.paths import blend
 
 
 class SpeedLoop:
     """Proportional + integral effort (0..1) on a low-passed forward-speed error."""
 
     def __init__(self, gain: float, integral_rate: float, band_mps: float,
-                 filter_hz: float, dt: float) -> None:
+                 filter_hz: float, dt: float, gain_fast: float = math.nan,
+                 integral_rate_fast: float = math.nan, fast_from_mps: float = math.inf,
+                 fast_full_mps: float = math.inf) -> None:
         """
         Set the loop up.
 
@@ -30,9 +43,17 @@ class SpeedLoop:
             error of ``band_mps`` [m/s] (below it, in proportion to the error).
         :param filter_hz: cut-off of the low-pass on the measured speed [Hz].
         :param dt: the period of :meth:`update` [s].
+        :param gain_fast: the proportional gain from a target of ``fast_full_mps`` [m/s]
+            on, a smoothstep from ``gain`` at ``fast_from_mps`` (nan: ``gain``).
+        :param integral_rate_fast: the same for ``integral_rate`` (nan: ``integral_rate``).
         """
         self.gain = gain
         self.integral_rate = integral_rate
+        self.gain_fast = gain if math.isnan(gain_fast) else gain_fast
+        self.integral_rate_fast = (integral_rate if math.isnan(integral_rate_fast)
+                                   else integral_rate_fast)
+        self.fast_from_mps = fast_from_mps
+        self.fast_full_mps = fast_full_mps
         self.band_mps = band_mps
         self.dt = dt
         self.filter = LowPass(filter_hz, dt)
@@ -44,7 +65,9 @@ class SpeedLoop:
     def from_params(cls, params: GaitParams, dt: float) -> 'SpeedLoop':
         """Build the loop of the gait section's speed_* values, updated every ``dt`` [s]."""
         return cls(params.speed_effort_gain, params.speed_effort_rate, params.speed_band_mps,
-                   params.speed_filter_hz, dt)
+                   params.speed_filter_hz, dt, params.speed_effort_gain_fast,
+                   params.speed_effort_rate_fast, params.effort_min_target_mps,
+                   params.effort_full_target_mps)
 
     def update(self, target_mps: float, speed_mps: float) -> float:
         """
@@ -58,13 +81,15 @@ class SpeedLoop:
             self.effort = 0.0
             return 0.0
         error = target_mps - v
-        p = self.gain * error
+        fast = blend(target_mps, self.fast_from_mps, self.fast_full_mps)
+        p = (self.gain + (self.gain_fast - self.gain) * fast) * error
         # Conditional integration: the integral stops while the error holds the effort at
         # 1 (too slow) or at 0 (too fast). Run only within the band instead, the 0.2 and
         # 0.3 m/s runs swung more and one of three at 0.3 m/s fell (seeds 0-2).
         if not (self.integral + p >= 1.0 and error > 0.0
                 or self.integral + p <= 0.0 and error < 0.0):
-            rate = min(max(error / self.band_mps, -1.0), 1.0) * self.integral_rate
+            rate = self.integral_rate + (self.integral_rate_fast - self.integral_rate) * fast
+            rate *= min(max(error / self.band_mps, -1.0), 1.0)
             self.integral = min(max(self.integral + rate * self.dt, 0.0), 1.0)
         self.effort = min(max(self.integral + p, 0.0), 1.0)
         return self.effort
