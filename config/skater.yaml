@@ -120,6 +120,12 @@ balance:
   turn_heading_gain: 3.0       # [1/s]
   turn_lead_limit_rad: 0.8     # [rad]
   turn_lead_s: 1.5             # [s]
+  # For targets up to turn_slow_full_mps turn_lead_s and turn_heading_gain are
+  # turn_slow_boost times larger (1 from turn_slow_from_mps, a smoothstep between): a slow
+  # skater's heading follows a turned skate more slowly (docs/balance.md).
+  turn_slow_boost: 1.4         # [-] (1: off)
+  turn_slow_full_mps: 0.4      # [m/s]
+  turn_slow_from_mps: 0.5      # [m/s]
   turn_landing_limit_rad: 0.55 # [rad]
   turn_outer_share: 0.7        # [-]
   turn_outer_shove_mps: 0.06   # [m/s] (0: no such limit)

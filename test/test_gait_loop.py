@@ -213,6 +213,7 @@ def test_a_live_change_keeps_the_speed_loops_state(robot, joints):
     ({'balance.tilt_filter_hz': 0.0}, 'balance.tilt_filter_hz'),
     ({'gait.splay_min_rad': 1.0}, 'splay_min_rad'),
     ({'gait.margin_fast_from_mps': 1.5}, 'margin_fast_from_mps'),
+    ({'balance.turn_slow_full_mps': 0.9}, 'turn_slow_full_mps'),
     ({'gait.speed_effort_rate_fast': -1.0}, 'speed_effort_rate_fast'),
     ({'gait.push_width_m': 0.15, 'gait.hip_height_m': 0.3}, 'beyond the leg'),
     ({'gait.control_rate_hz': 100.0}, 'read-only'),

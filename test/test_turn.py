@@ -127,6 +127,25 @@ def test_a_turn_lasts_until_the_heading_is_within_a_fixed_margin(robot):
     assert not gait._turning
 
 
+def test_a_slower_target_turns_with_a_longer_lead_and_a_faster_torso(robot):
+    # For targets up to turn_slow_full_mps the landing lead (and the rate the torso is
+    # turned back over its skate) is turn_slow_boost times larger; 1 from
+    # turn_slow_from_mps, a smoothstep between.
+    from skate_ros.gait.params import with_changes
+    gait = DShapeGait(robot, balance=with_changes(
+        DShapeGait(robot).balance, 'test', turn_lead_s=1.5, turn_slow_boost=1.4,
+        turn_slow_full_mps=0.4, turn_slow_from_mps=0.5, turn_landing_limit_rad=1.0))
+    for target, boost in ((1.0, 1.0), (0.5, 1.0), (0.45, 1.2), (0.4, 1.4), (0.1, 1.4)):
+        gait.reset()
+        gait.target_speed_mps = target
+        assert gait._turn_boost() == pytest.approx(boost)
+        gait.target_yaw_rate_radps = 0.3
+        gait._steer_heading(10.0, 0.0, 0.4)
+        gait._heading = 0.0          # the commanded heading where the skater is
+        land = gait._steer_heading(10.0, 0.0, 0.4) - 0.3 * gait.dt
+        assert land == pytest.approx(0.3 * 1.5 * boost, abs=1e-9)
+
+
 def test_the_outer_skate_lands_within_its_sideways_shove(robot, standing_inputs):
     # With turn_outer_shove_mps set, the outer skate (the right one, turning left) is set
     # down turned by at most asin(shove / v) at the odometry's speed v: at 0.6 m/s and
@@ -194,11 +213,14 @@ def test_turning_the_skater_keeps_stroking_above_its_target(robot, standing_inpu
         assert max(scales) == 0.0
 
 
-def test_asked_for_0_3_rad_s_at_0_4_m_s_it_turns_90_degrees_in_the_time_the_rate_implies():
-    # Issue 11's goal on one of bench_turn's runs (seed 1, turning right, asked at
-    # 10.14 s): 90° within ±15 % of (π/2) / 0.3 = 5.24 s, with no fall. With the landings
-    # of before (limit 0.27 rad, no lead) it took 9.5-10.8 s.
-    trial = turn_trial(1, 0.4, -0.3, 10.14, 16.5)
+@pytest.mark.parametrize('seed, turn_at', [(1, 10.14), (13, 10.42)])
+def test_asked_for_0_3_rad_s_at_0_4_m_s_it_turns_90_degrees_in_the_time_the_rate_implies(
+        seed, turn_at):
+    # Issue 11's goal on two of bench_turn's runs (turning right, asked at turn_at): 90°
+    # within ±15 % of (π/2) / 0.3 = 5.24 s, with no fall. With the landings of before
+    # (limit 0.27 rad, no lead) seed 1 took 9.5-10.8 s; seed 13 took 6.38 s before the
+    # lead and the torso's turn grew at slow targets (balance.turn_slow_boost).
+    trial = turn_trial(seed, 0.4, -0.3, turn_at, turn_at + 6.5)
     fell_at, t90 = trial.fell_at, trial.t90
     assert fell_at is None, fell_at
     implied = math.pi / 2 / 0.3

@@ -90,6 +90,13 @@ BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
                             'most the commanded heading leads the measured [rad]'),
     'turn_lead_s': (0.0, 5.0, False, False,
                     'a landing skate is set this far ahead along the asked rate [s]'),
+    'turn_slow_boost': (1.0, 5.0, False, False,
+                        'factor on turn_lead_s and turn_heading_gain at slow targets'),
+    'turn_slow_full_mps': (0.0, 5.0, False, False,
+                           'up to this target speed the factor is turn_slow_boost [m/s]'),
+    'turn_slow_from_mps': (0.0, 5.0, False, False,
+                           'from this target speed the factor is 1 (a smoothstep '
+                           'between) [m/s]'),
     'turn_landing_limit_rad': (0.0, 1.2, False, False,
                                'most a landing skate is set down turned from the torso [rad]'),
     'turn_outer_share': (0.0, 1.0, False, False,
@@ -180,6 +187,9 @@ class BalanceParams:
     turn_heading_gain: float
     turn_lead_limit_rad: float
     turn_lead_s: float
+    turn_slow_boost: float
+    turn_slow_full_mps: float
+    turn_slow_from_mps: float
     turn_landing_limit_rad: float
     turn_outer_share: float
     turn_outer_shove_mps: float
@@ -210,27 +220,25 @@ def _read(cls: type, ranges: Mapping[str, tuple], values: Mapping[str, Any], whe
     return cls(**kwargs)
 
 
+def _check_order(params: Any, low: str, high: str, source: str, section: str) -> None:
+    """Refuse ``params`` whose field ``low`` exceeds its field ``high``, naming both."""
+    lo, hi = getattr(params, low), getattr(params, high)
+    if lo > hi:
+        raise ConfigError(f'{source}: {section}.{low} ({lo:g}) must not exceed '
+                          f'{section}.{high} ({hi:g})')
+
+
 def gait_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> GaitParams:
     """Return the validated ``gait`` section of a configuration mapping."""
     section = raw.get('gait')
     if not isinstance(section, dict):
         raise ConfigError(f'{source}: section "gait" is missing or not a mapping')
     params = _read(GaitParams, GAIT_RANGES, section, f'{source}: gait')
-    if params.splay_min_rad > params.splay_max_rad:
-        raise ConfigError(f'{source}: gait.splay_min_rad ({params.splay_min_rad:g}) must not '
-                          f'exceed gait.splay_max_rad ({params.splay_max_rad:g})')
-    if params.effort_min_target_mps > params.effort_full_target_mps:
-        raise ConfigError(f'{source}: gait.effort_min_target_mps '
-                          f'({params.effort_min_target_mps:g}) must not exceed '
-                          f'gait.effort_full_target_mps ({params.effort_full_target_mps:g})')
-    if params.margin_fast_from_mps > params.margin_fast_at_mps:
-        raise ConfigError(f'{source}: gait.margin_fast_from_mps '
-                          f'({params.margin_fast_from_mps:g}) must not exceed '
-                          f'gait.margin_fast_at_mps ({params.margin_fast_at_mps:g})')
-    if params.stroke_fast_from_mps > params.stroke_fast_target_mps:
-        raise ConfigError(f'{source}: gait.stroke_fast_from_mps '
-                          f'({params.stroke_fast_from_mps:g}) must not exceed '
-                          f'gait.stroke_fast_target_mps ({params.stroke_fast_target_mps:g})')
+    for low, high in (('splay_min_rad', 'splay_max_rad'),
+                      ('effort_min_target_mps', 'effort_full_target_mps'),
+                      ('margin_fast_from_mps', 'margin_fast_at_mps'),
+                      ('stroke_fast_from_mps', 'stroke_fast_target_mps')):
+        _check_order(params, low, high, source, 'gait')
     return params
 
 
@@ -239,7 +247,9 @@ def balance_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> Balan
     section = raw.get('balance')
     if not isinstance(section, dict):
         raise ConfigError(f'{source}: section "balance" is missing or not a mapping')
-    return _read(BalanceParams, BALANCE_RANGES, section, f'{source}: balance')
+    params = _read(BalanceParams, BALANCE_RANGES, section, f'{source}: balance')
+    _check_order(params, 'turn_slow_full_mps', 'turn_slow_from_mps', source, 'balance')
+    return params
 
 
 def with_changes(params: Any, source: str = 'override', **changes: float) -> Any:

@@ -501,7 +501,7 @@ class DShapeGait:
         self._heading += rate * self.dt
         lim = self.balance.turn_lead_limit_rad
         self._heading = min(max(self._heading, self._yaw - lim), self._yaw + lim)
-        land = self._heading + rate * self.balance.turn_lead_s - self._yaw
+        land = self._heading + rate * self.balance.turn_lead_s * self._turn_boost() - self._yaw
         # Turning lasts from a yaw rate asked until the heading is caught up with; while it
         # does, the landings are limited and turned as below. Straight on, a skate is set
         # down along the heading whatever the error (after a sideways push, a limit of
@@ -512,6 +512,20 @@ class DShapeGait:
         elif self._turning and abs(land) < TURN_DONE_RAD:
             self._turning = False
         return min(max(land, -cap), cap) if self._turning else land
+
+    def _turn_boost(self) -> float:
+        """
+        Return the factor on turn_lead_s and turn_heading_gain at the target speed (>= 1).
+
+        ``turn_slow_boost`` for targets up to ``turn_slow_full_mps``, 1 from
+        ``turn_slow_from_mps``, a smoothstep between. A slower skater rolls less far along
+        a turned skate in a second, so its heading follows the skate more slowly: asked for
+        0.3 rad/s at 0.4 m/s, the settings that turned 90° on time at 0.6 m/s took up to
+        6.4 s, against the 6.0 s the goal allows (docs/balance.md).
+        """
+        b = self.balance
+        fast = blend(self._target_mps(), b.turn_slow_full_mps, b.turn_slow_from_mps)
+        return 1.0 + (b.turn_slow_boost - 1.0) * (1.0 - fast)
 
     def _skate_yaws(self, ph: GaitPhase, world_yaw: Mapping[str, float]) -> Dict[str, float]:
         """
@@ -540,7 +554,7 @@ class DShapeGait:
                 v = max(self._speed, b.turn_outer_shove_mps)
                 most = math.asin(b.turn_outer_shove_mps / v)
                 land = min(max(land, -most), most)
-        gain = b.turn_heading_gain if turning else b.heading_gain
+        gain = b.turn_heading_gain * self._turn_boost() if turning else b.heading_gain
         for side in SIDES:
             if ph.in_air and side == push:
                 w = smoothstep(ph.air_phase / 0.7)
