@@ -21,7 +21,7 @@ larger proportional part, and ``speed_effort_rate_fast``, a slower integral) dam
 Plain Python; speeds in m/s, times in s.
 """
 
-import math
+from typing import Optional
 
 from skate_ros.gait.balance import LowPass
 from skate_ros.gait.params import GaitParams
@@ -32,9 +32,10 @@ class SpeedLoop:
     """Proportional + integral effort (0..1) on a low-passed forward-speed error."""
 
     def __init__(self, gain: float, integral_rate: float, band_mps: float,
-                 filter_hz: float, dt: float, gain_fast: float = math.nan,
-                 integral_rate_fast: float = math.nan, fast_from_mps: float = math.inf,
-                 fast_full_mps: float = math.inf) -> None:
+                 filter_hz: float, dt: float, gain_fast: Optional[float] = None,
+                 integral_rate_fast: Optional[float] = None,
+                 fast_from_mps: float = float('inf'),
+                 fast_full_mps: float = float('inf')) -> None:
         """
         Set the loop up.
 
@@ -44,13 +45,13 @@ class SpeedLoop:
         :param filter_hz: cut-off of the low-pass on the measured speed [Hz].
         :param dt: the period of :meth:`update` [s].
         :param gain_fast: the proportional gain from a target of ``fast_full_mps`` [m/s]
-            on, a smoothstep from ``gain`` at ``fast_from_mps`` (nan: ``gain``).
-        :param integral_rate_fast: the same for ``integral_rate`` (nan: ``integral_rate``).
+            on, a smoothstep from ``gain`` at ``fast_from_mps`` (None: ``gain``).
+        :param integral_rate_fast: the same for ``integral_rate`` (None: ``integral_rate``).
         """
         self.gain = gain
         self.integral_rate = integral_rate
-        self.gain_fast = gain if math.isnan(gain_fast) else gain_fast
-        self.integral_rate_fast = (integral_rate if math.isnan(integral_rate_fast)
+        self.gain_fast = gain if gain_fast is None else gain_fast
+        self.integral_rate_fast = (integral_rate if integral_rate_fast is None
                                    else integral_rate_fast)
         self.fast_from_mps = fast_from_mps
         self.fast_full_mps = fast_full_mps
