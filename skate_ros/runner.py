@@ -197,7 +197,7 @@ class SkateRun:
     def start(self) -> None:
         """Reset the world, the gait and the monitor to the start; make room for the record."""
         o, w = self.options, self.world
-        w.reset(perturbation=perturbation(o.seed))
+        w.reset(perturbation=perturbation(o.seed), seed=o.seed)
         self.gait.reset()
         self.monitor.reset()
         self.n_ticks = int(round(o.duration_s / (self.steps_per_tick * w.dt)))
@@ -250,6 +250,8 @@ class SkateRun:
         legs = g.last_legs
         # The monitor's estimators and the servos' work (the cost of transport) run in
         # batches of ticks, vectorised.
+        # The monitor sees the attitude as the controller estimates it (the IMU reports none).
+        imu.orientation = g.attitude.quaternion
         self.monitor.observe_readouts(cmd.phase, torso, joints, feet, imu, legs)
         self._power.append((joints.efforts, joints.velocities))
         if len(self._power) == KEEP_TICKS:

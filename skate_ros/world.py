@@ -15,21 +15,28 @@ breaking threshold (config ``world.contact_breaking_threshold_m``) keeps that co
 point while the wheel rolls fast (docs/contact.md).
 """
 
+from collections import deque
 import math
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
+import random
+from typing import Deque, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import pybullet as pb
 
 from skate_ros.odometry import OdometryIntegrator
-from skate_ros.readouts import FootState, ImuSample, JointReadout, TorsoState, WheelOdometry
+from skate_ros.readouts import (FootState, ImuSample, JointReadout, quat_to_rows, TorsoState,
+                                WheelOdometry)
 from skate_ros.robot import load_robot, Robot, SIDES, WHEELS
+from skate_ros.sensors import (ImuModel, joint_step_rad, quantise, sensor_spec, SensorSpec,
+                               wheel_step_rad)
 
 Targets = Union[Mapping[str, float], Sequence[float], np.ndarray]
 
 #: A cached contact point counts as touching within this separation [m] (Bullet keeps a
 #: point until it separates by the breaking threshold; a wheel reset onto the floor is 0).
 TOUCH_M = 5e-4
+#: A raw IMU reports no orientation (REP 145 sets its covariance to -1): these four NaNs.
+NO_ORIENTATION = np.full(4, np.nan)
 
 
 def _clip(values: List[float], lower: List[float], upper: List[float]) -> List[float]:
@@ -41,21 +48,46 @@ def _clip(values: List[float], lower: List[float], upper: List[float]) -> List[f
 class SkateWorld:
     """The skater and the floor, stepped at a fixed rate in a pybullet client of its own."""
 
-    def __init__(self, robot: Optional[Robot] = None, gui: bool = False) -> None:
+    def __init__(self, robot: Optional[Robot] = None, gui: bool = False,
+                 sensors: Optional[SensorSpec] = None, payload_kg: float = 0.0,
+                 slope_rad: float = 0.0) -> None:
         """
         Connect a pybullet client (DIRECT, or GUI on request) and load the skater.
 
         :param robot: the robot description; default: ``load_robot()``.
+        :param sensors: the sensors' error figures; default: the configuration's
+            ``sensors:`` section (the realistic model).
+        :param payload_kg: a mass [kg] added to the torso at its centre of mass (a
+            payload the controller is not told of).
+        :param slope_rad: the floor's slope along the start heading [rad], positive
+            uphill: gravity is turned by it about the y axis (the floor stays z = 0).
         """
         self.robot = robot or load_robot()
         wc = self.robot.config.world
         self.dt = 1.0 / wc.physics_rate_hz
+        self.sensors = sensors or sensor_spec(self.robot.config.raw,
+                                              self.robot.config.path.name)
+        ratio = wc.physics_rate_hz / self.sensors.imu_rate_hz
+        if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-9:
+            raise ValueError('world.physics_rate_hz must be a whole multiple of '
+                             f'sensors.imu_rate_hz, got {ratio:g}')
+        self._imu_steps = int(round(ratio))
+        for name, value in (('payload_kg', payload_kg), ('slope_rad', slope_rad)):
+            if not math.isfinite(value):
+                raise ValueError(f'{name} must be finite, got {value!r}')
+        if payload_kg < 0.0 or abs(slope_rad) > 0.3:
+            raise ValueError(f'payload_kg must be >= 0 and |slope_rad| <= 0.3, got '
+                             f'{payload_kg!r} and {slope_rad!r}')
+        self.payload_kg = float(payload_kg)
+        self.slope_rad = float(slope_rad)
         self._cid = pb.connect(pb.GUI if gui else pb.DIRECT)
         if self._cid < 0:
             raise RuntimeError('pybullet could not connect ' + ('a GUI' if gui else 'DIRECT'))
         c = self._cid
         pb.setRealTimeSimulation(0, physicsClientId=c)
-        pb.setGravity(0, 0, -wc.gravity_mps2, physicsClientId=c)
+        g = wc.gravity_mps2
+        self._gravity = (-g * math.sin(slope_rad), 0.0, -g * math.cos(slope_rad))
+        pb.setGravity(*self._gravity, physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=self.dt,
                                      numSolverIterations=wc.solver_iterations,
                                      contactBreakingThreshold=wc.contact_breaking_threshold_m,
@@ -100,6 +132,11 @@ class SkateWorld:
         max_rate = max([100.0] + [j.velocity for j in r.joints.values()])
         pb.changeDynamics(self.body, -1, linearDamping=0.0, angularDamping=0.0,
                           maxJointVelocity=max_rate, physicsClientId=c)
+        if self.payload_kg > 0.0:
+            # A point mass at the torso's centre of mass: its mass adds, its inertia not.
+            base = r.links['base_link']
+            pb.changeDynamics(self.body, -1, mass=base.mass + self.payload_kg,
+                              physicsClientId=c)
         for j in range(pb.getNumJoints(self.body, physicsClientId=c)):
             pb.changeDynamics(self.body, j, lateralFriction=r.mu_f, restitution=0.0,
                               jointDamping=0.0, physicsClientId=c)
@@ -125,7 +162,7 @@ class SkateWorld:
 
     # -- state --------------------------------------------------------------------------
     def reset(self, forward_speed: float = 0.0,
-              perturbation: Optional[Sequence[float]] = None) -> None:
+              perturbation: Optional[Sequence[float]] = None, seed: int = 0) -> None:
         """
         Return to the initial standing pose at the origin, wheels on the floor, at rest.
 
@@ -134,6 +171,8 @@ class SkateWorld:
         :param perturbation: optional initial twist of the torso added to that,
             (vx, vy, wz) in m/s and rad/s: the "small random initial perturbation" of
             seeded runs. Also an initial condition only.
+        :param seed: draws the sensors' turn-on biases and their noise (the same seed,
+            the same readings).
         """
         extra = np.zeros(3) if perturbation is None else np.asarray(perturbation, float)
         if not math.isfinite(forward_speed) or extra.shape != (3,) or \
@@ -163,13 +202,76 @@ class SkateWorld:
         self._target_vel = list(self._zeros)
         self._apply_targets()
         self._v_last = (forward_speed + extra[0], extra[1], 0.0)
-        self._v_window_start = self._v_last
-        self._accel_window = 0.0
+        self._reset_sensors(int(seed))
         self._contact_sums = ([0.0] * 8, [0.0] * 8)
         self._contact_window = 0.0
         self._last_points = None
         self._torso = None
-        self._odom = OdometryIntegrator(self.robot.wheel_radius_m)
+        self._odom = OdometryIntegrator(self.robot.wheel_radius_m,
+                                        speed_window_steps=self._imu_steps)
+        self._odom.start(self._wheel_angles(pb.getJointStates(
+            self.body, self._wheels, physicsClientId=c)))
+
+    def _reset_sensors(self, seed: int) -> None:
+        """Start the sensor models afresh: new turn-on biases, empty delay lines."""
+        spec = self.sensors
+        self._rng = random.Random(f'skate_ros sensors {seed}')
+        self._imu_model = ImuModel(spec, self._rng)
+        self._joint_step = joint_step_rad(spec)
+        self._wheel_step = wheel_step_rad(spec)
+        self._joint_delay = int(round(spec.joint_latency_s / self.dt))
+        self._joint_line: Deque[tuple] = deque(maxlen=self._joint_delay + 1)
+        if self._joint_delay:
+            self._joint_line.append(self._read_joints())
+        self._imu_delay_s = spec.imu_latency_s
+        self._imu_line: Deque[tuple] = deque()
+        self._imu_sum_w = [0.0, 0.0, 0.0]
+        self._imu_count = 0
+        self._imu_v0 = self._v_last
+        # The sample before the first: the part at rest as it is placed (t = 0).
+        _, orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=self._cid)
+        self._imu_now = self._imu_reading(orn, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0)
+        f = spec.noise_scale
+        self._force_sigma = f * spec.wrench_force_noise_n
+        self._torque_sigma = f * spec.wrench_torque_noise_nm
+
+    def _read_joints(self) -> tuple:
+        """Return (positions, rates, efforts) of all joints now, as pybullet has them."""
+        states = pb.getJointStates(self.body, self._all, physicsClientId=self._cid)
+        pos, vel, _, eff = zip(*states)
+        return pos, vel, eff
+
+    def _wheel_angles(self, states: Sequence[tuple]) -> List[float]:
+        """Return the wheel encoders' angles [rad]: whole counts of ``_wheel_step``."""
+        step = self._wheel_step
+        return [quantise(st[0], step) for st in states]
+
+    def _imu_reading(self, orn: Sequence[float], sum_w: Sequence[float],
+                     dv: Sequence[float], window: float) -> ImuSample:
+        """
+        Return what the IMU part reads for one sample window (its truth: means over it).
+
+        :param orn: the torso's orientation at the window's end (x, y, z, w).
+        :param sum_w: the angular velocity (odom) summed over the window's steps.
+        :param dv: the torso's velocity change over the window [m/s] (odom).
+        :param window: the window [s] (0: the part at rest, before any step).
+        """
+        n = max(self._imu_count, 1)
+        gx, gy, gz = self._gravity
+        if window > 0.0:
+            accel = (dv[0] / window - gx, dv[1] / window - gy, dv[2] / window - gz)
+        else:
+            accel = (-gx, -gy, -gz)
+        rows = quat_to_rows(orn)
+        body = tuple(rows[0][k] * accel[0] + rows[1][k] * accel[1] + rows[2][k] * accel[2]
+                     for k in range(3))
+        w = tuple(v / n for v in sum_w)
+        rate = tuple(rows[0][k] * w[0] + rows[1][k] * w[1] + rows[2][k] * w[2]
+                     for k in range(3))
+        gyro, acc = self._imu_model.sample(rate, body)
+        return ImuSample(stamp_s=self.time_s, orientation=NO_ORIENTATION,
+                         angular_velocity=np.array(gyro), linear_acceleration=np.array(acc),
+                         accel_window_s=window)
 
     def set_joint_targets(self, positions: Targets,
                           velocities: Optional[Targets] = None) -> None:
@@ -284,14 +386,41 @@ class SkateWorld:
                 self._push_steps -= 1
             pb.stepSimulation(physicsClientId=c)
             self.steps += 1
-            # The IMU's window: its mean acceleration is the velocity change over it.
+            self.time_s = self.steps * dt
             lin, ang = pb.getBaseVelocity(body, physicsClientId=c)
             self._v_last = lin
-            self._accel_window += dt
+            self._imu_step(ang)
+            if self._joint_delay:
+                self._joint_line.append(self._read_joints())
             states = pb.getJointStates(body, wheels, physicsClientId=c)
-            loads = self._normal_loads()
-            self._odom.update(dt, [w[1] for w in states], loads, ang[2])
+            left, right = self._normal_loads()
+            sigma = self._force_sigma
+            if sigma:
+                left += self._rng.gauss(0.0, sigma)
+                right += self._rng.gauss(0.0, sigma)
+            self._odom.update_counts(dt, self._wheel_angles(states), (left, right),
+                                     float(self._imu_now.angular_velocity[2]))
         self.time_s = self.steps * dt
+
+    def _imu_step(self, ang: Sequence[float]) -> None:
+        """Add one physics step to the IMU's window; close a sample when it is full."""
+        s = self._imu_sum_w
+        s[0] += ang[0]
+        s[1] += ang[1]
+        s[2] += ang[2]
+        self._imu_count += 1
+        if self._imu_count == self._imu_steps:
+            v0, v1 = self._imu_v0, self._v_last
+            orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=self._cid)[1]
+            sample = self._imu_reading(orn, s, (v1[0] - v0[0], v1[1] - v0[1], v1[2] - v0[2]),
+                                       self._imu_count * self.dt)
+            self._imu_line.append((self.time_s + self._imu_delay_s - 1e-9, sample))
+            self._imu_sum_w = [0.0, 0.0, 0.0]
+            self._imu_count = 0
+            self._imu_v0 = v1
+        line = self._imu_line
+        while line and line[0][0] <= self.time_s:
+            self._imu_now = line.popleft()[1]
 
     def _normal_loads(self) -> Tuple[float, float]:
         """
@@ -343,9 +472,16 @@ class SkateWorld:
 
     # -- readouts -----------------------------------------------------------------------
     def joint_state(self) -> JointReadout:
-        """Return the 16 joints' encoders (12 leg joints, then 4 wheels)."""
-        states = pb.getJointStates(self.body, self._all, physicsClientId=self._cid)
-        pos, vel, _, eff = zip(*states)
+        """
+        Return the 16 joints' encoders (12 leg joints, then 4 wheels), as read.
+
+        The positions are whole counts of the encoders' resolution, and every reading is
+        ``sensors.joint_latency_s`` old (to the physics step).
+        """
+        pos, vel, eff = self._joint_line[0] if self._joint_delay else self._read_joints()
+        step = self._joint_step
+        if step:
+            pos = [quantise(q, step) for q in pos]
         return JointReadout(names=self.joint_names, positions=np.array(pos),
                             velocities=np.array(vel), efforts=np.array(eff))
 
@@ -360,27 +496,15 @@ class SkateWorld:
 
     def imu(self) -> ImuSample:
         """
-        Return an IMU sample at imu_link (the torso origin), as a real IMU reports it.
+        Return the IMU's latest delivered sample at imu_link (the torso origin).
 
-        The specific force is the torso's mean acceleration since the previous call
-        (an IMU's anti-alias averaging: the velocity change over that window) minus
-        gravity, in imu_link; at rest it reads +g along the torso's z axis.
+        A raw IMU (the ``sensors:`` model): the gyro's mean rate and the accelerometer's
+        mean specific force over the sample's period (the torso's velocity change over
+        it, minus gravity; +g up at rest), in the part's own axes with its mounting error,
+        biases and noise, delivered ``sensors.imu_latency_s`` after the period ends. Its
+        ``orientation`` is NaN: the part reports none (the controller estimates it).
         """
-        t = self.torso_state()
-        window = self._accel_window
-        v0, v1 = self._v_window_start, self._v_last
-        g = self.robot.gravity_mps2
-        if window > 0:
-            accel = ((v1[0] - v0[0]) / window, (v1[1] - v0[1]) / window,
-                     (v1[2] - v0[2]) / window + g)
-        else:
-            accel = (0.0, 0.0, g)
-        self._v_window_start = v1
-        self._accel_window = 0.0
-        return ImuSample(stamp_s=self.time_s, orientation=t.orientation,
-                         angular_velocity=np.array(t.in_body(t.values[10:13])),
-                         linear_acceleration=np.array(t.in_body(accel)),
-                         accel_window_s=window)
+        return self._imu_now
 
     def foot_states(self) -> Dict[str, FootState]:
         """
@@ -392,6 +516,7 @@ class SkateWorld:
         last step's count of contact points that touch (separation ≤ ``TOUCH_M``).
         """
         c = self._cid
+        rng, fs, ts = self._rng, self._force_sigma, self._torque_sigma
         if self._contact_window == 0:
             self._normal_loads()        # no step since the last read: this instant's contact
         inv = 1.0 / self._contact_window
@@ -419,9 +544,14 @@ class SkateWorld:
                 cop = (a[6] * inv / fz, a[7] * inv / fz, 0.0)
             else:
                 cop = (math.nan, math.nan, math.nan)
+            wrench = (fx, fy, fz, mx - (ay * fz - az * fy), my - (az * fx - ax * fz),
+                      mz - (ax * fy - ay * fx))
+            if fs or ts:
+                # The F/T sensor's noise, on each axis of what it measures.
+                wrench = tuple(v + rng.gauss(0.0, fs if k < 3 else ts)
+                               for k, v in enumerate(wrench))
             out[s] = FootState(
-                s, (fx, fy, fz, mx - (ay * fz - az * fy), my - (az * fx - ax * fz),
-                    mz - (ax * fy - ay * fx)) + cop + foot[4] + orn + (ux, uy, uz),
+                s, wrench + cop + foot[4] + orn + (ux, uy, uz),
                 counts[k], math.atan2(uy, ux), min(front[0][2], rear[0][2]) - radius,
                 (wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
         return out

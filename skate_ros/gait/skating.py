@@ -16,8 +16,9 @@ from typing import Dict, Mapping, NamedTuple, Optional, Tuple
 import numpy as np
 
 from skate_ros.config import ConfigError
+from skate_ros.gait.attitude import AttitudeEstimator, floor_normal
 from skate_ros.gait.balance import (capture_offset, lever_share, LoadSharing, LowPass,
-                                    roll_pitch_yaw, TiltCompensation)
+                                    TiltCompensation)
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
@@ -36,6 +37,14 @@ TURN_DONE_RAD = 0.1
 #: (balance.push_hold_share): not its start, where the load passes from the landed skate,
 #: nor its end, where the lift-off gate takes over.
 PUSH_HOLD_PHASES = (0.2, 0.9)
+#: Both skates count as down and loaded, for the attitude's floor normal, while each
+#: carries at least this share of the two skates' load.
+DOUBLE_SUPPORT_SHARE = 0.1
+#: The roll trim's rate [1/s per rad of heading error]: the roll at which the skater runs
+#: straight is learned by integrating the heading error (see :meth:`DShapeGait._sense`).
+ROLL_TRIM_RATE = 0.02
+#: ... within this of the estimated level [rad] (mounting tolerances are 0.5-1.5 deg).
+ROLL_TRIM_LIMIT = math.radians(2.5)
 
 
 class GaitCommand(NamedTuple):
@@ -75,10 +84,17 @@ class DShapeGait:
         pose = robot.config.initial_pose
         ankle = self.kin.forward('left', [pose.get(n, 0.0) for n in robot.leg_joints('left')])
         self._stand_height = self._hip_z() - float(ankle[0][2]) + self._ankle_z()
+        self._stand_pose = np.array([pose.get(n, 0.0) for n in self.names])
+        # A skate's wheels press into the floor by its load over this [N/m] (its two
+        # urethane wheels' stiffness, the robot's configuration).
+        self._wheel_stiffness = 2.0 * robot.config.world.wheel_stiffness_npm
         self.reset()
 
     def reset(self) -> None:
-        """Start again from standing at time 0."""
+        """Start again from standing at time 0 (calibrating the IMU again first)."""
+        self.attitude = AttitudeEstimator(self.dt, self.robot.gravity_mps2)
+        self._start_s = None        # when the strokes' clock started [s]; None: calibrating
+        self._roll_trim = 0.0
         self.tilt = TiltCompensation(self.balance, self.dt)
         self.load = LoadSharing(self.balance, self.dt)
         self.com_filter_x = LowPass(10.0, self.dt)
@@ -205,12 +221,21 @@ class DShapeGait:
         """
         Return the leg targets for this tick: sense, phase, plan the CoM, place feet, IK.
 
+        For its first :attr:`AttitudeEstimator.start_s` the skater stands still in its
+        standing pose while the IMU is calibrated (:meth:`_calibrate`); the strokes'
+        clock starts after it.
+
         :param time_s: time since the gait started [s].
-        :param imu: the IMU sample (orientation imu_link → odom; gyro in imu_link).
+        :param imu: the raw IMU sample (gyro and specific force in the part's axes).
         :param joints: the joint encoders (the 12 leg joints are read by name).
         :param foot_forces: each skate's vertical contact force [N], by side.
         :param speed_mps: forward speed from the wheel odometry [m/s].
         """
+        if self._start_s is None:
+            cmd = self._calibrate(time_s, imu, joints, foot_forces)
+            if cmd is not None:
+                return cmd
+        time_s = max(time_s - self._start_s, 0.0)
         dt = self._tick_period(time_s)
         self._speed = speed_mps
         ph, scale = self._phase(time_s, speed_mps)
@@ -218,7 +243,7 @@ class DShapeGait:
             # A glide (above the target speed, or disabled): both skates stay down and the
             # balance loops run as in double support, though the clock runs on.
             ph = ph._replace(in_air=False, ground_phase=1.0, air_phase=0.0)
-        sense = self._sense(imu, joints, ph, dt)
+        sense = self._sense(imu, joints, ph, dt, foot_forces)
         self._land_rel = self._steer_heading(time_s, sense.yaw, speed_mps)
         c_target = self._plan_com(ph, scale)
         feet, yaws, splay, delta = self._place_feet(time_s, ph, scale, sense, c_target,
@@ -231,6 +256,26 @@ class DShapeGait:
                            capture_inside_m=self._capture_inside, holding=self._holding,
                            push_held=self._push_holding,
                            roll_rad=sense.roll, heading_rad=self._heading)
+
+    def _calibrate(self, time_s: float, imu: ImuSample, joints: JointReadout,
+                   foot_forces: Mapping[str, float]) -> Optional[GaitCommand]:
+        """
+        Stand still and calibrate the IMU; return the standing command, or None once done.
+
+        The floor's normal in the torso comes from the four wheels (:meth:`_floor_normal`).
+        """
+        legs = self.last_legs = self.kin.frames(*self.leg_angles(joints))
+        if self.attitude.calibrate(time_s, imu, self._floor_normal(legs, foot_forces)):
+            self._start_s = time_s + self.dt    # the strokes' clock starts at the next tick
+        return self._stand_command(time_s)
+
+    def _stand_command(self, time_s: float) -> GaitCommand:
+        """Return the command that holds the standing pose (both skates down, no stroke)."""
+        ph = phase_at(self.params, 0.0)._replace(in_air=False, ground_phase=0.0)
+        feet = {side: np.array(self.last_legs.ankles[SIDE_INDEX[side]]) for side in SIDES}
+        return GaitCommand(positions=self._stand_pose.copy(), velocities=np.zeros(12),
+                           phase=ph, splay_rad=0.0, feet_level=feet, load_delta_m=0.0,
+                           roll_rad=self.attitude.roll, heading_rad=0.0)
 
     # -- the steps of one tick ------------------------------------------------------------
     def _tick_period(self, time_s: float) -> float:
@@ -336,7 +381,7 @@ class DShapeGait:
             self._clock_rate = p.stroke_period_s / period
 
     def _sense(self, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
-               dt: float) -> '_Sensed':
+               dt: float, foot_forces: Mapping[str, float]) -> '_Sensed':
         """
         Estimate from the IMU and the encoders: attitude, the CoM and how it moves.
 
@@ -345,9 +390,19 @@ class DShapeGait:
         measured attitude, gates the lift-off (:meth:`_advance_clock`). Scalar maths: of
         the CoM's motion over the stationary skate only its sideways part is used.
         """
-        roll, pitch, yaw = roll_pitch_yaw(imu.orientation)
-        (p00, p01, p02), (p10, p11, p12), _ = self.tilt.update_rows(roll, pitch, ph.in_air)
         legs = self.last_legs = self.kin.frames(*self.leg_angles(joints))
+        level = None if ph.in_air else self._floor_normal(legs, foot_forces)
+        roll, pitch, yaw = self.attitude.update(imu, level)
+        # The roll at which the skater runs straight. A skater leaning carves: a roll
+        # error of 0.3 deg (a mounting error, the estimate's bias) held the heading 7 deg
+        # off and the speed loop saturated at 0.7 m/s. The heading error integrated
+        # into a roll trim takes out any such constant lean (not while turning, where the
+        # heading leads on purpose).
+        if self._yaw is not None and not self._turning:
+            self._roll_trim += ROLL_TRIM_RATE * (self._heading - self._yaw) * dt
+            self._roll_trim = min(max(self._roll_trim, -ROLL_TRIM_LIMIT), ROLL_TRIM_LIMIT)
+        roll -= self._roll_trim
+        (p00, p01, p02), (p10, p11, p12), _ = self.tilt.update_rows(roll, pitch, ph.in_air)
         cx, cy, cz = legs.com
         stat = ph.stationary
         ax, ay, az = legs.ankles[SIDE_INDEX[stat]]
@@ -377,6 +432,21 @@ class DShapeGait:
         self._capture_inside = -SIGN[stat] * (rel_y + tau * vel_est_y)
         return _Sensed(roll=roll, yaw=yaw, plan_rows=self.tilt.rows, com=(com_x, com_y),
                        com_vel_y=com_vel_y)
+
+    def _floor_normal(self, legs, foot_forces: Mapping[str, float]) -> Optional[tuple]:
+        """
+        Return the floor's normal in the torso from the wheels, or None in single support.
+
+        Both skates count as down while each carries :data:`DOUBLE_SUPPORT_SHARE` of
+        their load; each skate's wheels are pressed in by its load over their stiffness.
+        """
+        f_left = float(foot_forces.get('left', 0.0))
+        f_right = float(foot_forces.get('right', 0.0))
+        least = DOUBLE_SUPPORT_SHARE * (f_left + f_right)
+        if not (f_left > least and f_right > least):
+            return None
+        k = self._wheel_stiffness
+        return floor_normal(legs, self.robot.ankle_to_axle_m, (f_left / k, f_right / k))
 
     def leg_angles(self, joints: JointReadout) -> Tuple[np.ndarray, np.ndarray]:
         """Return the left and right legs' six encoder angles [rad], read by name."""
