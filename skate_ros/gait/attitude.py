@@ -44,7 +44,7 @@ SETTLE_S = 0.2
 CALIBRATION_S = 0.5
 #: The AHRS's gain (imufusion's default): how fast its gravity reference (the wheels'
 #: floor normal in double support) pulls the attitude; in single support the gyro alone.
-AHRS_GAIN = float(__import__("os").environ.get("AHRS_GAIN", "0.1"))
+AHRS_GAIN = 0.1
 #: imufusion ignores an accelerometer reading further than this from its gravity [deg].
 ACCEL_REJECTION_DEG = 10.0
 
