@@ -39,6 +39,53 @@ initial_pose:
   right_knee_pitch: 0.9
   right_ankle_pitch: -0.45
 
+sensors:
+  # What the robot senses, as its parts sense it (skate_ros/sensors.py says how each is
+  # modelled). The simulation applies these; the controller reads only the results.
+  # model: realistic (these figures) or ideal (no noise, bias, mounting error or delay:
+  # unit tests, and runs compared against them; skate run --ideal-sensors).
+  model: realistic
+  # IMU: a MEMS part of the Bosch BMI088 class. It reports no orientation (a raw IMU).
+  imu_rate_hz: 200.0           # output rate [Hz]; physics_rate_hz / this is whole
+  imu_latency_s: 0.001         # delivery after a sample's period ends [s] [0, 0.1]
+  gyro_noise_density: 2.4e-4   # [rad/s/sqrt(Hz)] (0.014 deg/s/sqrt(Hz)) [0, 0.1]
+  gyro_bias_radps: 0.0087      # turn-on bias, 1 sigma per axis [rad/s] (0.5 deg/s) [0, 1]
+  gyro_bias_walk: 4.0e-5       # bias random walk [rad/s^2/sqrt(Hz)] [0, 0.1]
+  accel_noise_density: 1.7e-3  # [m/s^2/sqrt(Hz)] (175 ug/sqrt(Hz)) [0, 1]
+  accel_bias_mps2: 0.049       # turn-on bias, 1 sigma per axis [m/s^2] (5 mg) [0, 2]
+  accel_bias_walk: 1.0e-3      # bias random walk [m/s^3/sqrt(Hz)] [0, 1]
+  mount_rpy_deg: [0.0, 0.0, 0.0]  # the part's mounting error: roll, pitch, yaw [deg]
+  # Joint encoders: 14-bit magnetic (AMS AS5047P class), read through the bus and drive.
+  joint_resolution_bits: 14.0  # counts per turn = 2**bits; 0: exact [0, 24]
+  joint_latency_s: 0.001       # age of a reading when read [s] [0, 0.1]
+  # Foot force/torque sensors: 6-axis, ATI Mini40 class.
+  wrench_force_noise_n: 0.05   # 1 sigma per axis [N] [0, 10]
+  wrench_torque_noise_nm: 0.001  # 1 sigma per axis [N m] [0, 1]
+  # Wheel encoders: 12-bit magnetic (AMS AS5600 class); the odometry counts whole counts.
+  wheel_counts_per_rev: 4096.0 # 0: exact [0, 1e7]
+  noise_scale: 1.0             # factor on every noise, bias and walk above [0, 100]
+
+randomize:
+  # Worlds off the tuned one (skate run --randomize [BAND], bench/bench_robust.py): the
+  # seed draws each figure uniformly from its [low, high] (skate_ros/randomize.py). The
+  # controller is not told the draw.
+  nominal:
+    mu_f: [0.45, 0.6]                 # wheel-floor friction [-]
+    c_rr: [0.008, 0.012]              # rolling resistance [-]
+    wheel_stiffness_scale: [0.7, 1.5] # factor on the wheels' contact stiffness [-]
+    payload_share: [0.0, 0.045]       # mass on the torso, share of the robot's (0.2 kg) [-]
+    slope_deg: [-0.3, 0.3]            # floor slope along the start heading, + uphill [deg]
+    imu_mount_deg: [-0.7, 0.7]        # IMU mounting error, each of roll, pitch, yaw [deg]
+    sensor_noise_scale: [0.5, 2.0]    # factor on the sensors' noise and biases [-]
+  wide:
+    mu_f: [0.35, 0.7]
+    c_rr: [0.005, 0.02]
+    wheel_stiffness_scale: [0.7, 1.5]
+    payload_share: [0.0, 0.068]       # 0.3 kg
+    slope_deg: [-1.0, 1.0]
+    imu_mount_deg: [-1.5, 1.5]
+    sensor_noise_scale: [0.5, 2.0]
+
 gait:
   # The six-step D-shape skating gait (skate_ros/gait). Lengths [m], times [s], angles [rad].
   # The values with six digits are those two `skate tune` studies found after the wheel

@@ -33,7 +33,15 @@ def add_run_parser(sub: argparse._SubParsersAction) -> None:
                    help='yaw rate to turn at [rad/s], positive to the left (REP 103), at '
                         f'most {MAX_YAW_RATE_RADPS:g} either way (default 0: straight)')
     p.add_argument('--seed', type=int, default=0,
-                   help='seed of the small initial perturbation (0: none)')
+                   help="seed of the small initial perturbation (0: none), the sensors' "
+                        'noise and biases and, with --randomize, the world')
+    p.add_argument('--randomize', nargs='?', const='nominal', default=None, metavar='BAND',
+                   help="draw the world (floor, payload, slope, sensor errors) from the "
+                        "YAML's randomize band BAND with --seed (default band: nominal; "
+                        'also: wide)')
+    p.add_argument('--ideal-sensors', action='store_true',
+                   help="sensors without noise, bias, mounting error or delay (default: "
+                        "the YAML's realistic sensors: section)")
     p.add_argument('--gui', action='store_true', help='show the pybullet GUI')
     p.add_argument('--out', metavar='DIR', default=None,
                    help='write run.csv, summary.json and PNG plots here')
@@ -90,7 +98,10 @@ def cmd_run(args: argparse.Namespace) -> int:
                                              scenario=args.scenario, gui=args.gui,
                                              stop_on_fall=args.scenario != 'paper',
                                              target_speed_mps=args.speed,
-                                             target_yaw_rate_radps=args.yaw_rate),
+                                             target_yaw_rate_radps=args.yaw_rate,
+                                             sensors='ideal' if args.ideal_sensors
+                                             else 'realistic',
+                                             randomize=args.randomize),
                                   robot, progress)
     if args.out:
         bal = robot.config.raw.get('balance', {})

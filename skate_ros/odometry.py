@@ -36,7 +36,7 @@ class OdometryIntegrator:
         self._window = deque(maxlen=int(speed_window_steps))
 
     def start(self, wheel_angles: Sequence[float]) -> None:
-        """Take the four wheel encoders' angles [rad] at the start (for :meth:`update_counts`)."""
+        """Take the four wheel encoders' angles [rad] at the start, for the counts' updates."""
         self._angles = list(wheel_angles)
         self._window.clear()
 

@@ -7,7 +7,8 @@ control_rate_hz`` physics steps per gait tick. The gait sees only what a real ro
 for the summary, the CSV and the plots.
 """
 
-from dataclasses import dataclass
+from collections import deque
+from dataclasses import dataclass, replace
 import math
 import time
 from typing import Callable, Dict, List, Optional, Sequence
@@ -18,8 +19,10 @@ from skate_ros.course import COURSE, COURSE_DURATION_S
 from skate_ros.gait.params import with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.monitor import Eq17Monitor
+from skate_ros.randomize import draw, world_robot, world_sensors
 from skate_ros.robot import load_robot, Robot
 from skate_ros.schedule import DriveSchedule, TIME_TOLERANCE_S
+from skate_ros.sensors import MODELS, sensor_spec
 from skate_ros.track import drive_summary
 from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
@@ -37,6 +40,11 @@ class RunOptions:
     ``target_speed_mps`` [m/s] and ``target_yaw_rate_radps`` [rad/s, REP 103: positive
     turns left] are held for the whole run (None: the YAML's speed, straight ahead);
     scenario 'course' drives the targets of skate_ros.course instead.
+
+    ``sensors`` is 'realistic' (the YAML's ``sensors:`` figures) or 'ideal' (no error).
+    ``randomize`` names a band of the YAML's ``randomize:`` section ('nominal', 'wide'):
+    the seed then draws the floor, payload, slope and sensor errors from it
+    (skate_ros.randomize); None: the configured world.
     """
 
     duration_s: float = 20.0
@@ -47,9 +55,15 @@ class RunOptions:
     stop_on_fall: bool = True
     target_speed_mps: Optional[float] = None   # the speed loop's target; None: the YAML's
     target_yaw_rate_radps: Optional[float] = None   # the yaw-rate target; None: straight
+    sensors: str = 'realistic'        # or 'ideal'
+    randomize: Optional[str] = None   # a band of the YAML's randomize: section
 
 
 SUSTAINED_WINDOW_S = 5.0   # sustained_speed_mps: the mean speed over the run's last 5 s
+#: The speed loop counts as saturated at this effort or above (its top is 1) ...
+SATURATED_EFFORT = 0.999
+#: ... for at least this share of the last SUSTAINED_WINDOW_S.
+SATURATED_SHARE = 0.9
 
 
 class RunRecord:
@@ -174,7 +188,20 @@ class SkateRun:
         # run's for ever (the gait's own target speed); the course's applied each change.
         self._targets_from_s, self._targets_until_s = (
             (math.inf, -math.inf) if options.scenario == 'course' else (-math.inf, math.inf))
-        self.world = SkateWorld(self.robot, gui=options.gui)
+        if options.sensors not in MODELS:
+            raise ValueError(f'sensors must be one of {MODELS}, got {options.sensors!r}')
+        sensors = sensor_spec(self.robot.config.raw, self.robot.config.path.name,
+                              model=options.sensors)
+        # The world the physics runs in. The controller (gait) keeps the nominal robot: it
+        # is not told the drawn floor, payload, slope or sensor errors.
+        self.world_draw = None
+        world_bot, payload, slope = self.robot, 0.0, 0.0
+        if options.randomize is not None:
+            d = self.world_draw = draw(self.robot, options.randomize, options.seed)
+            world_bot, sensors = world_robot(self.robot, d), world_sensors(sensors, d)
+            payload, slope = d.payload_kg, math.radians(d.slope_deg)
+        self.world = SkateWorld(world_bot, gui=options.gui, sensors=sensors,
+                                payload_kg=payload, slope_rad=slope)
         ratio = self.robot.config.world.physics_rate_hz / self.gait.params.control_rate_hz
         if abs(ratio - round(ratio)) > 1e-9:
             raise ValueError('world.physics_rate_hz must be a whole multiple of '
@@ -218,6 +245,8 @@ class SkateRun:
         self._wall = 0.0
         self._mass_g = self.robot.total_mass_kg * self.robot.gravity_mps2
         self._tick_s = self.steps_per_tick * w.dt
+        # Whether the speed loop's effort was at its top, each tick of the last window.
+        self._saturated = deque(maxlen=max(1, int(round(SUSTAINED_WINDOW_S / self._tick_s))))
 
     @property
     def done(self) -> bool:
@@ -251,8 +280,9 @@ class SkateRun:
         # The monitor's estimators and the servos' work (the cost of transport) run in
         # batches of ticks, vectorised.
         # The monitor sees the attitude as the controller estimates it (the IMU reports none).
-        imu.orientation = g.attitude.quaternion
-        self.monitor.observe_readouts(cmd.phase, torso, joints, feet, imu, legs)
+        self.monitor.observe_readouts(cmd.phase, torso, joints, feet,
+                                      replace(imu, orientation=g.attitude.quaternion), legs)
+        self._saturated.append(g.speed_loop.effort >= SATURATED_EFFORT)
         self._power.append((joints.efforts, joints.velocities))
         if len(self._power) == KEEP_TICKS:
             self._add_work()
@@ -359,6 +389,7 @@ class SkateRun:
             'final_speed_mps': float(torso.linear_velocity[0]),
             'froude': speed * speed / (g * self.robot.leg_length_m),
             'sustained_speed_mps': self._sustained_speed(SUSTAINED_WINDOW_S),
+            'speed_loop_saturated': self._speed_loop_saturated(),
             'speed_error_mps': drive['speed_error_mps'],
             'heading_change_deg': drive['heading_change_deg'],
             'turn_radius_m': drive['turn_radius_m'],
@@ -376,7 +407,22 @@ class SkateRun:
             'physics_steps_per_s': w.steps / wall if wall > 0 else None,
             'real_time_factor': sim / wall if wall > 0 else None,
             'eq17': self.monitor.summary(),
+            'sensors': self.options.sensors,
+            'world': self.world_draw.as_dict() if self.world_draw is not None else None,
         }
+
+    def _speed_loop_saturated(self) -> bool:
+        """
+        Return True when the speed loop pushed at its top and still fell short of the target.
+
+        The effort at its top (:data:`SATURATED_EFFORT`) for :data:`SATURATED_SHARE` of the
+        last :data:`SUSTAINED_WINDOW_S`: the skater cannot push harder, so a target it
+        does not hold is beyond it in this world (friction, resistance, slope, payload).
+        """
+        flags = self._saturated
+        if not flags:
+            return False
+        return sum(flags) >= SATURATED_SHARE * len(flags)
 
     def _sustained_speed(self, window_s: float) -> float:
         """Return the torso's mean speed along x [m/s] over the run's last ``window_s``."""

@@ -135,8 +135,8 @@ def _read(values: Mapping[str, Any], where: str) -> SensorSpec:
             if not isinstance(raw, (list, tuple)) or len(raw) != 3:
                 raise ConfigError(f'{where}.mount_rpy_deg must be [roll, pitch, yaw] in '
                                   f'degrees, got {raw!r}')
-            kwargs[name] = tuple(number({'v': v}, 'v', f'{where}.mount_rpy_deg[{k}]', low,
-                                        high) for k, v in enumerate(raw))
+            kwargs[name] = tuple(number({f'{name}[{k}]': v}, f'{name}[{k}]', where, low, high)
+                                 for k, v in enumerate(raw))
         else:
             kwargs[name] = number(values, name, where, low, high)
     spec = SensorSpec(**kwargs)

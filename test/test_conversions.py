@@ -15,6 +15,7 @@ import pytest
 from skate_ros.gait.kinematics import LegKinematics
 from skate_ros.nodes import conversions as cv
 from skate_ros.readouts import quat_to_matrix
+from skate_ros.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 
 
@@ -34,7 +35,7 @@ def test_diagonal_is_a_flat_square_matrix_with_the_variances_on_its_diagonal(var
 
 @pytest.mark.parametrize('variances, size', [
     (cv.ODOM_POSE_VARIANCE, 36), (cv.ODOM_TWIST_VARIANCE, 36), (cv.TRUTH_VARIANCE, 36),
-    (cv.IMU_ORIENTATION_VARIANCE, 9), (cv.IMU_GYRO_VARIANCE, 9), (cv.IMU_ACCEL_VARIANCE, 9),
+    (cv.imu_variances(SensorSpec())[0], 9), (cv.imu_variances(SensorSpec())[1], 9),
 ])
 def test_the_node_covariances_fit_their_message_arrays(variances, size):
     """Odometry covariances are 6×6 (36 floats), Imu covariances 3×3 (9), all positive."""
@@ -205,3 +206,13 @@ def test_foot_forces_world_recovers_the_world_forces_while_moving(world, kin):
         tol = 1e-6 * max(1.0, float(np.linalg.norm(foot.force)))
         np.testing.assert_allclose(recovered[side], foot.force, rtol=0, atol=tol,
                                    err_msg=side)
+
+
+def test_the_imu_variances_say_the_parts_noise_and_bias():
+    """A raw BMI088-class gyro: (noise density² × rate + turn-on bias²) per axis; ideal: 0."""
+    spec = SensorSpec()
+    gyro, accel = cv.imu_variances(spec)
+    assert gyro[0] == pytest.approx(2.4e-4 ** 2 * 200.0 + 0.0087 ** 2)
+    assert accel[0] == pytest.approx(1.7e-3 ** 2 * 200.0 + 0.049 ** 2)
+    assert cv.imu_variances(SensorSpec.ideal()) == ((0.0,) * 3, (0.0,) * 3)
+    assert cv.NO_ESTIMATE[0] == -1.0 and len(cv.NO_ESTIMATE) == 9

@@ -18,9 +18,8 @@ from skate_ros.robot import SIDES
 ODOM_POSE_VARIANCE = (0.01, 0.01, 1e6, 1e6, 1e6, 0.05)      # x, y, z, roll, pitch, yaw
 ODOM_TWIST_VARIANCE = (0.01, 0.05, 1e6, 1e6, 1e6, 0.01)     # vx, vy, vz, wx, wy, wz
 TRUTH_VARIANCE = (1e-9,) * 6
-IMU_ORIENTATION_VARIANCE = (1e-4, 1e-4, 1e-2)               # roll, pitch, yaw [rad²]
-IMU_GYRO_VARIANCE = (1e-5, 1e-5, 1e-5)                       # [(rad/s)²]
-IMU_ACCEL_VARIANCE = (1e-2, 1e-2, 1e-2)                      # [(m/s²)²]
+#: REP 145's covariance of an estimate the message does not carry (its first element -1).
+NO_ESTIMATE = [-1.0] + [0.0] * 8
 
 
 def diagonal(variances: Sequence[float]) -> List[float]:
@@ -30,6 +29,21 @@ def diagonal(variances: Sequence[float]) -> List[float]:
     for i, v in enumerate(variances):
         out[i * n + i] = float(v)
     return out
+
+
+def imu_variances(sensors) -> Tuple[Tuple[float, ...], Tuple[float, ...]]:
+    """
+    Return the gyro's and the accelerometer's variances per axis, from the sensor model.
+
+    Each is a sample's white noise (density² × rate) plus the turn-on bias² (the part is
+    not calibrated: the controller calibrates it itself).
+
+    :param sensors: a :class:`skate_ros.sensors.SensorSpec`.
+    """
+    k, rate = sensors.noise_scale, sensors.imu_rate_hz
+    gyro = (k * sensors.gyro_noise_density) ** 2 * rate + (k * sensors.gyro_bias_radps) ** 2
+    accel = (k * sensors.accel_noise_density) ** 2 * rate + (k * sensors.accel_bias_mps2) ** 2
+    return (gyro,) * 3, (accel,) * 3
 
 
 def stamp(time_s: float) -> Tuple[int, int]:

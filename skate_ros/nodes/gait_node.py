@@ -172,8 +172,9 @@ class GaitNode(Node):
         msg = self.msg
         if what:
             legs = dict(zip(self.joints.names, self.joints.positions.tolist()))
-            world = cv.foot_forces_world(self.loop.gait.kin, legs, self.imu.orientation,
-                                         self.wrench)
+            # The torso's attitude as the controller estimates it (the IMU reports none).
+            world = cv.foot_forces_world(self.loop.gait.kin, legs,
+                                         self.loop.gait.attitude.quaternion, self.wrench)
             cmd = self.loop.compute(stamp_s, self.imu, self.joints,
                                     {s: float(f[2]) for s, f in world.items()}, self.speed)
             for point, (pos, vel, _) in zip(msg.points, self.loop.points):

@@ -8,6 +8,9 @@ measured torso motion, in it; with ``sensor_sample`` false /joint_states, /imu/d
 run`` uses them, sampled at ``rate_hz`` of sim time on the samples' stamps (with the
 standard topics, on the ground truth's, which sim_node publishes after the sample's other
 sensors): no sim-time timer, whose wake-up on each /clock would cost the executor a wait.
+The torso's attitude is the IMU's where it reports one, else (sim_node's raw IMU, its
+orientation covariance -1 as REP 145 says) the ground truth's: the monitor observes the
+simulation, it is not the controller.
 """
 
 from array import array
@@ -45,6 +48,7 @@ class MonitorNode(Node):
         self.legs = None
         self.wheels = None
         self.orientation = None
+        self.imu_orientation = None     # the IMU's, if it reports one (REP 145)
         self.truth = None
         if p['sensor_sample']:
             self.wrench = {}
@@ -70,7 +74,8 @@ class MonitorNode(Node):
         self.legs = dict(zip(joints.names, joints.positions.tolist()))
         rates = dict(zip(joints.names, joints.velocities.tolist()))
         self._keep_wheels(rates)
-        self.orientation = sample.imu.orientation
+        q = sample.imu.orientation
+        self.orientation = q if np.all(np.isfinite(q)) else sample.truth_orientation
         self.wrench = sample.foot_forces
         self._keep_truth(sample.truth_orientation, sample.truth_velocity_body)
         if self.gate.due(sample.stamp_s):
@@ -90,11 +95,14 @@ class MonitorNode(Node):
 
     def _on_imu(self, m) -> None:
         o = m.orientation
-        self.orientation = np.array([o.x, o.y, o.z, o.w])
+        self.imu_orientation = (np.array([o.x, o.y, o.z, o.w])
+                                if m.orientation_covariance[0] >= 0.0 else None)
 
     def _on_truth(self, m) -> None:
         o, v = m.pose.pose.orientation, m.twist.twist.linear
-        self._keep_truth(np.array([o.x, o.y, o.z, o.w]), np.array([v.x, v.y, v.z]))
+        q = np.array([o.x, o.y, o.z, o.w])
+        self.orientation = q if self.imu_orientation is None else self.imu_orientation
+        self._keep_truth(q, np.array([v.x, v.y, v.z]))
         if self.gate.due(cv.seconds(m.header.stamp.sec, m.header.stamp.nanosec)):
             self._tick()
 

@@ -24,6 +24,7 @@ from skate_ros.interface import IMU, WRENCHES
 from skate_ros.nodes import conversions as cv
 from skate_ros.readouts import ImuSample, JointReadout, WheelOdometry
 from skate_ros.sample import SampleLayout
+from skate_ros.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from tf2_msgs.msg import TFMessage
@@ -55,8 +56,12 @@ class SampleReadouts:
 class SimMessages:
     """One message of each kind sim_node publishes, filled in place per sample."""
 
-    def __init__(self, joint_names: Sequence[str]) -> None:
-        """Make the messages for a world whose joints are ``joint_names`` (in its order)."""
+    def __init__(self, joint_names: Sequence[str], sensors: SensorSpec) -> None:
+        """
+        Make the messages for a world whose joints are ``joint_names`` (in its order).
+
+        :param sensors: the world's sensor model (the IMU's covariances say its errors).
+        """
         self.stamp = Time()
         n = len(joint_names)
         self.layout = SampleLayout(joint_names)
@@ -73,9 +78,13 @@ class SimMessages:
         self.joints.header.stamp = self.stamp
         self.imu = Imu()
         self.imu.header.stamp, self.imu.header.frame_id = self.stamp, IMU.frame
-        self.imu.orientation_covariance = cv.diagonal(cv.IMU_ORIENTATION_VARIANCE)
-        self.imu.angular_velocity_covariance = cv.diagonal(cv.IMU_GYRO_VARIANCE)
-        self.imu.linear_acceleration_covariance = cv.diagonal(cv.IMU_ACCEL_VARIANCE)
+        # A raw IMU (REP 145): no orientation, its covariance's first element -1; the
+        # rates' and accelerations' covariances say the part's noise and turn-on bias.
+        self.imu.orientation.w = 1.0
+        self.imu.orientation_covariance = cv.NO_ESTIMATE
+        gyro, accel = cv.imu_variances(sensors)
+        self.imu.angular_velocity_covariance = cv.diagonal(gyro)
+        self.imu.linear_acceleration_covariance = cv.diagonal(accel)
         self.wrench = {}
         for topic in WRENCHES:
             w = WrenchStamped()
@@ -123,8 +132,6 @@ class SimMessages:
         _fill(self.joints.velocity, r.joints.velocities)
         _fill(self.joints.effort, r.joints.efforts)
         m = self.imu
-        (m.orientation.x, m.orientation.y, m.orientation.z,
-         m.orientation.w) = r.imu.orientation.tolist()
         m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = \
             r.imu.angular_velocity.tolist()
         m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z = \

@@ -75,7 +75,7 @@ class SimNode(Node):
         self.round_trips = deque(maxlen=ROUND_TRIPS_KEPT)     # [s] wall
         self.lockstep = Lockstep(p['lockstep'], p['lockstep_timeout_s'],
                                  tolerance_s=0.5 * self.world.dt)
-        self.out = SimMessages(self.world.joint_names)
+        self.out = SimMessages(self.world.joint_names, self.world.sensors)
         self.publish_clock = bool(p['publish_clock'])
         self.clock_period_s = 1.0 / p['clock_rate_hz']
         self.clock_sent: Optional[float] = None     # sim time of the last /clock [s]
