@@ -1,4 +1,10 @@
-"""Fixtures shared by the tests: a real world, standing readouts, a check of a drawn PNG."""
+"""
+Fixtures shared by the tests: real worlds, standing readouts, a check of a drawn PNG.
+
+``world`` has the configuration's (realistic) sensors; ``ideal_world`` the same robot
+with :meth:`SensorSpec.ideal` sensors, for tests of the physics and of the readouts'
+arithmetic rather than of the sensor model.
+"""
 
 from pathlib import Path
 from typing import Callable
@@ -7,6 +13,7 @@ import matplotlib.image
 import numpy as np
 import pytest
 
+from skate_ros.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 
 PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
@@ -16,6 +23,15 @@ PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
 def world():
     """Yield one SkateWorld (default robot, pybullet DIRECT) for the module, then close it."""
     w = SkateWorld()
+    yield w
+    w.close()
+
+
+@pytest.fixture(scope='module')
+def ideal_world():
+    """Yield one SkateWorld with ideal sensors (no noise, bias, quantisation or delay)."""
+    w = SkateWorld(sensors=SensorSpec.ideal())
+    assert w.sensors.is_ideal
     yield w
     w.close()
 

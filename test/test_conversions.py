@@ -4,7 +4,8 @@ Tests of skate_ros.nodes.conversions: what goes into each message field, without
 Covariance shapes, time stamps, the odometry quaternion, and the two halves of the foot
 wrench path: sim_node turns a world readout into a foot-frame wrench (what an ankle F/T
 sensor reads); gait_node and monitor_node turn it back into odom with the encoders' leg
-FK and the IMU's orientation. Readouts come from a real SkateWorld (pybullet DIRECT).
+FK and the torso's attitude (the gait's estimate, or monitor_node's truth: the raw IMU
+reports none). Readouts come from a real SkateWorld (pybullet DIRECT).
 """
 
 import math
@@ -113,13 +114,16 @@ def node_path(w: SkateWorld, kin: LegKinematics):
     Return the world's foot states and the world-frame forces the nodes recover.
 
     sim_node: world readout → foot-frame force (``wrench_in_foot``); gait_node and
-    monitor_node: /joint_states + /imu/data orientation → odom (``foot_forces_world``).
+    monitor_node: /joint_states + the torso's attitude → odom (``foot_forces_world``).
+    The raw IMU reports no attitude (the gait estimates one; monitor_node falls back to
+    the truth): here it is the world's true torso orientation, so that the check is of
+    the frames' arithmetic, not of an attitude estimate.
     """
     feet = w.foot_states()
     js = w.joint_state()
     legs = dict(zip(js.names, js.positions.tolist()))
     in_foot = {s: cv.wrench_in_foot(f)[0] for s, f in feet.items()}
-    recovered = cv.foot_forces_world(kin, legs, w.imu().orientation, in_foot)
+    recovered = cv.foot_forces_world(kin, legs, w.torso_state().orientation, in_foot)
     return feet, recovered
 
 
@@ -148,13 +152,15 @@ def test_wrench_in_foot_rotated_back_with_the_foot_orientation_is_the_world_wren
         np.testing.assert_allclose(rot @ torque, foot.torque, atol=1e-7)
 
 
-def test_foot_forces_world_recovers_the_world_forces_at_rest(world, kin):
+def test_foot_forces_world_recovers_the_world_forces_at_rest(ideal_world, kin):
     """
-    Encoder FK + IMU orientation gives back foot_states()' forces within 1e-6 N.
+    Encoder FK + torso orientation gives back foot_states()' forces within 1e-6 N.
 
-    This checks that the path the nodes use (leg FK from /joint_states, torso from
-    /imu/data) equals pybullet's foot link orientation used by sim_node.
+    This checks that the path the nodes use (leg FK from /joint_states, the torso's
+    attitude) equals pybullet's foot link orientation used by sim_node. It checks the
+    readouts' arithmetic, not the sensor model: ideal sensors, the true torso attitude.
     """
+    world = ideal_world
     at_rest(world)
     feet, recovered = node_path(world, kin)
     assert set(recovered) == set(feet)
@@ -175,7 +181,7 @@ def test_foot_forces_world_walks_both_legs_once_for_the_gait_to_find_cached(
     js = world.joint_state()
     legs = dict(zip(js.names, js.positions.tolist()))
     in_foot = {s: cv.wrench_in_foot(f)[0] for s, f in world.foot_states().items()}
-    orientation = world.imu().orientation
+    orientation = world.torso_state().orientation     # the raw IMU reports none
     q = [[legs[n] for n in kin.robot.leg_joints(s)] for s in ('left', 'right')]
     torso = quat_to_matrix(np.asarray(orientation, dtype=float))
     one_leg = {side: torso @ kin.forward(side, q[k])[1] @ in_foot[side]
@@ -191,13 +197,15 @@ def test_foot_forces_world_walks_both_legs_once_for_the_gait_to_find_cached(
         np.testing.assert_array_equal(recovered[side], one_leg[side], err_msg=side)
 
 
-def test_foot_forces_world_recovers_the_world_forces_while_moving(world, kin):
+def test_foot_forces_world_recovers_the_world_forces_while_moving(ideal_world, kin):
     """
     Same check with feet tilting and turning: within 1e-6 of the force's magnitude.
 
     A foot orientation one physics step older than the encoders (pybullet's cached link
-    state) is off here by about 1e-3 of the force.
+    state) is off here by about 1e-3 of the force. It checks the readouts' arithmetic, not
+    the sensor model: ideal sensors, the true torso attitude.
     """
+    world = ideal_world
     moving(world)
     feet, recovered = node_path(world, kin)
     loaded = [s for s, f in feet.items() if np.linalg.norm(f.force) > 1.0]

@@ -19,8 +19,14 @@ angles, C_rr·g), not from the code under test:
 * **θ̈ and ÿ**: Bullet's rolling friction is a torque C_rr·r·N on each wheel, so a robot
   of mass M with 4 wheels of inertia I rolls at ÿ = (F − C_rr·M·g) / (M + 4·I/r²) under
   a forward push F, and its wheels at θ̈ = ÿ / r.
+
+The scenes check the estimators against physics, not the sensor model: the worlds whose
+readouts are compared with known inputs have ideal sensors (``ideal_world``,
+``free_wheel_world``), and :func:`watch` gives the monitor the torso's true attitude as
+the IMU orientation (the raw IMU reports none).
 """
 
+from dataclasses import replace
 import math
 import re
 
@@ -33,6 +39,7 @@ from skate_ros.monitor import Eq17Monitor
 from skate_ros.resources import default_config_path
 from skate_ros.robot import load_robot, Robot, SIDES
 from skate_ros.runner import RunOptions, SkateRun
+from skate_ros.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 
 # Sampled after the low-pass (10 Hz: time constant 16 ms) and the start-up transient of a
@@ -44,7 +51,12 @@ SETTLE_S = 0.5
 
 @pytest.fixture(scope='module')
 def free_wheel_world(tmp_path_factory):
-    """Yield a world whose configuration differs from the default only in C_rr = 0."""
+    """
+    Yield a world whose configuration differs from the default only in C_rr = 0.
+
+    Its sensors are ideal: the statics it is used for check the physics, not the sensor
+    model.
+    """
     text = default_config_path().read_text()
     text, n = re.subn(r'(?m)^(\s*c_rr:\s*)[0-9.eE+-]+', r'\g<1>0.0', text)
     assert n == 1
@@ -52,7 +64,7 @@ def free_wheel_world(tmp_path_factory):
     assert n == 1
     path = tmp_path_factory.mktemp('free_wheels') / 'free_wheels.yaml'
     path.write_text(text)
-    w = SkateWorld(load_robot(path))
+    w = SkateWorld(load_robot(path), sensors=SensorSpec.ideal())
     assert w.robot.c_rr == 0.0
     yield w
     w.close()
@@ -92,7 +104,9 @@ def watch(w: SkateWorld, monitors, seconds: float, targets=None) -> dict:
     Step ``w`` for ``seconds``, feeding each (monitor, phase) pair every control period.
 
     ``targets(k)`` may return leg targets for sample k. Returns per sample: the time [s],
-    each monitor's terms, both skates' contact forces [N] and the torso's state.
+    each monitor's terms, both skates' contact forces [N] and the torso's state. The
+    monitor's IMU orientation is the torso's true one (the world's raw IMU reports none):
+    these scenes test the estimators on the physics, not an attitude estimate.
     """
     dt, steps = control_period(w.robot)
     out = {'t': [], 'terms': [[] for _ in monitors], 'force': {s: [] for s in SIDES},
@@ -103,7 +117,8 @@ def watch(w: SkateWorld, monitors, seconds: float, targets=None) -> dict:
             if cmd:
                 w.set_joint_targets(cmd)
         w.step(steps)
-        torso, joints, feet, imu = w.torso_state(), w.joint_state(), w.foot_states(), w.imu()
+        torso, joints, feet = w.torso_state(), w.joint_state(), w.foot_states()
+        imu = replace(w.imu(), orientation=torso.orientation)
         for i, (monitor, phase) in enumerate(monitors):
             out['terms'][i].append(monitor.update(phase, torso, joints, feet, imu))
         for s in SIDES:
@@ -127,7 +142,7 @@ def new_monitor(w: SkateWorld) -> Eq17Monitor:
 
 # -- F_p and α: pushed sideways with a known force ------------------------------------------
 
-def test_sideways_push_reads_the_right_skates_force_and_alpha_90(world):
+def test_sideways_push_reads_the_right_skates_force_and_alpha_90(ideal_world):
     """
     A sideways push of 0.15·μ_f·M_t·g on the standing skater: F_p within 5%, α 90° ± 5°.
 
@@ -135,8 +150,10 @@ def test_sideways_push_reads_the_right_skates_force_and_alpha_90(world):
     the push (a damped sway, period ~0.3 s) before it holds still; the window is
     1.2-1.5 s into the push. Both skates' horizontal forces then balance the push within
     5% (so the right skate's measured force is a grounded reference), and the monitor's
-    F_p is that force's magnitude within 5%.
+    F_p is that force's magnitude within 5%. It checks the physics (a momentum balance),
+    not the sensor model: ideal sensors.
     """
+    world = ideal_world
     world.reset()
     world.step(500)
     push = np.array([0.0, 0.15 * world.robot.mu_f * weight(world), 0.0])
@@ -169,6 +186,7 @@ def test_v_stance_push_reads_the_share_statics_gives(free_wheel_world, share, st
     Wheels without rolling resistance take force only across their skate, so the push
     P splits as f_L·n_L + f_R·n_R = −P, n at the commanded angles; F_p must read the
     pushing skate's |f| within 5% and α 90° within 5°, 1.2-1.5 s into the push.
+    It checks the statics, not the sensor model: ``free_wheel_world``'s sensors are ideal.
     """
     w = free_wheel_world
     s = 0.3
@@ -195,12 +213,14 @@ def test_v_stance_push_reads_the_share_statics_gives(free_wheel_world, share, st
 
 @pytest.mark.parametrize('side, yaw', [('right', -0.3), ('right', -0.6), ('left', 0.3),
                                        ('left', 0.1)])
-def test_splayed_skate_at_rest_reads_beta_as_its_hip_yaw(world, side, yaw):
+def test_splayed_skate_at_rest_reads_beta_as_its_hip_yaw(ideal_world, side, yaw):
     """
     One hip yawed by a known angle, the rest of the standing pose held: β = |yaw| ± 2°.
 
-    At rest (below 0.05 m/s) the travel direction is the torso's heading.
+    At rest (below 0.05 m/s) the travel direction is the torso's heading. It checks the
+    kinematics, not the sensor model: ideal sensors, the torso's true attitude.
     """
+    world = ideal_world
     world.reset()
     world.set_joint_targets({f'{side}_hip_yaw': yaw})
     world.step(500)
@@ -241,14 +261,17 @@ def test_rolling_beta_follows_the_travel_not_the_torso_heading(world):
 # -- θ̈ and the measured ÿ: wheels at a known rate ------------------------------------------
 
 @pytest.fixture(scope='module')
-def free_roll(world):
+def free_roll(ideal_world):
     """
     Return a 1.5 s free roll from 0.5 m/s holding the standing pose, watched in step 1 and 4.
+
+    The roll's tests check the physics (C_rr·g), not the sensor model: ideal sensors.
 
     0.5 m/s: below the band of roll speeds (about 0.7-0.87 m/s) in which Bullet's rolling
     friction brakes a skater by only 70-100 % of C_rr·g (docs/contact.md; test_world.py
     tests the drift). Here the whole roll decelerates at the rolling-resistance figure.
     """
+    world = ideal_world
     world.reset(forward_speed=0.5)
     monitors = [(new_monitor(world), phase_of(world.robot, 1)),
                 (new_monitor(world), phase_of(world.robot, 4))]
@@ -257,13 +280,14 @@ def free_roll(world):
     return record
 
 
-def test_free_roll_theta_ddot_is_minus_c_rr_g_over_r(world, free_roll):
+def test_free_roll_theta_ddot_is_minus_c_rr_g_over_r(ideal_world, free_roll):
     """
     Left (step 1) and right (step 4) stationary wheels: θ̈ = −C_rr·g/r within 5%.
 
-    Exactly, −C_rr·M_t·g / ((M_t + 4·I/r²)·r); C_rr·g/r is 1.4% more.
+    Exactly, −C_rr·M_t·g / ((M_t + 4·I/r²)·r); C_rr·g/r is 1.4% more. It checks the
+    physics, not the sensor model: the roll's sensors are ideal.
     """
-    rb = world.robot
+    rb = ideal_world.robot
     exact = -rb.c_rr * rb.total_mass_kg * rb.gravity_mps2 / (
         effective_mass(rb) * rb.wheel_radius_m)
     paper = -rb.c_rr * rb.gravity_mps2 / rb.wheel_radius_m
@@ -275,14 +299,15 @@ def test_free_roll_theta_ddot_is_minus_c_rr_g_over_r(world, free_roll):
 
 
 def test_free_roll_measured_y_ddot_is_minus_c_rr_g_and_the_contact_force_agrees(
-        world, free_roll):
+        ideal_world, free_roll):
     """
     In the free roll the measured ÿ is −C_rr·g within 10%, and so is the contact force / M_t.
 
     The net contact force along travel over M_t and the torso's acceleration agree within
-    5% of C_rr·g at every sample (no external force acts).
+    5% of C_rr·g at every sample (no external force acts). It checks the physics (a free
+    roll), not the sensor model: the roll's sensors are ideal.
     """
-    rb = world.robot
+    rb = ideal_world.robot
     expected = -rb.c_rr * rb.gravity_mps2
     settled = free_roll['t'] >= SETTLE_S
     measured = series(free_roll, 'y_ddot_measured')[settled]
@@ -293,13 +318,15 @@ def test_free_roll_measured_y_ddot_is_minus_c_rr_g_and_the_contact_force_agrees(
 
 
 @pytest.mark.parametrize('share', [0.07, 0.14])
-def test_push_along_travel_spins_the_wheels_up_at_the_known_rate(world, share):
+def test_push_along_travel_spins_the_wheels_up_at_the_known_rate(ideal_world, share):
     """
     A forward push F from rest: θ̈ = (F − C_rr·M_t·g) / ((M_t + 4·I/r²)·r) within 5%.
 
     The measured ÿ is then r·θ̈ within 5%; the floor's force takes no part of the push,
-    so the contact force / M_t reads ÿ − F/M_t.
+    so the contact force / M_t reads ÿ − F/M_t. It checks the physics, not the sensor
+    model: ideal sensors.
     """
+    world = ideal_world
     rb = world.robot
     world.reset()
     world.step(500)
@@ -481,7 +508,9 @@ def test_kept_readouts_give_the_terms_estimating_each_sample_gives():
             pass
         n = run.tick_index
         feet, torso = run.world.foot_states(), run.world.torso_state()
-        imu, joints = run.world.imu(), run.world.joint_state()
+        # The attitude the monitor sees in a run: the gait's estimate (the IMU reports none).
+        imu = replace(run.world.imu(), orientation=run.gait.attitude.quaternion.copy())
+        joints = run.world.joint_state()
     finally:
         run.close()
     assert n > 1024

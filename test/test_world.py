@@ -17,6 +17,7 @@ import pytest
 
 from skate_ros.resources import default_config_path
 from skate_ros.robot import load_robot
+from skate_ros.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 
 # Friction low enough that μ_f·M·g (2.2 N) is below the push that tips the standing
@@ -26,14 +27,20 @@ LOW_MU = 0.05
 
 @pytest.fixture(autouse=True)
 def fresh(request):
-    """Reset the module's world before each test that uses it."""
-    if 'world' in request.fixturenames:
-        request.getfixturevalue('world').reset()
+    """Reset the module's worlds (realistic and ideal sensors) before each test that uses one."""
+    for name in ('world', 'ideal_world'):
+        if name in request.fixturenames:
+            request.getfixturevalue(name).reset()
 
 
 @pytest.fixture(scope='module')
 def low_mu_world(tmp_path_factory):
-    """Yield a world whose configuration differs from the default only in μ_f."""
+    """
+    Yield a world whose configuration differs from the default only in μ_f.
+
+    Its sensors are ideal: the grip test that uses it checks the physics, not the sensor
+    model.
+    """
     text = default_config_path().read_text()
     text, n = re.subn(r'(?m)^(\s*mu_f:\s*)[0-9.eE+-]+', rf'\g<1>{LOW_MU}', text)
     assert n == 1
@@ -42,7 +49,7 @@ def low_mu_world(tmp_path_factory):
     assert n == 1
     path = tmp_path_factory.mktemp('low_mu') / 'low_mu.yaml'
     path.write_text(text)
-    w = SkateWorld(load_robot(path))
+    w = SkateWorld(load_robot(path), sensors=SensorSpec.ideal())
     assert w.robot.mu_f == LOW_MU
     yield w
     w.close()
@@ -109,10 +116,11 @@ def test_foot_forces_are_the_mean_over_the_control_period():
     change of the robot's linear momentum. The last step's contact alone, sampled like
     this, missed it by about 0.7 N along x. The gait runs as ``skate run`` runs it
     (SkateRun.tick); the forces are read after each tick's 5 steps.
+    It checks the physics (a momentum balance), not the sensor model: ideal sensors.
     """
     from skate_ros.runner import RunOptions, SkateRun
     ticks = 600
-    run = SkateRun(RunOptions(duration_s=ticks * 0.005))
+    run = SkateRun(RunOptions(duration_s=ticks * 0.005, sensors='ideal'))
     try:
         run.start()
         w = run.world
@@ -137,29 +145,49 @@ def test_foot_forces_are_the_mean_over_the_control_period():
     assert np.all(np.abs(impulse - change) < 0.01), (impulse, change)
 
 
-def test_imu_reads_plus_g_up_at_rest(world):
-    """At rest the IMU's specific force is +g along z within 1% and ~0 along x and y."""
+def test_imu_reads_plus_g_up_at_rest(ideal_world):
+    """
+    At rest the IMU's specific force is +g along z within 1% and ~0 along x and y.
+
+    It checks the readout (ideal sensors), not the sensor model. The sample is the mean
+    over the IMU's sample period; the part reports no orientation (NaN), so the torso's
+    level attitude is the world's truth.
+    """
+    world = ideal_world
     settle(world)
-    world.imu()  # start a fresh averaging window
     world.step(20)
     imu = world.imu()
     g = world.robot.gravity_mps2
-    assert imu.accel_window_s == pytest.approx(20 * world.dt)
+    assert imu.accel_window_s == pytest.approx(1.0 / world.sensors.imu_rate_hz)
     assert imu.linear_acceleration[2] == pytest.approx(g, rel=0.01)
     assert np.all(np.abs(imu.linear_acceleration[:2]) < 0.01 * g)
     assert np.all(np.abs(imu.angular_velocity) < 0.01)
-    assert abs(imu.orientation[3]) == pytest.approx(1.0, abs=1e-4)
+    assert np.all(np.isnan(imu.orientation)), 'a raw IMU reports no orientation'
+    assert abs(world.torso_state().orientation[3]) == pytest.approx(1.0, abs=1e-4)
 
 
-def test_torso_and_imu_body_frame_readouts_are_the_odom_ones_turned_by_the_attitude(world):
+def test_torso_and_imu_body_frame_readouts_are_the_odom_ones_turned_by_the_attitude(
+        ideal_world):
     """
     Moving, turning and tilted, the body-frame twist and gyro are Rᵀ of the odom twist.
 
-    R is pybullet's own matrix of the torso quaternion; the arrays equal ``values``.
+    It checks the readouts' frames (ideal sensors), not the sensor model. R is pybullet's
+    own matrix of the torso quaternion; the arrays equal ``values``. The IMU's sample is
+    the mean over its period, turned by R at the period's end: the gyro is Rᵀ of the
+    mean odom rate, the accelerometer Rᵀ of the velocity change over the period minus
+    gravity; it reports no orientation (NaN).
     """
+    world = ideal_world
     world.reset(perturbation=(0.04, -0.03, 0.08))
     world.push_torso((0.0, 40.0, 0.0), 0.05)        # a sideways shove: the torso rolls
-    world.step(60)
+    n = int(round(1.0 / (world.sensors.imu_rate_hz * world.dt)))   # steps per IMU sample
+    assert 60 % n == 0
+    world.step(60 - n)
+    v0 = world.torso_state().linear_velocity.copy()
+    rates = []
+    for _ in range(n):
+        world.step(1)
+        rates.append(world.torso_state().angular_velocity.copy())
     t = world.torso_state()
     imu = world.imu()
     rot = np.array(pb.getMatrixFromQuaternion(t.values[3:7])).reshape(3, 3)
@@ -170,8 +198,15 @@ def test_torso_and_imu_body_frame_readouts_are_the_odom_ones_turned_by_the_attit
     np.testing.assert_allclose(t.angular_velocity_body, rot.T @ t.angular_velocity,
                                atol=1e-12)
     np.testing.assert_allclose(t.rotation, rot, atol=1e-12)
-    np.testing.assert_array_equal(imu.angular_velocity, t.angular_velocity_body)
-    np.testing.assert_array_equal(imu.orientation, t.orientation)
+    assert imu.stamp_s == pytest.approx(world.time_s) and \
+        imu.accel_window_s == pytest.approx(n * world.dt), 'the sample just closed'
+    np.testing.assert_allclose(imu.angular_velocity, rot.T @ np.mean(rates, axis=0),
+                               atol=1e-12)
+    gravity = np.array([0.0, 0.0, -world.robot.gravity_mps2])
+    np.testing.assert_allclose(imu.linear_acceleration,
+                               rot.T @ ((t.linear_velocity - v0) / (n * world.dt) - gravity),
+                               atol=1e-9)
+    assert np.all(np.isnan(imu.orientation)), 'a raw IMU reports no orientation'
     feet = world.foot_states()
     for foot in feet.values():
         np.testing.assert_array_equal(np.concatenate([
@@ -356,14 +391,16 @@ def push_and_watch(w: SkateWorld, force, push_s: float, watch_s: float) -> dict:
             'tilt': tilt}
 
 
-def test_grip_sideways_push_below_the_limit_does_not_slide_the_skates(world):
+def test_grip_sideways_push_below_the_limit_does_not_slide_the_skates(ideal_world):
     """
     A sideways push of 0.2·μ_f·M_t·g for 0.3 s moves neither skate by 5 mm.
 
     0.2, not 0.3: a sideways push at the torso tips the standing skater (stance 9 cm,
     centre of mass 0.26 m high) at about 5 N ≈ 0.24·μ_f·M_t·g, long before its skates
-    could slide; a grip test must stay below that.
+    could slide; a grip test must stay below that. It checks the physics (Coulomb grip),
+    not the sensor model: ideal sensors.
     """
+    world = ideal_world
     settle(world, 0.5)
     push = 0.2 * world.robot.mu_f * weight(world)
     r = push_and_watch(world, [0.0, push, 0.0], 0.3, 0.6)
@@ -406,7 +443,8 @@ def test_grip_low_friction_holds_below_mu_f_n_and_slides_above(low_mu_world):
 
     While both skates slide sideways the floor's horizontal force is μ_f·N (Coulomb,
     saturated), never more; once the skater stops, the floor has taken back the push's
-    whole impulse.
+    whole impulse. It checks the physics, not the sensor model: ``low_mu_world``'s
+    sensors are ideal.
     """
     w = low_mu_world
     capacity = w.robot.mu_f * weight(w)
