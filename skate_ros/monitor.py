@@ -30,6 +30,7 @@ from skate_ros.gait.balance import LowPass
 from skate_ros.gait.kinematics import LegFrames, LegKinematics
 from skate_ros.model import agreement, consistent_y_ddot, ModelConstants, paper_terms
 from skate_ros.robot import Robot, SIDES
+from skate_ros.sensors import sensor_spec
 
 THETA_DDOT_CUTOFF_HZ = 10.0
 KEEP_SAMPLES = 1024     # observe_readouts' samples evaluated in one batch, at most
@@ -54,7 +55,7 @@ def ground_angle(u: Sequence[float], v: Sequence[float]) -> float:
     """Return the angle [rad] in [0, π/2] between the horizontal parts of two lines u, v."""
     ax, ay, bx, by = float(u[0]), float(u[1]), float(v[0]), float(v[1])
     na, nb = math.hypot(ax, ay), math.hypot(bx, by)
-    if na < 1e-9 or nb < 1e-9:
+    if not (na >= 1e-9 and nb >= 1e-9):     # a line too short, or NaN: no angle
         return math.nan
     return math.acos(min(1.0, abs(ax * bx + ay * by) / (na * nb)))
 
@@ -84,6 +85,11 @@ class Eq17Monitor:
         self.consts = model_constants(robot)
         self.kin = kin or LegKinematics(robot)
         self.dt = dt
+        # Below this horizontal force [N] nothing pushes (α is NaN): four times the noise of
+        # a force read in the plane by the skate's F/T sensor (two axes), at least 1 mN.
+        sensors = sensor_spec(robot.config.raw, robot.config.path.name)
+        self.push_force_min_n = max(1e-3, 4.0 * math.sqrt(2.0) * sensors.noise_scale
+                                    * sensors.wrench_force_noise_n)
         self._leg_names = (robot.leg_joints('left'), robot.leg_joints('right'))
         self.reset()
 
@@ -143,7 +149,8 @@ class Eq17Monitor:
         if push:
             f = foot_forces[push]
             f_p = math.hypot(float(f[0]), float(f[1]))
-            alpha = ground_angle(f, skate_axes[push]) if f_p > 1e-3 else math.nan
+            alpha = ground_angle(f, skate_axes[push]) if f_p > self.push_force_min_n \
+                else math.nan
             beta = ground_angle(skate_axes[push], (tx, ty))
         else:
             f_p, alpha, beta = 0.0, math.nan, math.nan
@@ -236,7 +243,8 @@ class Eq17Monitor:
               + 2 * (qy * qz - qx * qw) * fz)
         px, py = np.where(right, rfx, lfx), np.where(right, rfy, lfy)
         f_p = np.where(push, np.hypot(px, py), 0.0)
-        alpha = np.where(push & (f_p > 1e-3), _ground_angles(px, py, ax, ay), np.nan)
+        alpha = np.where(push & (f_p > self.push_force_min_n), _ground_angles(px, py, ax, ay),
+                         np.nan)
         beta = np.where(push, _ground_angles(ax, ay, tx, ty), np.nan)
         # θ̈: each skate's mean wheel rate differenced against its own last one.
         rate_l, rate_r = 0.5 * (lw0 + lw1), 0.5 * (rw0 + rw1)

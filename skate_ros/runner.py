@@ -227,7 +227,11 @@ class SkateRun:
         w.reset(perturbation=perturbation(o.seed), seed=o.seed)
         self.gait.reset()
         self.monitor.reset()
-        self.n_ticks = int(round(o.duration_s / (self.steps_per_tick * w.dt)))
+        duration = o.duration_s
+        if o.scenario == 'paper':
+            # The paper's 5 s are the strokes': the calibration's standing comes first.
+            duration += self.gait.attitude.start_s
+        self.n_ticks = int(round(duration / (self.steps_per_tick * w.dt)))
         self._every = max(1, self.n_ticks // o.frames) if o.frames else 1
         names = list(BASE_COLUMNS)
         for n in self.joint_names:

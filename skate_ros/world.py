@@ -215,8 +215,10 @@ class SkateWorld:
     def _reset_sensors(self, seed: int) -> None:
         """Start the sensor models afresh: new turn-on biases, empty delay lines."""
         spec = self.sensors
-        self._rng = random.Random(f'skate_ros sensors {seed}')
-        self._imu_model = ImuModel(spec, self._rng)
+        # One stream per sensor: how often one is read changes no other's readings.
+        self._imu_model = ImuModel(spec, random.Random(f'skate_ros imu {seed}'))
+        self._load_rng = random.Random(f'skate_ros loads {seed}')
+        self._wrench_rng = random.Random(f'skate_ros wrenches {seed}')
         self._joint_step = joint_step_rad(spec)
         self._wheel_step = wheel_step_rad(spec)
         self._joint_delay = int(round(spec.joint_latency_s / self.dt))
@@ -396,8 +398,8 @@ class SkateWorld:
             left, right = self._normal_loads()
             sigma = self._force_sigma
             if sigma:
-                left += self._rng.gauss(0.0, sigma)
-                right += self._rng.gauss(0.0, sigma)
+                left += self._load_rng.gauss(0.0, sigma)
+                right += self._load_rng.gauss(0.0, sigma)
             self._odom.update_counts(dt, self._wheel_angles(states), (left, right),
                                      float(self._imu_now.angular_velocity[2]))
         self.time_s = self.steps * dt
@@ -516,7 +518,7 @@ class SkateWorld:
         last step's count of contact points that touch (separation ≤ ``TOUCH_M``).
         """
         c = self._cid
-        rng, fs, ts = self._rng, self._force_sigma, self._torque_sigma
+        rng, fs, ts = self._wrench_rng, self._force_sigma, self._torque_sigma
         if self._contact_window == 0:
             self._normal_loads()        # no step since the last read: this instant's contact
         inv = 1.0 / self._contact_window

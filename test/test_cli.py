@@ -73,7 +73,7 @@ def _check_summary(data: dict) -> None:
 def _bad_config(tmp_path: Path) -> Path:
     """Write a copy of the default config whose μ_f is out of range."""
     text = (ROOT / 'config' / 'skater.yaml').read_text()
-    bad, n = re.subn(r'(?m)^(\s*mu_f:\s*)[^\s#]+', r'\g<1>-1.0', text)
+    bad, n = re.subn(r'(?m)^(  mu_f:\s*)[^\s#]+', r'\g<1>-1.0', text)   # world.mu_f
     assert n == 1
     path = tmp_path / 'bad_skater.yaml'
     path.write_text(bad)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from skate_ros.config import ConfigError
+from skate_ros.gait.attitude import AttitudeEstimator
 from skate_ros.gait.kinematics import LegKinematics
 from skate_ros.gait.params import balance_params, gait_params, with_changes
 from skate_ros.gait.paths import d_offset
@@ -133,9 +134,10 @@ def _mirror(q):
 
 def test_steps_4_to_6_mirror_steps_1_to_3(robot, standing_inputs):
     imu, joints, forces = standing_inputs
-    # A symmetric standing input: both skates loaded alike, torso level.
+    # A symmetric standing input: both skates loaded alike, torso level and still.
     forces = {'left': 21.7, 'right': 21.7}
-    imu = replace(imu, orientation=np.array([0.0, 0.0, 0.0, 1.0]))
+    imu = replace(imu, angular_velocity=np.zeros(3),
+                  linear_acceleration=np.array([0.0, 0.0, 9.81]))
     q = joints.positions.copy()
     q[6:12] = _mirror(q[0:6])
     joints = replace(joints, positions=q)
@@ -146,6 +148,8 @@ def test_steps_4_to_6_mirror_steps_1_to_3(robot, standing_inputs):
     for frac in (0.1, 0.3, 0.5, 0.7, 0.9):
         first = DShapeGait(robot, params)
         second = DShapeGait(robot, params)
+        for gait in (first, second):
+            gait.use_stored_calibration()      # the strokes from time 0, no standing still
         a = first.command(frac * period, imu, joints, forces, 0.0)
         b = second.command((1 + frac) * period, imu, joints, forces, 0.0)
         assert b.phase.step == a.phase.step + 3
@@ -189,6 +193,7 @@ def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
     gait = DShapeGait(robot, with_changes(base.params, start_ramp_s=0.0, crouch_time_s=0.0,
                                           stroke_period_fast_s=0.0),
                       replace(base.balance, push_hold_share=hold_share))
+    gait.use_stored_calibration()       # the strokes from time 0, no standing still
     starts, cmd, t = [], None, 0.0
     while t < 4 * (gait.params.stroke_period_s + gait.balance.push_hold_max_s) + 0.1:
         forces = {'left': 21.5, 'right': 21.5}
@@ -310,8 +315,9 @@ def test_paper_scenario_skates_forward_without_falling():
     """
     summary, _ = run_skating(RunOptions(duration_s=5.0, scenario='paper'))
     assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
-    assert summary['sim_time_s'] == pytest.approx(5.0)
+    # The 5 s of strokes follow the IMU's calibration, standing still.
+    assert summary['sim_time_s'] == pytest.approx(5.0 + AttitudeEstimator(0.005, 9.81).start_s)
     assert summary['distance_m'] > 0.15
     p = gait_params(load_robot().config.raw)
-    planned_air = 4 * (1.0 - p.ground_fraction) * p.stroke_period_s / 5.0  # 4 returns
+    planned_air = 4 * (1.0 - p.ground_fraction) * p.stroke_period_s / summary['sim_time_s']
     assert summary['air_fraction'] > 0.5 * planned_air

@@ -288,7 +288,7 @@ def test_malformed_yaml_is_refused(tmp_path):
 
 
 @pytest.mark.parametrize('pattern, repl, field', [
-    (r'(?m)^\s*mu_f:.*\n', '', 'world.mu_f'),
+    (r'(?m)^  mu_f:.*\n', '', 'world.mu_f'),
     (r'mu_f: 0\.5', 'mu_f: -0.5', 'world.mu_f'),
     (r'mu_f: 0\.5', 'mu_f: 0.0', 'world.mu_f'),
     (r'mu_f: 0\.5', 'mu_f: .nan', 'world.mu_f'),

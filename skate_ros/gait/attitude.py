@@ -149,6 +149,21 @@ class AttitudeEstimator:
             self._finish()
         return self.calibrated
 
+    def use_stored(self, gyro_bias: Sequence[float] = (0.0, 0.0, 0.0),
+                   correction: Optional[np.ndarray] = None,
+                   level: Sequence[float] = (0.0, 0.0, 1.0)) -> None:
+        """
+        Take a stored calibration instead of standing still for one: start at once.
+
+        A robot may keep its calibration from an earlier start; the default is the ideal
+        part's (no bias, no tilt). Unit tests of the gait's plan use it.
+
+        :param level: the floor's normal in the torso now (the attitude starts there).
+        """
+        self.gyro_bias = np.array(gyro_bias, dtype=float)
+        self.correction = np.eye(3) if correction is None else np.array(correction, float)
+        self._start_ahrs(np.asarray(level, dtype=float) / np.linalg.norm(level))
+
     def _finish(self) -> None:
         n = self._n
         accel = self._accel_sum / n
@@ -165,6 +180,10 @@ class AttitudeEstimator:
         dn = self._level_last - self._level_first
         rate = np.array((dn[1] / span, -dn[0] / span, 0.0))
         self.gyro_bias = self._gyro_sum / n - self.correction.T @ rate
+        self._start_ahrs(level)
+
+    def _start_ahrs(self, level: np.ndarray) -> None:
+        """Start the AHRS at the attitude whose floor normal is ``level``, heading 0."""
         self.tilt_correction_rad = math.acos(min(1.0, (np.trace(self.correction) - 1.0) / 2.0))
         settings = imufusion.AhrsSettings()
         settings.convention = imufusion.CONVENTION_NWU

@@ -45,6 +45,8 @@ DOUBLE_SUPPORT_SHARE = 0.1
 ROLL_TRIM_RATE = 0.02
 #: ... within this of the estimated level [rad] (mounting tolerances are 0.5-1.5 deg).
 ROLL_TRIM_LIMIT = math.radians(2.5)
+#: ... from a heading error clipped to this [rad].
+TRIM_ERROR_MAX = 0.1
 
 
 class GaitCommand(NamedTuple):
@@ -94,6 +96,9 @@ class DShapeGait:
         """Start again from standing at time 0 (calibrating the IMU again first)."""
         self.attitude = AttitudeEstimator(self.dt, self.robot.gravity_mps2)
         self._start_s = None        # when the strokes' clock started [s]; None: calibrating
+        if getattr(self, '_stored_calibration', False):
+            self.attitude.use_stored()
+            self._start_s = 0.0
         self._roll_trim = 0.0
         self.tilt = TiltCompensation(self.balance, self.dt)
         self.load = LoadSharing(self.balance, self.dt)
@@ -243,7 +248,7 @@ class DShapeGait:
             # A glide (above the target speed, or disabled): both skates stay down and the
             # balance loops run as in double support, though the clock runs on.
             ph = ph._replace(in_air=False, ground_phase=1.0, air_phase=0.0)
-        sense = self._sense(imu, joints, ph, dt, foot_forces)
+        sense = self._sense(time_s, imu, joints, ph, dt, foot_forces)
         self._land_rel = self._steer_heading(time_s, sense.yaw, speed_mps)
         c_target = self._plan_com(ph, scale)
         feet, yaws, splay, delta = self._place_feet(time_s, ph, scale, sense, c_target,
@@ -256,6 +261,16 @@ class DShapeGait:
                            capture_inside_m=self._capture_inside, holding=self._holding,
                            push_held=self._push_holding,
                            roll_rad=sense.roll, heading_rad=self._heading)
+
+    def use_stored_calibration(self) -> None:
+        """
+        Start without standing still to calibrate: the ideal part's calibration, kept.
+
+        The strokes' clock then starts at time 0 (this reset and every later one). For
+        the plan's unit tests and for ideal sensors; a real part needs its calibration.
+        """
+        self._stored_calibration = True
+        self.reset()
 
     def _calibrate(self, time_s: float, imu: ImuSample, joints: JointReadout,
                    foot_forces: Mapping[str, float]) -> Optional[GaitCommand]:
@@ -380,7 +395,7 @@ class DShapeGait:
             self._stroke_params = replace(p, stroke_period_s=period)
             self._clock_rate = p.stroke_period_s / period
 
-    def _sense(self, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
+    def _sense(self, time_s: float, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
                dt: float, foot_forces: Mapping[str, float]) -> '_Sensed':
         """
         Estimate from the IMU and the encoders: attitude, the CoM and how it moves.
@@ -399,7 +414,13 @@ class DShapeGait:
         # into a roll trim takes out any such constant lean (not while turning, where the
         # heading leads on purpose).
         if self._yaw is not None and not self._turning:
-            self._roll_trim += ROLL_TRIM_RATE * (self._heading - self._yaw) * dt
+            # Learned once the skater is under way (over a second start_ramp_s, as turns are
+            # let in), on the error clipped: the start's heading swing (10-15 deg) is the
+            # heading loop's to take out, not a lean's.
+            p = self.params
+            fade = smoothstep(time_s / p.start_ramp_s - 1.0) if p.start_ramp_s > 0.0 else 1.0
+            err = min(max(self._heading - self._yaw, -TRIM_ERROR_MAX), TRIM_ERROR_MAX)
+            self._roll_trim += ROLL_TRIM_RATE * fade * err * dt
             self._roll_trim = min(max(self._roll_trim, -ROLL_TRIM_LIMIT), ROLL_TRIM_LIMIT)
         roll -= self._roll_trim
         (p00, p01, p02), (p10, p11, p12), _ = self.tilt.update_rows(roll, pitch, ph.in_air)
