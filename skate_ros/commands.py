@@ -36,11 +36,11 @@ def add_run_parser(sub: argparse._SubParsersAction) -> None:
                    help="seed of the small initial perturbation (0: none), the sensors' "
                         'noise and biases and, with --randomize, the world')
     p.add_argument('--randomize', nargs='?', const='nominal', default=None, metavar='BAND',
-                   help="draw the world (floor, payload, slope, sensor errors) from the "
+                   help='draw the world (floor, payload, slope, sensor errors) from the '
                         "YAML's randomize band BAND with --seed (default band: nominal; "
                         'also: wide)')
     p.add_argument('--ideal-sensors', action='store_true',
-                   help="sensors without noise, bias, mounting error or delay (default: "
+                   help='sensors without noise, bias, mounting error or delay (default: '
                         "the YAML's realistic sensors: section)")
     p.add_argument('--gui', action='store_true', help='show the pybullet GUI')
     p.add_argument('--out', metavar='DIR', default=None,

@@ -226,6 +226,12 @@ class SkateWorld:
         if self._joint_delay:
             self._joint_line.append(self._read_joints())
         self._imu_delay_s = spec.imu_latency_s
+        # The part samples on the controller's clock (a SYNC input): each sample ends its
+        # latency (in whole physics steps) before a multiple of its period, so it is
+        # delivered on that multiple. Sampled on a free clock, the samples arrived a
+        # control tick late, and the turns of 0.3 rad/s made 42-80 deg instead of 110-127.
+        self._imu_delay_steps = int(round(self._imu_delay_s / self.dt))
+        self._imu_lead = self._imu_delay_steps % self._imu_steps
         self._imu_line: Deque[tuple] = deque()
         self._imu_sum_w = [0.0, 0.0, 0.0]
         self._imu_count = 0
@@ -411,12 +417,13 @@ class SkateWorld:
         s[1] += ang[1]
         s[2] += ang[2]
         self._imu_count += 1
-        if self._imu_count == self._imu_steps:
+        if (self.steps + self._imu_lead) % self._imu_steps == 0:
             v0, v1 = self._imu_v0, self._v_last
             orn = pb.getBasePositionAndOrientation(self.body, physicsClientId=self._cid)[1]
             sample = self._imu_reading(orn, s, (v1[0] - v0[0], v1[1] - v0[1], v1[2] - v0[2]),
                                        self._imu_count * self.dt)
-            self._imu_line.append((self.time_s + self._imu_delay_s - 1e-9, sample))
+            self._imu_line.append((self.time_s + self._imu_delay_steps * self.dt - 1e-9,
+                                   sample))
             self._imu_sum_w = [0.0, 0.0, 0.0]
             self._imu_count = 0
             self._imu_v0 = v1

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from skate_ros.config import ConfigError
-from skate_ros.gait.attitude import AttitudeEstimator
+from skate_ros.gait.attitude import START_S
 from skate_ros.gait.kinematics import LegKinematics
 from skate_ros.gait.params import balance_params, gait_params, with_changes
 from skate_ros.gait.paths import d_offset
@@ -316,7 +316,7 @@ def test_paper_scenario_skates_forward_without_falling():
     summary, _ = run_skating(RunOptions(duration_s=5.0, scenario='paper'))
     assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
     # The 5 s of strokes follow the IMU's calibration, standing still.
-    assert summary['sim_time_s'] == pytest.approx(5.0 + AttitudeEstimator(0.005, 9.81).start_s)
+    assert summary['sim_time_s'] == pytest.approx(5.0 + START_S)
     assert summary['distance_m'] > 0.15
     p = gait_params(load_robot().config.raw)
     planned_air = 4 * (1.0 - p.ground_fraction) * p.stroke_period_s / summary['sim_time_s']

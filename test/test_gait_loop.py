@@ -38,13 +38,20 @@ def joints(robot):
 
 
 def imu_at(t):
-    """Return an IMU sample whose roll sways 0.08 rad at 3 Hz and pitch tilts 0.05 rad."""
-    roll, pitch = 0.08 * math.sin(2 * math.pi * 3.0 * t), 0.05
-    cr, sr, cp, sp = math.cos(roll / 2), math.sin(roll / 2), math.cos(pitch / 2), \
-        math.sin(pitch / 2)
-    q = np.array([sr * cp, cr * sp, -sr * sp, cr * cp])
-    return ImuSample(stamp_s=t, orientation=q, angular_velocity=np.zeros(3),
-                     linear_acceleration=np.array([0.0, 0.0, 9.81]), accel_window_s=0.0)
+    """
+    Return a raw IMU sample of a torso whose roll sways 0.08 rad at 3 Hz, pitched 0.05 rad.
+
+    The gyro reads the roll's rate, the accelerometer gravity in the tilted torso; the
+    part reports no orientation (NaN), as sim_node's.
+    """
+    w = 2 * math.pi * 3.0
+    roll, pitch = 0.08 * math.sin(w * t), 0.05
+    g = 9.81
+    accel = np.array([-g * math.sin(pitch), g * math.sin(roll) * math.cos(pitch),
+                      g * math.cos(roll) * math.cos(pitch)])
+    return ImuSample(stamp_s=t, orientation=np.full(4, np.nan),
+                     angular_velocity=np.array([0.08 * w * math.cos(w * t), 0.0, 0.0]),
+                     linear_acceleration=accel, accel_window_s=0.005)
 
 
 def feed(loop, joints, stamps):

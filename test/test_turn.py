@@ -4,6 +4,7 @@ import math
 
 import pytest
 
+from skate_ros.gait.attitude import START_S
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot import load_robot
 from skate_ros.runner import run_skating, RunOptions, SkateRun
@@ -19,8 +20,9 @@ def robot():
 def test_a_yaw_rate_turns_the_skater_that_way_without_a_fall(rate, seed):
     # From rest at the default speed, asked for 0.3 rad/s from the start: the turn is
     # taken in once the strokes are full-size (from start_ramp_s, 2 s); it must turn at
-    # least 45° that way in 14 s, and not fall.
-    summary, _ = run_skating(RunOptions(duration_s=14.0, seed=seed,
+    # least 45° that way in 14 s of skating (after the IMU's calibration, standing), and
+    # not fall.
+    summary, _ = run_skating(RunOptions(duration_s=14.0 + START_S, seed=seed,
                                         target_yaw_rate_radps=rate))
     assert not summary['fell'], summary['fell_at_s']
     assert math.copysign(1.0, rate) * summary['heading_change_deg'] >= 45.0, summary
@@ -219,7 +221,10 @@ def test_asked_for_0_3_rad_s_at_0_4_m_s_it_turns_90_degrees_in_the_time_the_rate
     # Issue 11's goal on two of bench_turn's runs (turning right, asked at turn_at): 90°
     # within ±15 % of (π/2) / 0.3 = 5.24 s, with no fall. With the landings of before
     # (limit 0.27 rad, no lead) seed 1 took 9.5-10.8 s; seed 13 took 6.38 s before the
-    # lead and the torso's turn grew at slow targets (balance.turn_slow_boost).
+    # lead and the torso's turn grew at slow targets (balance.turn_slow_boost). The times
+    # are the gait's (the strokes start after the IMU's calibration, standing): the same
+    # points of the stroke as the bench's runs.
+    turn_at += START_S
     trial = turn_trial(seed, 0.4, -0.3, turn_at, turn_at + 6.5)
     fell_at, t90 = trial.fell_at, trial.t90
     assert fell_at is None, fell_at
@@ -231,7 +236,7 @@ def test_turning_at_0_6_m_s_the_outer_skate_does_not_throw_the_skater_over():
     # Seed 0 turning left at 0.6 m/s (bench_turn's run): with the same landings but the
     # outer skate's not limited by its sideways shove (turn_outer_shove_mps 0), it fell
     # at 11.45 s, 1.45 s into the turn.
-    trial = turn_trial(0, 0.6, 0.3, 10.0, 17.0)
+    trial = turn_trial(0, 0.6, 0.3, 10.0 + START_S, 17.0 + START_S)
     fell_at, t90 = trial.fell_at, trial.t90
     assert fell_at is None, fell_at
     assert t90 is not None and t90 <= 6.5, t90

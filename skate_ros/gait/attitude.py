@@ -42,6 +42,8 @@ SETTLE_S = 0.2
 #: The calibration's averaging window [s]: the gyro's bias to about
 #: noise density / sqrt(window) (4e-4 rad/s for the BMI088 class).
 CALIBRATION_S = 0.5
+#: How long [s] the skater stands still for the calibration before its first stroke.
+START_S = SETTLE_S + CALIBRATION_S
 #: The AHRS's gain (imufusion's default): how fast its gravity reference (the wheels'
 #: floor normal in double support) pulls the attitude; in single support the gyro alone.
 AHRS_GAIN = 0.1
@@ -109,7 +111,7 @@ class AttitudeEstimator:
     @property
     def start_s(self) -> float:
         """Return how long [s] the skater stands still for the calibration."""
-        return SETTLE_S + CALIBRATION_S
+        return START_S
 
     def reset(self) -> None:
         """Forget the calibration and the attitude: calibrate again from the next tick."""
