@@ -79,10 +79,13 @@ setup(
         'PyYAML>=5.4',
         'matplotlib>=3.5',
         'cma>=4.0',          # skate tune: CMA-ES
+        'imufusion>=1.3',    # the controller's attitude (AHRS); see skate_ros/gait/attitude.py
     ],
     extras_require={
         # skate tune --ray-address: evaluate on a Ray cluster
         'cluster': ['ray>=2.9'],
+        # bench/bench_attitude.py: imufusion against the ahrs package's filters
+        'bench': ['ahrs>=0.4'],
         'test': [
             'pytest',
             'flake8',

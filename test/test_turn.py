@@ -85,13 +85,14 @@ def test_the_outer_skate_lands_with_a_share_of_the_lead(robot, standing_inputs):
 
 def test_a_turn_that_ends_is_completed_and_the_new_heading_held():
     # Asked for 0.3 rad/s from 8 s to 11 s (0.9 rad, 52°): the skater turns slower than
-    # that, then catches up with the heading it was asked for and holds it.
-    run = SkateRun(RunOptions(duration_s=20.0, seed=1))
+    # that, then catches up with the heading it was asked for and holds it. Times of the
+    # gait's clock (its strokes start after the IMU's calibration, standing).
+    run = SkateRun(RunOptions(duration_s=20.0 + START_S, seed=1))
     try:
         run.start()
         times, headings = [], []
         while True:
-            t = run.world.time_s
+            t = run.world.time_s - START_S
             run.gait.target_yaw_rate_radps = 0.3 if 8.0 <= t < 11.0 else 0.0
             if not run.tick():
                 break

@@ -17,13 +17,18 @@ needs, as a legged robot does:
 2. **Fusion**: every reading is corrected by the learned bias and tilt, then fed to
    imufusion's AHRS (x-io Technologies' Fusion: a complementary filter of the Madgwick
    family, in C, with acceleration rejection), started at the calibrated level and
-   heading 0 (the start heading is odom's x axis). Skating, the torso accelerates
-   sideways by about 1 m/s² each stroke; the filter's low :data:`AHRS_GAIN` and its
-   rejection of readings far from gravity keep that out of the attitude.
+   heading 0 (the start heading is odom's x axis). Its gravity reference is not the
+   accelerometer while skating: the torso accelerates sideways by about 1 m/s² each
+   stroke, and the accelerometer's mean direction came out some 0.5-1 deg off. In double
+   support (both skates down and loaded, 84 % of a stroke) it is the floor's normal from
+   the four wheels (:func:`floor_normal`); in single support the filter runs on the gyro
+   alone (it is fed its own gravity estimate, so it corrects nothing).
 
-Why imufusion and not ``ahrs`` (Madgwick, Mahony, EKF in numpy): one update costs about
-1 µs against 14-20 µs (measured in bench/bench_attitude.py), it rejects accelerations,
-and it is kept by the sensor's maker. Angles in rad, the torso frame (base_link, REP 103).
+Why imufusion and not ``ahrs`` (Madgwick, Mahony, EKF in numpy): replayed on the same
+skating stream (bench/bench_attitude.py) they are about as accurate (roll RMS 0.04-0.08
+deg at their default gains), and imufusion's update (in C) costs 17-27 times less: a
+controller's loop budget is better spent elsewhere. It is kept by a sensor maker (x-io
+Technologies). Angles in rad, the torso frame (base_link, REP 103).
 """
 
 import math
@@ -46,7 +51,9 @@ CALIBRATION_S = 0.5
 START_S = SETTLE_S + CALIBRATION_S
 #: The AHRS's gain (imufusion's default): how fast its gravity reference (the wheels'
 #: floor normal in double support) pulls the attitude; in single support the gyro alone.
-AHRS_GAIN = 0.1
+#: Replayed on a skating run's stream (bench/bench_attitude.py), 0.5 gives a roll RMS
+#: error of 0.08 deg, 0.1 of 0.20 deg; 30 s runs held 1.0 m/s on either.
+AHRS_GAIN = 0.5
 #: imufusion ignores an accelerometer reading further than this from its gravity [deg].
 ACCEL_REJECTION_DEG = 10.0
 
