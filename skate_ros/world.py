@@ -207,6 +207,7 @@ class SkateWorld:
         self._contact_window = 0.0
         self._last_points = None
         self._torso = None
+        self._feet = None           # (steps, the last foot readings)
         self._odom = OdometryIntegrator(self.robot.wheel_radius_m,
                                         speed_window_steps=self._imu_steps)
         self._odom.start(self._wheel_angles(pb.getJointStates(
@@ -523,7 +524,11 @@ class SkateWorld:
         previous call (the contact of one step, read alone, is a biased sample: the first
         step after a new servo target carries most of its correction); ``contacts`` is the
         last step's count of contact points that touch (separation ≤ ``TOUCH_M``).
+        Read again with no step between, the sensors give the same reading (the sim's time
+        stands still: a paused sim_node republishes one sample).
         """
+        if self._feet is not None and self._feet[0] == self.steps:
+            return self._feet[1]
         c = self._cid
         rng, fs, ts = self._wrench_rng, self._force_sigma, self._torque_sigma
         if self._contact_window == 0:
@@ -563,6 +568,7 @@ class SkateWorld:
                 s, wrench + cop + foot[4] + orn + (ux, uy, uz),
                 counts[k], math.atan2(uy, ux), min(front[0][2], rear[0][2]) - radius,
                 (wheel_rates[2 * k][1], wheel_rates[2 * k + 1][1]))
+        self._feet = (self.steps, out)
         return out
 
     def odometry(self) -> WheelOdometry:

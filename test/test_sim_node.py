@@ -48,8 +48,10 @@ import yaml  # noqa: E402
 
 from ros_listener import interface_mismatches, stamp_rate_hz, TopicListener  # noqa: E402, I100
 from skate_ros.interface import SIM_NODE  # noqa: E402
+from skate_ros.nodes import conversions as cv  # noqa: E402
 from skate_ros.robot import load_robot  # noqa: E402
 from skate_ros.sample import SampleLayout  # noqa: E402
+from skate_ros.sensors import sensor_spec  # noqa: E402
 
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {
@@ -159,13 +161,14 @@ class TestSimNode(TopicListener, unittest.TestCase):
         self.assertEqual((truth.header.frame_id, truth.child_frame_id), ('odom', 'base_link'))
         imu = self.wait_for('/imu/data')
         self.assertEqual(imu.header.frame_id, 'imu_link')
-        for cov in (imu.orientation_covariance, imu.angular_velocity_covariance,
-                    imu.linear_acceleration_covariance):
-            self.assertTrue(all(cov[4 * i] > 0 for i in range(3)))
-            self.assertNotEqual(cov[0], -1.0)
-        q = imu.orientation
-        self.assertAlmostEqual(math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2), 1.0,
-                               places=6)
+        # A raw IMU (REP 145): no orientation estimate, its covariance's first element -1;
+        # the rates' and accelerations' covariances the part's noise and bias (config).
+        self.assertEqual(imu.orientation_covariance[0], -1.0)
+        gyro, accel = cv.imu_variances(sensor_spec(load_robot().config.raw))
+        for cov, want in ((imu.angular_velocity_covariance, gyro),
+                          (imu.linear_acceleration_covariance, accel)):
+            np.testing.assert_allclose([cov[4 * i] for i in range(3)], want)
+            self.assertTrue(all(v > 0 for v in want))
         for side in ('left', 'right'):
             w = self.wait_for(f'/{side}_foot/wrench')
             self.assertEqual(w.header.frame_id, f'{side}_foot_link')
