@@ -122,7 +122,8 @@ ODOM = Topic('odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link', 
 TRUTH = Topic('ground_truth/odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link',
               SAMPLE_RATE, "the simulator's true torso pose and body-frame twist")
 IMU = Topic('imu/data', 'sensor_msgs/msg/Imu', 'sensor_data', 'imu_link', SAMPLE_RATE,
-            'torso attitude, gyro, specific force (mean since the last sample)')
+            'a raw IMU (BMI088 class, config sensors:): gyro and specific force, each the mean '
+            'over its 5 ms sample; no orientation (REP 145: orientation_covariance[0] -1)')
 WRENCHES = tuple(
     Topic(f'{side}_foot/wrench', 'geometry_msgs/msg/WrenchStamped', 'reliable',
           f'{side}_foot_link', SAMPLE_RATE,
