@@ -40,114 +40,66 @@ initial_pose:
   right_ankle_pitch: -0.45
 
 gait:
-  # The six-step D-shape skating gait (skate_ros/gait). Lengths [m], times [s], angles [rad].
-  # The values with six digits are those two `skate tune` studies found after the wheel
-  # contact was made one point (docs/contact.md; docs/tune.md has both studies).
-  control_rate_hz: 200.0       # gait and balance loop rate; physics_rate_hz / this is whole
-  stroke_period_s: 0.7         # one stroke = three steps of one leg; a cycle is two strokes
-  ground_fraction: 0.840215    # share of a stroke the pushing skate is on the floor, (0, 1)
-  push_width_m: 0.0700927      # how far the pushing skate is pushed out sideways
-  push_length_m: 0.0196521     # how far back (relative to the hip) it travels in the push
-  lift_height_m: 0.02          # wheel clearance at the top of the air return
-  hip_height_m: 0.180128       # hip joints above the floor (leg length 0.25 m): a crouch
-  stance_width_m: 0.085        # distance between the two skates' lines when together
-  splay_max_rad: 0.680404      # toe-out of the pushing skate from rest
-  splay_min_rad: 0.00290765    # least toe-out once the push moves (0: none; see gait.md)
-  speed_margin_mps: 0.35376    # splay is set so the push can reach measured speed + this
-  speed_margin_fast_mps: 0.24  # ... this from a measured speed of margin_fast_at_mps (a
-  margin_fast_from_mps: 0.8    #   smoothstep from margin_fast_from_mps [m/s]): turned out
-  margin_fast_at_mps: 1.0      #   further, the push drives harder at speed (docs/gait.md)
-  com_inside_m: 0.0471857      # CoM inside the stance skate's line when the other lifts
-  com_shift_fraction: 1.0      # share of the push over which the CoM crosses from the pushing
-                               # skate's side to com_inside_m inside the stance skate's, (0, 1]
-  start_ramp_s: 2.0            # the gait grows from standing to full strokes over this
-  crouch_time_s: 0.5           # ... and crouches from the standing pose to hip_height_m
-  push_scale_at_rest: 1.0      # each stroke's D is sized at its start: this share of full
-  push_full_speed_mps: 0.290906 #   size at rest, growing to full size at this speed [m/s]
-                               #   (1.0: full size from rest; see docs/gait.md)
-  # Speed loop (skate_ros/gait/speed.py): the strokes' effort (0..1) is
-  # speed_effort_gain times the error of the wheel odometry's speed (low-passed at
-  # speed_filter_hz; the splay follows that speed too) against the target, plus an integral of that error changing at
-  # speed_effort_rate per second at most (reached at an error of speed_band_mps). It
-  # scales how hard a stroke pushes (the splay's speed margin) and its D, down to a least
-  # size that grows with the target (set at each stroke's start): effort_min_scale of full
-  # size up to effort_min_target_mps, full size from effort_full_target_mps; at 0 the
-  # skater glides on both skates. At targets from effort_full_target_mps a stroke's effort
-  # differs from the last stroke's by at most effort_step_max (no limit up to
-  # effort_min_target_mps, the same smoothstep between; 1: no limit at all).
-  target_speed_mps: 1.0        # forward speed the strokes hold [m/s]; at an effort of 1
-                               # they reach about 1.08 (docs/gait.md)
-  speed_effort_gain: 4.0       # [s/m]
-  speed_band_mps: 0.1          # [m/s]
-  speed_effort_rate: 0.5       # [1/s]
-  # ... and from effort_full_target_mps (a smoothstep from effort_min_target_mps), where
-  # the effort no longer sizes the D, only its push: a larger proportional part and a
-  # slower integral, or the speed swings ±5 % over some 9 s (speed.py, docs/gait.md).
-  speed_effort_gain_fast: 8.0  # [s/m]
-  speed_effort_rate_fast: 0.2  # [1/s]
-  speed_filter_hz: 0.5         # [Hz]
-  effort_min_scale: 0.4        # [-]
-  effort_min_target_mps: 0.6   # [m/s]
-  effort_full_target_mps: 0.8  # [m/s]
-  effort_step_max: 1.0         # [-]
-  # Faster strokes for faster targets: a stroke lasts stroke_period_s for targets up to
-  # stroke_fast_from_mps and stroke_period_fast_s from stroke_fast_target_mps (a smoothstep
-  # between), set at each stroke's start; the D keeps its size, so it is pushed out faster
-  # and the splay stays wider at speed. 0: off, every stroke lasts stroke_period_s. Before
-  # a push waited for the stationary skate's load (balance.push_hold_share), 0.6 s strokes
-  # at 1.0 m/s fell 2 of 4 seeded 30 s runs; since, 0 of 20 seeded minutes (docs/gait.md).
-  # 0.5-0.55 s strokes were slower (0.47-0.59 m/s).
-  stroke_period_fast_s: 0.567079 # [s]
-  stroke_fast_from_mps: 0.8    # [m/s]
-  stroke_fast_target_mps: 1.0  # [m/s]
+  # The six-step D-shape skating gait (skate_ros/gait). Each comment: [unit] range: meaning,
+  # generated from skate_ros/gait/params.py (docs/parameters.md). Where behaviour changes
+  # with the speed it follows a law (skate_ros/gait/laws.py), not a schedule.
+  # -- loop
+  control_rate_hz: 200.0           # [Hz] [10, 2000]: gait and balance loop rate; physics_rate_hz / this is whole
+  # -- stroke
+  stroke_period_s: 0.7             # [s] (0, 10]: the longest stroke (three steps of one leg; a cycle is two): targets below the design speed use it
+  ground_fraction: 0.840215        # [-] (0, 1): share of a stroke the pushing skate is on the floor
+  push_width_m: 0.0700927          # [m] [0, 0.15]: how far the pushing skate is pushed out sideways (full D)
+  push_length_m: 0.0196521         # [m] [0, 0.1]: how far back, relative to the hip, it travels in the push
+  lift_height_m: 0.02              # [m] [0, 0.08]: wheel clearance at the top of the air return
+  hip_height_m: 0.180128           # [m] [0.05, 0.3]: hip joints above the floor while skating (the crouch)
+  stance_width_m: 0.085            # [m] [0.05, 0.3]: distance between the two skates' lines when together
+  start_ramp_s: 2.0                # [s] [0, 30]: the D grows from nothing to full size over this from rest
+  crouch_time_s: 0.5               # [s] [0, 30]: time to crouch from the standing pose to hip_height_m
+  # -- push
+  push_splay_rad: 0.14606          # [rad] (0, 1.2]: design toe-out: each stroke's period and least D are set so the mean outward push speed is tan(this) times the target speed
+  splay_max_rad: 0.680404          # [rad] [0, 1.2]: largest toe-out of the pushing skate (at low speed)
+  speed_margin_mps: 0.4            # [m/s] [0, 5]: speed the push aims above the measured at rest and full effort; it falls with the Froude number, (1 - v^2/(g L))
+  com_inside_m: 0.0471857          # [m] [-0.1, 0.1]: CoM inside the stance skate's line when the other lifts
+  # -- speed loop
+  target_speed_mps: 1.0            # [m/s] [0, 3]: forward speed the strokes hold (above it the skater glides)
+  speed_effort_gain: 4.0           # [s/m] [0, 100]: the strokes' effort (0..1) per m/s of speed error where the effort sizes the whole D; divided by the lever share where it does not
+  speed_effort_rate: 0.5           # [1/s] [0, 10]: fastest change of the effort's integral, times the lever share
+  speed_band_mps: 0.1              # [m/s] (0, 2]: speed error at which the effort's integral changes fastest
+  speed_filter_hz: 0.5             # [Hz] (0, 100]: low-pass on the odometry speed the loop feeds back and the splay follows
+  effort_min_scale: 0.4            # [-] [0, 1]: a stroke's least D at the least effort above 0, share of full size (more where the design toe-out needs it)
 
 balance:
-  # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py).
-  tilt_gain: 0.5               # see balance.py
-  single_support_roll_gain: 0.583604 # roll feedback in single support (foot under the lean)
-  tilt_filter_hz: 20.0         # low-pass on the measured tilt [Hz]
-  load_share_gain: 0.0          # off: the compliant wheels share the load by themselves
-  load_share_limit_m: 0.008    # largest leg-length difference the loop may use
-  capture_gain: 1.19947        # landing offset per capture-point offset [-]
-  heading_gain: 1.0            # rate the torso is turned back over its skate [1/s]; a
-                               # returning skate lands along the commanded heading
-  # Turning (a yaw-rate target: skate run --yaw-rate, /cmd_vel angular.z): the commanded
-  # heading integrates the rate, at most turn_lead_limit_rad ahead of the measured one;
-  # each returning skate is set down along it plus rate x turn_lead_s, at most
-  # turn_landing_limit_rad round from the torso (the outer skate of the turn with
-  # turn_outer_share of that, and turned by at most asin(turn_outer_shove_mps / v) at the
-  # odometry's speed v), and the torso is turned back over its skate at turn_heading_gain.
-  turn_heading_gain: 3.0       # [1/s]
-  turn_lead_limit_rad: 0.8     # [rad]
-  turn_lead_s: 1.5             # [s]
-  # For targets up to turn_slow_full_mps turn_lead_s and turn_heading_gain are
-  # turn_slow_boost times larger (1 from turn_slow_from_mps, a smoothstep between): a slow
-  # skater's heading follows a turned skate more slowly (docs/balance.md).
-  turn_slow_boost: 1.4         # [-] (1: off)
-  turn_slow_full_mps: 0.4      # [m/s]
-  turn_slow_from_mps: 0.5      # [m/s]
-  turn_landing_limit_rad: 0.55 # [rad]
-  turn_outer_share: 0.7        # [-]
-  turn_outer_shove_mps: 0.06   # [m/s] (0: no such limit)
-  # While turning, the pushing skate on the floor is turned toward the stationary skate's
-  # heading at this rate, not held along the heading it had: after a turned landing it
-  # pointed 0.3-0.4 rad further out than its splay, a plough that braked the turn.
-  turn_push_align_gain: 4.0    # [1/s] (0: the pushing skate holds its heading)
-  # The skater turns by its landings; gliding (the speed loop's effort at 0, above the
-  # target) it made none, and a turn asked then waited up to 1.5 s.
-  turn_effort_min: 0.2         # [-] least effort of a stroke while turning (0..1)
-  steer_limit_rad: 0.3         # largest steering angle of the stationary skate
-  lean_steer_gain: 0.5         # stance-skate steering per lateral CoM velocity [rad s/m]
-  lean_steer_speed_gain: 0.5   # ... plus this much per m/s of forward speed [rad s²/m²]
-  capture_min_m: 0.0140472     # lift off only with the CoM's capture point this far inside
-  capture_max_m: 0.0780641     #   the stationary skate's line, and at most this far [m]
-  max_wait_s: 0.5              # longest a lift-off waits for that [s]
-  # In mid-push (0.2-0.9 of the ground phase) the push waits while the stationary skate
-  # carries less than push_hold_share of the skates' load, at most push_hold_max_s a
-  # stroke: pushed on with the body wholly on the pushing skate, the push shoved it over
-  # the stationary skate at 0.3 m/s sideways (the falls at 0.8 m/s, docs/balance.md).
-  push_hold_share: 0.1         # [-] (0: the push never waits)
-  push_hold_max_s: 0.3         # [s]
-  push_hold_from_mps: 0.3      # [m/s] only for target speeds from this
-  fallen_tilt_rad: 0.6         # a run counts as fallen beyond this torso tilt
-  fallen_height_m: 0.25        # ... or with the torso origin below this height
+  # Feedback from the IMU, joint encoders and foot contact forces (skate_ros/gait/balance.py),
+  # the lift-off gates and the turn.
+  # -- tilt
+  tilt_gain: 0.5                   # [-] [0, 2]: share of the torso tilt the legs take out in double support
+  single_support_roll_gain: 0.583604 # [-] [-2, 4]: roll fed back in single support, the foot moved under the lean
+  tilt_filter_hz: 20.0             # [Hz] (0, 500]: low-pass on the measured tilt
+  # -- landing
+  capture_gain: 1.19947            # [-] [0, 3]: landing offset of a returning skate per capture-point offset
+  heading_gain: 1.0                # [1/s] [0, 20]: rate the torso is turned back over its skate
+  steer_limit_rad: 0.3             # [rad] [0, 0.8]: largest steering angle of the stationary skate
+  lean_steer_gain: 0.5             # [rad s/m] [0, 5]: stationary-skate steering per lateral CoM speed
+  lean_steer_speed_gain: 0.5       # [rad s^2/m^2] [0, 5]: ... plus this per m/s of forward speed
+  # -- lift-off
+  capture_min_m: 0.0140472         # [m] [-0.2, 0.2]: lift off only with the CoM's capture point this far inside the stationary skate's line
+  capture_max_m: 0.0780641         # [m] [-0.2, 0.3]: ... and at most this far
+  max_wait_s: 0.5                  # [s] [0, 2]: longest a lift-off waits for that
+  push_hold_share: 0.1             # [-] [0, 1]: in mid-push the push waits while the stationary skate carries less than this share of the load (0: never)
+  push_hold_max_s: 0.3             # [s] [0, 2]: longest a push waits for that, a stroke
+  # -- turn
+  turn_lead_limit_rad: 0.8         # [rad] [0, 1]: most the commanded heading leads the measured one
+  turn_lead_s: 1.5                 # [s] [0, 5]: a landing skate is set down along the heading this far ahead at the asked rate (at least; see turn_lead_m)
+  turn_lead_m: 0.84                # [m] [0, 5]: ... or as far ahead as the skater takes to roll this far at the target speed, if later; the torso then turns back over its skate faster by the same factor
+  turn_heading_gain: 3.0           # [1/s] [0, 20]: rate the torso is turned back over its skate while turning
+  turn_landing_limit_rad: 0.55     # [rad] [0, 1.2]: most a landing skate is set down turned from the torso
+  turn_outer_share: 0.7            # [-] [0, 1]: share of that lead the turn's outer skate lands with
+  turn_outer_shove_mps: 0.06       # [m/s] [0, 2]: most sideways speed v sin(landing turn) the turn's outer skate is set down with (0: no such limit)
+  turn_push_align_gain: 4.0        # [1/s] [0, 50]: rate the pushing skate is turned to the stationary one while turning (0: it holds its heading)
+  turn_effort_min: 0.2             # [-] [0, 1]: least effort (0..1) of a stroke while turning: a glide makes no landings, and the landings turn the skater
+
+fall:
+  # The rule a run is judged by (skate_ros.runner), not the controller's.
+  # -- fall
+  tilt_rad: 0.6                    # [rad] (0, 3.14159]: a run has fallen beyond this torso tilt
+  height_m: 0.25                   # [m] [0, 1]: ... or with the torso origin below this height

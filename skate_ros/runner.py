@@ -15,7 +15,7 @@ from typing import Callable, Dict, List, Optional, Sequence
 import numpy as np
 
 from skate_ros.course import COURSE, COURSE_DURATION_S
-from skate_ros.gait.params import with_changes
+from skate_ros.gait.params import fall_params, with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.monitor import Eq17Monitor
 from skate_ros.robot import load_robot, Robot
@@ -153,6 +153,8 @@ class SkateRun:
         self.options = options
         self.robot = robot or load_robot()
         self.gait = DShapeGait(self.robot)
+        # The fall rule the run is judged by (config section fall), not the controller's.
+        self.fall = fall_params(self.robot.config.raw, self.robot.config.path.name)
         if options.target_speed_mps is not None:
             self.gait = DShapeGait(self.robot, with_changes(
                 self.gait.params, '--speed', target_speed_mps=options.target_speed_mps))
@@ -261,8 +263,8 @@ class SkateRun:
             self._max_tilt = tilt
         if self.tick_index % self._every == 0:
             self._sample(w.time_s, torso, joints, feet, cmd, odom, legs, in_air, tilt)
-        b = g.balance
-        if (tilt > b.fallen_tilt_rad or torso.values[2] < b.fallen_height_m
+        fall = self.fall
+        if (tilt > fall.tilt_rad or torso.values[2] < fall.height_m
                 or w.other_contacts()):
             if self.fell_at is None:
                 self.fell_at = w.time_s

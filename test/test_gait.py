@@ -15,8 +15,8 @@ from skate_ros.robot import load_robot
 from skate_ros.runner import run_skating, RunOptions, SkateRun
 from skate_ros.world import SkateWorld
 
-# A run has fallen when the torso tilts beyond balance.fallen_tilt_rad (0.6 rad = 34°) or
-# its origin drops below balance.fallen_height_m (0.25 m; standing it is at 0.345 m), or a
+# A run has fallen when the torso tilts beyond fall.tilt_rad (0.6 rad = 34°) or
+# its origin drops below fall.height_m (0.25 m; standing it is at 0.345 m), or a
 # link other than the skates touches the floor (config/skater.yaml).
 
 
@@ -89,8 +89,9 @@ def test_planned_feet_do_not_jump_when_the_skates_swap_roles(robot):
     standing readout alone would hide the landing offset, which follows the CoM's
     sideways speed).
     """
-    # Strokes of stroke_period_s, as the sway is timed (not the fast targets' shorter ones).
-    gait = DShapeGait(robot, with_changes(DShapeGait(robot).params, stroke_period_fast_s=0.0))
+    # Strokes of stroke_period_s, as the sway is timed: a target below the design speed
+    # (laws.stroke_for; faster targets get shorter strokes).
+    gait = DShapeGait(robot, with_changes(DShapeGait(robot).params, target_speed_mps=0.6))
     p = gait.params
     readouts = _swaying_readouts(robot, gait)
     t, prev, jumps = p.start_ramp_s + p.stroke_period_s - 20 * gait.dt, None, []
@@ -187,7 +188,7 @@ def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
     imu, joints, _ = standing_inputs
     base = DShapeGait(robot)
     gait = DShapeGait(robot, with_changes(base.params, start_ramp_s=0.0, crouch_time_s=0.0,
-                                          stroke_period_fast_s=0.0),
+                                          target_speed_mps=0.6),
                       replace(base.balance, push_hold_share=hold_share))
     starts, cmd, t = [], None, 0.0
     while t < 4 * (gait.params.stroke_period_s + gait.balance.push_hold_max_s) + 0.1:
@@ -226,8 +227,8 @@ def test_a_push_waits_while_the_stationary_skate_is_unloaded(robot, params, stan
 
 @pytest.mark.parametrize('field, value', [
     ('stroke_period_s', -0.7), ('ground_fraction', 0.0), ('ground_fraction', 1.0),
-    ('ground_fraction', 1.5), ('push_width_m', float('nan')), ('com_shift_fraction', 0.0),
-    ('com_shift_fraction', 1.2)])
+    ('ground_fraction', 1.5), ('push_width_m', float('nan')), ('push_splay_rad', 0.0),
+    ('push_splay_rad', 1.5), ('no_such_knob', 1.0)])
 def test_bad_gait_parameters_are_refused_by_name(robot, field, value):
     raw = dict(robot.config.raw)
     raw['gait'] = dict(raw['gait'], **{field: value})

@@ -149,8 +149,8 @@ LIVE_CHANGES = [
     {'balance.tilt_gain': 1.2},
     {'balance.single_support_roll_gain': -0.5},
     {'balance.tilt_filter_hz': 2.0},
-    {'balance.load_share_gain': 0.5},
-    {'balance.load_share_gain': 0.5, 'balance.load_share_limit_m': 0.002},
+    {'gait.push_splay_rad': 0.2},
+    {'gait.speed_margin_mps': 0.3, 'balance.turn_lead_m': 0.5},
     {'gait.push_width_m': 0.05, 'balance.capture_gain': 0.5},
     {'gait.speed_effort_gain': 1.0},
     {'gait.speed_effort_rate': 0.1, 'gait.speed_effort_gain': 1.0},
@@ -178,50 +178,47 @@ def test_a_gait_retuned_live_answers_as_one_built_with_the_values(robot, joints,
 
 
 def test_a_live_change_keeps_the_loops_state(robot, joints):
-    """The tilt filter and the load-sharing integrator carry on (clamped to a new limit)."""
+    """The tilt filter carries on through a change of its cut-off."""
     dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
     gait = DShapeGait(robot)
-    retune(gait, {'balance.load_share_gain': 1.0})
     loop = GaitLoop(gait)
     feed(loop, joints, stamps(0.0, 1.0, dt))
-    filtered, delta = gait.tilt.filter.value.copy(), gait.load.delta
-    assert abs(delta) > 1e-4
-    retune(gait, {'balance.tilt_filter_hz': 5.0, 'balance.load_share_limit_m': 1e-4})
+    filtered = gait.tilt.filter.value.copy()
+    retune(gait, {'balance.tilt_filter_hz': 5.0})
     np.testing.assert_array_equal(gait.tilt.filter.value, filtered)
-    assert gait.load.delta == pytest.approx(math.copysign(1e-4, delta))
+    assert gait.tilt.filter.alpha == pytest.approx(1.0 - math.exp(-2.0 * math.pi * 5.0 * dt))
 
 
 def test_a_live_change_keeps_the_speed_loops_state(robot, joints):
-    """The speed loop's filtered speed and integral carry on through a gain change."""
+    """The speed loop's filtered speed, integral and lever carry on through a gain change."""
     dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
     gait = DShapeGait(robot)
     loop = GaitLoop(gait)
     feed(loop, joints, stamps(0.0, 1.0, dt))
     speed = gait.speed_loop
-    speed.integral = 0.3
+    speed.integral, speed.lever = 0.3, 0.6
     filtered = speed.filter.value
     retune(gait, {'gait.speed_effort_gain': 2.0, 'gait.speed_filter_hz': 1.0})
     assert gait.speed_loop is not speed and gait.speed_loop.gain == 2.0
     assert gait.speed_loop.filter.value == filtered
-    assert gait.speed_loop.integral == 0.3
-    retune(gait, {'gait.speed_effort_gain_fast': 6.0})
-    assert gait.speed_loop.gain_fast == 6.0
+    assert (gait.speed_loop.integral, gait.speed_loop.lever) == (0.3, 0.6)
 
 
 @pytest.mark.parametrize('changes, words', [
     ({'balance.tilt_gain': 5.0}, 'balance.tilt_gain'),
     ({'balance.tilt_filter_hz': 0.0}, 'balance.tilt_filter_hz'),
-    ({'gait.splay_min_rad': 1.0}, 'splay_min_rad'),
-    ({'gait.margin_fast_from_mps': 1.5}, 'margin_fast_from_mps'),
-    ({'balance.turn_slow_full_mps': 0.9}, 'turn_slow_full_mps'),
-    ({'gait.speed_effort_rate_fast': -1.0}, 'speed_effort_rate_fast'),
+    ({'balance.capture_min_m': 0.1}, 'capture_min_m'),
+    ({'gait.push_splay_rad': 0.0}, 'push_splay_rad'),
+    ({'balance.turn_lead_m': -1.0}, 'turn_lead_m'),
+    ({'gait.stroke_period_fast_s': 0.6}, 'stroke_period_fast_s'),
     ({'gait.push_width_m': 0.15, 'gait.hip_height_m': 0.3}, 'beyond the leg'),
     ({'gait.control_rate_hz': 100.0}, 'read-only'),
     ({'balance.no_such_gain': 1.0}, 'no_such_gain'),
 ])
 def test_a_refused_change_says_why_and_changes_nothing(robot, changes, words):
     gait = DShapeGait(robot)
-    params, balance, tilt, load = gait.params, gait.balance, gait.tilt, gait.load
+    params, balance, tilt, speed = gait.params, gait.balance, gait.tilt, gait.speed_loop
     with pytest.raises(ConfigError, match=words):
         retune(gait, changes)
-    assert (gait.params, gait.balance, gait.tilt, gait.load) == (params, balance, tilt, load)
+    after = (gait.params, gait.balance, gait.tilt, gait.speed_loop)
+    assert after == (params, balance, tilt, speed)

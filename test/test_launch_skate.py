@@ -368,7 +368,7 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
             lowest.append(self.latest('/ground_truth/odom').pose.pose.position.z)
             return self.sim_time() > t_reset + 3.0
         self.wait_until(three_seconds_on, 60.0, '3 s of sim time after the reset')
-        self.assertGreater(min(lowest), robot.config.raw['balance']['fallen_height_m'],
+        self.assertGreater(min(lowest), robot.config.raw['fall']['height_m'],
                            'the robot fell after ~/reset')
 
     def test_each_node_offers_what_its_interface_describes(self):

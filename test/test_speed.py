@@ -12,7 +12,7 @@ import pytest
 
 from skate_ros.cli import main
 from skate_ros.config import ConfigError
-from skate_ros.gait.params import with_changes
+from skate_ros.gait.laws import design_speed_mps, push_margin, stroke_for
 from skate_ros.gait.paths import FootOffset, push_splay
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
@@ -75,8 +75,9 @@ def test_at_the_default_target_the_speed_settles_and_does_not_swing(default_30s)
 
     With the slow targets' gains at the fast target the loop swung: seed 0's second means
     ran 0.95-1.04 m/s over 18-30 s, the last 5 s at 0.988 (the integral wound up on the
-    way, then overshot). With speed_effort_gain_fast and speed_effort_rate_fast it settles
-    by about 15 s (docs/gait.md).
+    way, then overshot). With the gains set by the effort's lever (laws.effort_lever: where
+    the D is full size only the push's margin is left to the effort) it settles by about
+    15 s (docs/gait.md).
     """
     summary, record = default_30s
     assert not summary['fell']
@@ -104,20 +105,27 @@ def test_thirty_seconds_asked_for_0_8_mps(seed):
     assert summary['air_fraction'] >= 0.1
 
 
-def test_the_least_stroke_grows_with_the_target():
-    """Strokes of effort_min_scale at the least up to 0.6 m/s asked, full size from 0.8."""
+def test_the_least_stroke_grows_with_the_target_without_a_step():
+    """
+    The least D grows with the target, continuously, to full size at the design speed.
+
+    At effort_min_scale for slow targets, in proportion to the target (target / v*) up to
+    the design speed v* (about 0.81 m/s), full size from there; no step anywhere between
+    0.1 and 1.3 m/s asked.
+    """
     gait = DShapeGait(load_robot())
-    small = gait.params.effort_min_scale
-    assert 0.0 < small < 1.0
-    for target, least in ((0.3, small), (0.6, small), (0.8, 1.0), (1.0, 1.0)):
+    p = gait.params
+    v_star = design_speed_mps(p)
+    assert 0.7 < v_star < 0.9
+    small = p.effort_min_scale
+    for target, least in ((0.1, small), (0.5, 0.5 / v_star), (v_star, 1.0), (1.0, 1.0)):
         gait.reset()
         gait.target_speed_mps = target
         gait._phase(0.0, 0.0)
         assert gait._stroke_least == pytest.approx(least)
-    gait.target_speed_mps = 0.7
-    gait.reset()
-    gait._phase(0.0, 0.0)
-    assert small < gait._stroke_least < 1.0
+    leasts = [stroke_for(p, 0.1 + 0.01 * k)[1] for k in range(121)]
+    assert np.all(np.diff(leasts) >= 0.0)
+    assert np.max(np.diff(leasts)) < 0.02
 
 
 def test_above_the_target_it_glides():
@@ -171,10 +179,12 @@ def test_asked_to_stop_it_glides_to_a_stop_standing():
 
 
 # -- the loop alone (skate_ros/gait/speed.py) ----------------------------------------------
-def _loop(**kw):
+def _loop(lever=1.0, **kw):
     args = {'gain': 8.0, 'integral_rate': 0.5, 'band_mps': 0.1, 'filter_hz': 0.5, 'dt': 0.005}
     args.update(kw)
-    return SpeedLoop(**args)
+    loop = SpeedLoop(**args)
+    loop.lever = lever
+    return loop
 
 
 def test_the_effort_answers_the_error_at_once_in_proportion():
@@ -210,47 +220,53 @@ def test_asked_to_stop_the_effort_is_0_at_once_and_the_integral_cleared():
     assert loop.integral == 0.0
 
 
-def test_near_the_top_speed_the_push_aims_the_fast_margin_ahead():
+def test_near_the_top_speed_the_push_aims_a_smaller_margin_ahead():
     """
-    The splay asks for the measured speed plus effort x margin, a margin scheduled on speed.
+    The splay asks for the measured speed plus effort x margin, the margin falling with Fr.
 
-    speed_margin_mps up to margin_fast_from_mps, speed_margin_fast_mps from
-    margin_fast_at_mps, a blend between.
+    speed_margin_mps at rest, times (1 - v^2 / (g L)) at a measured v (L the 0.25 m leg):
+    near the top speed a smaller margin turns the skate out further. No step on the way.
     """
     robot = load_robot()
-    params = with_changes(DShapeGait(robot).params, speed_margin_mps=0.35,
-                          speed_margin_fast_mps=0.24, margin_fast_from_mps=0.8,
-                          margin_fast_at_mps=1.0)
+    params = DShapeGait(robot).params
+    g, leg = robot.gravity_mps2, robot.leg_length_m
     offset = FootOffset(back=0.0, out=0.5 * params.push_width_m, up=0.0, back_rate=0.01,
                         out_rate=0.2, up_rate=0.0)
-    for speed, margin in ((0.5, 0.35), (0.8, 0.35), (1.0, 0.24), (1.1, 0.24)):
+    m0 = params.speed_margin_mps
+    for speed in (0.0, 0.5, 0.8, 1.0, 1.1):
+        margin = push_margin(params, speed, g, leg)
+        assert margin == pytest.approx(m0 * (1.0 - speed ** 2 / (g * leg)))
         for effort in (1.0, 0.5):
             expected = math.atan2(0.2, speed + margin * effort - 0.01)
-            assert push_splay(params, offset, speed, effort) == pytest.approx(expected)
-    between = push_splay(params, offset, 0.9, 1.0)
-    assert math.atan2(0.2, 0.9 + 0.35 - 0.01) < between < math.atan2(0.2, 0.9 + 0.24 - 0.01)
+            assert push_splay(params, offset, speed, effort, margin) == pytest.approx(expected)
+    margins = [push_margin(params, 0.01 * k, g, leg) for k in range(131)]
+    assert np.all(np.diff(margins) <= 0.0) and np.max(-np.diff(margins)) < 0.01
+    # Where the push drives the skater at 1 m/s, about a quarter of a m/s.
+    assert 0.2 <= push_margin(params, 1.0, g, leg) <= 0.3
 
 
-def test_at_fast_targets_the_loop_uses_its_fast_gains():
+def test_where_the_effort_no_longer_sizes_the_d_the_loop_is_stiffer_and_slower():
     """
-    From effort_full_target_mps the proportional gain and the integral's rate are the fast ones.
+    The loop's gains follow the effort's lever (laws.effort_lever), set at a stroke's start.
 
-    Up to effort_min_target_mps the slow ones, a smoothstep between (here 0.6 and 0.8 m/s).
+    Where the effort sizes the whole D (slow targets) the configured gains; where the least
+    D is full size (from the design speed) the effort sets only the push's margin, half the
+    lever: the proportional gain doubles, the integral's rate halves. Between, no step.
     """
-    def first_effort(target, speed, **kw):
-        loop = _loop(gain=4.0, integral_rate=0.5, gain_fast=8.0, integral_rate_fast=0.2,
-                     fast_from_mps=0.6, fast_full_mps=0.8, **kw)
-        loop.filter.value = speed
-        return loop.update(target, speed), loop.integral
-
     dt = 0.005
+    loop = _loop(gain=4.0, integral_rate=0.5, lever=0.5)
+    loop.filter.value = 0.95
     # 0.05 m/s too slow (within the band: half the integral's fastest rate).
-    assert first_effort(1.0, 0.95)[0] == pytest.approx(8.0 * 0.05 + 0.2 * 0.5 * dt)
-    assert first_effort(0.8, 0.75)[0] == pytest.approx(8.0 * 0.05 + 0.2 * 0.5 * dt)
-    assert first_effort(0.6, 0.55)[0] == pytest.approx(4.0 * 0.05 + 0.5 * 0.5 * dt)
-    effort, integral = first_effort(0.7, 0.65)
-    assert 4.0 * 0.05 < effort - integral < 8.0 * 0.05
-    assert 0.2 * 0.5 * dt < integral < 0.5 * 0.5 * dt
+    assert loop.update(1.0, 0.95) == pytest.approx(8.0 * 0.05 + 0.25 * 0.5 * dt)
+    gait = DShapeGait(load_robot())
+    levers = []
+    for k in range(121):
+        gait.reset()
+        gait.target_speed_mps = 0.1 + 0.01 * k
+        gait._phase(0.0, 0.0)
+        levers.append(gait.speed_loop.lever)
+    assert levers[0] == pytest.approx(1.0) and levers[-1] == pytest.approx(0.5)
+    assert np.all(np.diff(levers) <= 0.0) and np.max(-np.diff(levers)) < 0.02
 
 
 def test_the_speed_fed_back_is_low_passed():
@@ -261,53 +277,35 @@ def test_the_speed_fed_back_is_low_passed():
     assert loop.speed_mps == pytest.approx(0.4 + 0.3 * (1 - math.exp(-2 * math.pi * 0.5 * 0.005)))
 
 
-def test_at_fast_targets_a_stroke_s_effort_moves_by_steps():
-    """
-    From 0.8 m/s asked, a stroke latches an effort within effort_step_max (0.1) of the last.
-
-    None at 0.6 m/s and below, and none for a stop (a target of 0 glides at once).
-    """
-    robot = load_robot()
-    step = 0.1
-    gait = DShapeGait(robot, with_changes(DShapeGait(robot).params, effort_step_max=step))
-    for target, latched in ((0.6, 0.3), (0.8, 1.0 - step), (1.0, 1.0 - step), (0.0, 0.3)):
-        gait.reset()      # the last stroke's effort: 1
-        gait.target_speed_mps = target
-        gait.speed_loop.effort = 0.3
-        gait._phase(0.0, 0.0)
-        assert gait._stroke_effort == pytest.approx(latched)
-    gait.reset()
-    gait.target_speed_mps = 0.7
-    gait.speed_loop.effort = 0.3
-    gait._phase(0.0, 0.0)
-    assert 0.3 < gait._stroke_effort < 1.0 - step
-
-
 def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
     """
-    With stroke_period_fast_s set, fast targets get shorter strokes, from the next stroke.
+    Above the design speed, strokes shorten so the push's outward speed keeps pace.
 
-    0.6 s strokes from 1.0 m/s asked, 0.7 s up to 0.8 m/s; a target changed mid-stroke
-    changes the period from the next stroke on, and the phase does not jump.
+    A stroke lasts stroke_period_s up to the design speed v*; above it, its period is
+    such that the full D's mean outward speed, push_width / (ground_fraction T), is
+    tan(push_splay_rad) times the target. A target changed mid-stroke changes the period
+    from the next stroke on, and the phase does not jump.
     """
     robot = load_robot()
-    params = with_changes(DShapeGait(robot).params, stroke_period_s=0.7,
-                          stroke_period_fast_s=0.6, stroke_fast_from_mps=0.8,
-                          stroke_fast_target_mps=1.0)
-    gait = DShapeGait(robot, params)
-    for target, period in ((0.6, 0.7), (0.8, 0.7), (1.0, 0.6), (1.2, 0.6)):
+    gait = DShapeGait(robot)
+    p = gait.params
+    v_star = design_speed_mps(p)
+    tan = math.tan(p.push_splay_rad)
+    for target in (0.3, 0.6, v_star, 0.9, 1.0, 1.3):
         gait.reset()
         gait.target_speed_mps = target
         gait._phase(0.0, 0.0)
-        assert gait._stroke_params.stroke_period_s == pytest.approx(period)
+        period = gait._stroke_params.stroke_period_s
+        if target <= v_star:
+            assert period == pytest.approx(p.stroke_period_s)
+        else:
+            u = p.push_width_m / (p.ground_fraction * period)
+            assert u == pytest.approx(tan * target)
+    # Asked for 0.6 m/s, then for 1.0 m/s at 1.0 s (in the second stroke, 0.7-1.4 s): that
+    # stroke keeps its 0.7 s, the next ones are shorter.
+    short = p.stroke_period_s * v_star / 1.0
     gait.reset()
-    gait.target_speed_mps = 0.9
-    gait._phase(0.0, 0.0)
-    assert 0.6 < gait._stroke_params.stroke_period_s < 0.7
-    # Asked for 0.8 m/s, then for 1.0 m/s at 1.0 s (in the second stroke, 0.7-1.4 s): that
-    # stroke keeps its 0.7 s, the next ones last 0.6 s.
-    gait.reset()
-    gait.target_speed_mps = 0.8
+    gait.target_speed_mps = 0.6
     starts, last = [], None
     for k in range(int(round(2.65 / gait.dt))):
         t = k * gait.dt
@@ -317,4 +315,5 @@ def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
         if ph.stroke != last:
             starts.append(round(t, 3))
             last = ph.stroke
-    assert starts == pytest.approx([0.0, 0.7, 1.4, 2.0, 2.6], abs=gait.dt + 1e-9)
+    expected = [0.0, 0.7, 1.4, 1.4 + short, 1.4 + 2 * short]
+    assert starts == pytest.approx(expected, abs=gait.dt + 1e-9)

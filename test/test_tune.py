@@ -113,7 +113,8 @@ def test_resume_keeps_the_studys_settings(study, capsys):
 
 @pytest.mark.parametrize('argv, named', [
     (['--param', 'gait.no_such_thing'], 'gait.no_such_thing'),
-    (['--param', 'balance.fallen_tilt_rad'], 'balance.fallen_tilt_rad'),
+    (['--param', 'gait.control_rate_hz'], 'gait.control_rate_hz'),
+    (['--param', 'fall.tilt_rad'], 'fall.tilt_rad'),
     (['--param', 'gait.push_width_m=0.05:0.05'], 'gait.push_width_m'),
     (['--param', 'gait.push_width_m=0.0:0.5'], 'gait.push_width_m'),
     (['--generations', '0'], '--generations'),

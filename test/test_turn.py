@@ -127,23 +127,49 @@ def test_a_turn_lasts_until_the_heading_is_within_a_fixed_margin(robot):
     assert not gait._turning
 
 
-def test_a_slower_target_turns_with_a_longer_lead_and_a_faster_torso(robot):
-    # For targets up to turn_slow_full_mps the landing lead (and the rate the torso is
-    # turned back over its skate) is turn_slow_boost times larger; 1 from
-    # turn_slow_from_mps, a smoothstep between.
+def test_a_slower_target_turns_with_a_longer_lead_and_no_step(robot):
+    # The landing lead is the longer of turn_lead_s and the time to roll turn_lead_m at
+    # the target speed (laws.turn_factor): the same at 1.0 m/s and 0.6 m/s, longer at
+    # 0.4 m/s and slower, continuously; the torso's turn back over its skate is faster by
+    # the same factor.
+    from skate_ros.gait.laws import turn_factor
     from skate_ros.gait.params import with_changes
     gait = DShapeGait(robot, balance=with_changes(
-        DShapeGait(robot).balance, 'test', turn_lead_s=1.5, turn_slow_boost=1.4,
-        turn_slow_full_mps=0.4, turn_slow_from_mps=0.5, turn_landing_limit_rad=1.0))
-    for target, boost in ((1.0, 1.0), (0.5, 1.0), (0.45, 1.2), (0.4, 1.4), (0.1, 1.4)):
+        DShapeGait(robot).balance, 'test', turn_landing_limit_rad=1.2))
+    b = gait.balance
+    corner = b.turn_lead_m / b.turn_lead_s
+    assert 0.5 < corner < 0.6
+    for target in (1.0, 0.6, corner, 0.5, 0.4, 0.3):
         gait.reset()
         gait.target_speed_mps = target
-        assert gait._turn_boost() == pytest.approx(boost)
+        gait.speed_loop.speed_mps = 1.0        # rolling: the rate is not limited
+        factor = turn_factor(b, target)
+        assert factor == pytest.approx(max(1.0, b.turn_lead_m / (target * b.turn_lead_s)))
         gait.target_yaw_rate_radps = 0.3
         gait._steer_heading(10.0, 0.0, 0.4)
         gait._heading = 0.0          # the commanded heading where the skater is
         land = gait._steer_heading(10.0, 0.0, 0.4) - 0.3 * gait.dt
-        assert land == pytest.approx(0.3 * 1.5 * boost, abs=1e-9)
+        assert land == pytest.approx(0.3 * b.turn_lead_s * factor, abs=1e-9)
+    assert turn_factor(b, 0.4) == pytest.approx(b.turn_lead_m / (0.4 * b.turn_lead_s))
+    factors = [turn_factor(b, 0.2 + 0.01 * k) for k in range(90)]
+    assert max(abs(a - c) for a, c in zip(factors, factors[1:])) < 0.2
+
+
+def test_the_commanded_heading_turns_no_tighter_than_the_lead_length(robot):
+    # Rolling at v, the commanded heading turns at most at v / turn_lead_m: a tighter turn
+    # would ask a landing lead of more than a radian. At rest it does not turn at all.
+    gait = DShapeGait(robot)
+    b = gait.balance
+    for speed, asked in ((0.2, 0.5), (0.2, -0.5), (0.6, 0.3), (0.0, 0.3)):
+        gait.reset()
+        gait.speed_loop.speed_mps = speed
+        gait.target_yaw_rate_radps = asked
+        gait._steer_heading(10.0, 0.0, speed)
+        before = gait._heading
+        gait._steer_heading(10.0 + gait.dt, 0.0, speed)
+        rate = (gait._heading - before) / gait.dt
+        most = speed / b.turn_lead_m
+        assert rate == pytest.approx(math.copysign(min(abs(asked), most), asked), abs=1e-9)
 
 
 def test_the_outer_skate_lands_within_its_sideways_shove(robot, standing_inputs):
@@ -219,7 +245,7 @@ def test_asked_for_0_3_rad_s_at_0_4_m_s_it_turns_90_degrees_in_the_time_the_rate
     # Issue 11's goal on two of bench_turn's runs (turning right, asked at turn_at): 90°
     # within ±15 % of (π/2) / 0.3 = 5.24 s, with no fall. With the landings of before
     # (limit 0.27 rad, no lead) seed 1 took 9.5-10.8 s; seed 13 took 6.38 s before the
-    # lead and the torso's turn grew at slow targets (balance.turn_slow_boost).
+    # lead and the torso's turn grew at slow targets (balance.turn_lead_m).
     trial = turn_trial(seed, 0.4, -0.3, turn_at, turn_at + 6.5)
     fell_at, t90 = trial.fell_at, trial.t90
     assert fell_at is None, fell_at

@@ -10,11 +10,9 @@ The loops, each small (docs/balance.md explains them):
   (``single_support_roll_gain``: the stance foot moves under the lean). Feedback is on
   the tilt angle, not its rate (rate feedback through Bullet's stiff position servos
   oscillates).
-* **Load sharing** (foot forces): a slow integrator that changes the difference of the two
-  leg lengths (a few mm) until the measured split matches what the centre of mass's place
-  between the skates calls for (the lever rule). Off by default (``load_share_gain`` 0):
-  the compliant wheel contact already shares the load, where rigid contact put the whole
-  weight on one skate and flipped it to the other.
+* **Load** (foot forces): no loop shares it; the compliant wheel contact does (where
+  rigid contact put the whole weight on one skate and flipped it to the other). The
+  stationary skate's measured share holds a mid-push (``push_hold_share``).
 * **Lift-off gate** (encoders + IMU, in skate_ros.gait.skating): a lift-off waits until the
   centre of mass's capture point is inside the stationary skate's line.
 * **Landing** (encoders + IMU): the returning skate lands where the centre of mass's
@@ -122,42 +120,6 @@ class TiltCompensation:
         ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
         self.rows = ((cb, sb * sa, sb * ca), (0.0, ca, -sa), (-sb, cb * sa, cb * ca))
         return self.rows
-
-
-class LoadSharing:
-    """The load-sharing loop: a leg-length difference [m] that integrates the split error."""
-
-    def __init__(self, params: BalanceParams, dt: float) -> None:
-        """Integrate at ``params.load_share_gain`` [m/s per unit error], within the limit."""
-        self.gain = params.load_share_gain
-        self.limit = params.load_share_limit_m
-        self.dt = dt
-        self.delta = 0.0
-
-    def update(self, share_wanted: float, share_measured: float, active: bool) -> float:
-        """
-        Return how much longer [m] the stationary leg should be than the pushing leg.
-
-        :param share_wanted: the stationary skate's wanted share of the load, 0..1.
-        :param share_measured: its measured share, 0..1.
-        :param active: integrate only when both skates are down (double support).
-        """
-        if active:
-            self.delta += self.gain * (share_wanted - share_measured) * self.dt
-            self.delta = min(max(self.delta, -self.limit), self.limit)
-        return self.delta
-
-    def hand_over(self) -> None:
-        """Swap roles when the stationary and pushing skates swap at a stroke's end."""
-        self.delta = -self.delta
-
-
-def lever_share(com_y: float, stationary_y: float, pushing_y: float) -> float:
-    """Return the stationary skate's share of the load for a CoM at ``com_y`` (lever rule)."""
-    span = stationary_y - pushing_y
-    if abs(span) < 1e-6:
-        return 0.5
-    return min(max((com_y - pushing_y) / span, 0.0), 1.0)
 
 
 def capture_offset(com_lat_speed: float, com_height: float, gravity: float) -> float:

@@ -1,171 +1,97 @@
 """
 The gait's and the balance loop's parameters, read from ``config/skater.yaml``.
 
+Each parameter is declared once, here: its range, unit, group and one sentence of meaning
+sit in the field's metadata (:func:`knob`). ``GAIT_RANGES`` and ``BALANCE_RANGES`` (the
+checks, gait_node's ROS parameters, ``skate tune``'s search space and the README's table)
+and :func:`describe` (docs/parameters.md, the YAML's comments) are generated from it.
+
 Lengths in m, times in s, angles in rad, rates in Hz. Each field is checked against its
 range when read; a bad value is refused with a :class:`~skate_ros.config.ConfigError`
 naming ``gait.<field>`` or ``balance.<field>``.
+
+Where the gait's behaviour changes with the speed it follows a law with a physical
+meaning, not a schedule between breakpoints (the laws are in :mod:`skate_ros.gait.laws`).
+The run's fall rule is not the controller's: it is in the ``fall`` section
+(:class:`FallParams`).
 """
 
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, field, fields, replace
 import math
-from typing import Any, Dict, Mapping, Tuple
+from typing import Any, Dict, List, Mapping, Tuple
 
 from skate_ros.config import ConfigError, number
 
-# field: (low, high, low_open, high_open, description)
-GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
-    'control_rate_hz': (10.0, 2000.0, False, False, 'gait and balance loop rate [Hz]'),
-    'stroke_period_s': (0.0, 10.0, True, False, 'one stroke (three steps of one leg) [s]'),
-    'ground_fraction': (0.0, 1.0, True, True, 'share of a stroke on the floor (0, 1)'),
-    'push_width_m': (0.0, 0.15, False, False, 'sideways reach of the push [m]'),
-    'push_length_m': (0.0, 0.1, False, False, 'backward travel in the push [m]'),
-    'lift_height_m': (0.0, 0.08, False, False, 'wheel clearance in the air return [m]'),
-    'hip_height_m': (0.05, 0.3, False, False, 'hip joints above the floor [m]'),
-    'stance_width_m': (0.05, 0.3, False, False, "distance between the skates' lines [m]"),
-    'splay_max_rad': (0.0, 1.2, False, False, 'toe-out of the pushing skate from rest'),
-    'splay_min_rad': (0.0, 1.2, False, False,
-                      'least toe-out of the pushing skate once the push moves'),
-    'speed_margin_mps': (0.0, 5.0, False, False, 'speed the push aims above the measured'),
-    'speed_margin_fast_mps': (0.0, 5.0, False, False,
-                              'speed_margin_mps from a measured speed of margin_fast_at_mps '
-                              '(a smoothstep from margin_fast_from_mps) [m/s]'),
-    'margin_fast_from_mps': (0.0, 5.0, False, False,
-                             'up to this measured speed the push aims speed_margin_mps '
-                             'ahead [m/s]'),
-    'margin_fast_at_mps': (0.0, 5.0, False, False,
-                           'from this measured speed the push aims speed_margin_fast_mps '
-                           'ahead [m/s]'),
-    'com_inside_m': (-0.1, 0.1, False, False, 'CoM inside the stance line at lift-off'),
-    'com_shift_fraction': (0.0, 1.0, True, False,
-                           'share of the push over which the CoM crosses to the stance skate'),
-    'start_ramp_s': (0.0, 30.0, False, False, 'time to grow from standing to full strokes'),
-    'crouch_time_s': (0.0, 30.0, False, False, 'time to crouch from standing to hip_height_m'),
-    'push_scale_at_rest': (0.0, 1.0, True, False, "a stroke's D at rest, share of full size"),
-    'push_full_speed_mps': (0.0, 5.0, False, False, 'speed from which a stroke is full size'),
-    'target_speed_mps': (0.0, 3.0, False, False,
-                         'forward speed the strokes hold [m/s] (above it the skater glides)'),
-    'speed_effort_gain': (0.0, 100.0, False, False,
-                          "the strokes' effort (0..1) per m/s of speed error [s/m]"),
-    'speed_band_mps': (0.0, 2.0, True, False,
-                       "speed error at which the effort's integral changes fastest [m/s]"),
-    'speed_effort_rate': (0.0, 10.0, False, False,
-                          "fastest change of the effort's integral (0..1) [1/s]"),
-    'speed_effort_gain_fast': (0.0, 100.0, False, False,
-                               'speed_effort_gain at targets from effort_full_target_mps '
-                               '(a smoothstep from effort_min_target_mps) [s/m]'),
-    'speed_effort_rate_fast': (0.0, 10.0, False, False,
-                               'speed_effort_rate at targets from effort_full_target_mps '
-                               '(a smoothstep from effort_min_target_mps) [1/s]'),
-    'speed_filter_hz': (0.0, 100.0, True, False,
-                        'low-pass on the speed the loop feeds back and the splay follows [Hz]'),
-    'effort_min_scale': (0.0, 1.0, False, False,
-                         "a stroke's D at the least effort above 0, share of full size"),
-    'effort_min_target_mps': (0.0, 5.0, False, False,
-                              'up to this target speed the least D is effort_min_scale [m/s]'),
-    'effort_full_target_mps': (0.0, 5.0, False, False,
-                               'from this target speed the least D is full size [m/s]'),
-    'effort_step_max': (0.0, 1.0, False, False,
-                        "most a stroke's effort differs from the last's at fast targets "
-                        '(1: no limit)'),
-    'stroke_period_fast_s': (0.0, 10.0, False, False,
-                             'one stroke at targets from stroke_fast_target_mps [s]; 0: off'),
-    'stroke_fast_from_mps': (0.0, 5.0, False, False,
-                             'up to this target speed a stroke lasts stroke_period_s [m/s]'),
-    'stroke_fast_target_mps': (0.0, 5.0, False, False,
-                               'from this target speed a stroke lasts stroke_period_fast_s '
-                               '[m/s]'),
-}
-BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = {
-    'tilt_gain': (0.0, 2.0, False, False, 'share of the torso tilt the legs take out'),
-    'single_support_roll_gain': (-2.0, 4.0, False, False,
-                                 'roll fed back in single support, foot under the lean'),
-    'tilt_filter_hz': (0.0, 500.0, True, False, 'low-pass on the measured tilt [Hz]'),
-    'load_share_gain': (0.0, 1.0, False, False, 'leg-length rate per load-share error'),
-    'load_share_limit_m': (0.0, 0.03, False, False, 'largest leg-length difference [m]'),
-    'capture_gain': (0.0, 3.0, False, False, 'landing offset per capture-point offset'),
-    'heading_gain': (0.0, 20.0, False, False, 'rate the torso turns back over a skate'),
-    'turn_heading_gain': (0.0, 20.0, False, False,
-                          'rate the torso turns back over a skate while turning [1/s]'),
-    'turn_lead_limit_rad': (0.0, 1.0, False, False,
-                            'most the commanded heading leads the measured [rad]'),
-    'turn_lead_s': (0.0, 5.0, False, False,
-                    'a landing skate is set this far ahead along the asked rate [s]'),
-    'turn_slow_boost': (1.0, 5.0, False, False,
-                        'factor on turn_lead_s and turn_heading_gain at slow targets'),
-    'turn_slow_full_mps': (0.0, 5.0, False, False,
-                           'up to this target speed the factor is turn_slow_boost [m/s]'),
-    'turn_slow_from_mps': (0.0, 5.0, False, False,
-                           'from this target speed the factor is 1 (a smoothstep '
-                           'between) [m/s]'),
-    'turn_landing_limit_rad': (0.0, 1.2, False, False,
-                               'most a landing skate is set down turned from the torso [rad]'),
-    'turn_outer_share': (0.0, 1.0, False, False,
-                         "share of that lead the turn's outer skate lands with"),
-    'turn_outer_shove_mps': (0.0, 2.0, False, False,
-                             "most sideways speed v·sin(landing turn) the turn's outer skate "
-                             'is set down with [m/s] (0: no such limit)'),
-    'turn_push_align_gain': (0.0, 50.0, False, False,
-                             'rate the pushing skate is turned to the stationary one while '
-                             'turning [1/s] (0: it holds its heading)'),
-    'turn_effort_min': (0.0, 1.0, False, False,
-                        'least effort (0..1) of a stroke while turning: a glide makes no '
-                        'landings, and the landings turn the skater'),
-    'steer_limit_rad': (0.0, 0.8, False, False, 'largest steering of the stance skate'),
-    'lean_steer_gain': (0.0, 5.0, False, False, 'stance steering per lateral CoM speed'),
-    'lean_steer_speed_gain': (0.0, 5.0, False, False,
-                              'added stance steering gain per m/s of forward speed'),
-    'capture_min_m': (-0.2, 0.2, False, False, 'lift off once the capture point is this far '
-                      'inside the stance line [m]'),
-    'capture_max_m': (-0.2, 0.3, False, False, '... and at most this far inside [m]'),
-    'max_wait_s': (0.0, 2.0, False, False, 'longest hold of a lift-off for balance [s]'),
-    'push_hold_share': (0.0, 1.0, False, False, 'the push waits while the stationary skate '
-                        'carries less than this share of the load (0: never)'),
-    'push_hold_max_s': (0.0, 2.0, False, False, 'longest a push waits for that, a stroke [s]'),
-    'push_hold_from_mps': (0.0, 5.0, False, False, 'a push waits so only for target speeds '
-                           'from this [m/s]'),
-    'fallen_tilt_rad': (0.0, math.pi, True, False, 'tilt beyond which a run has fallen'),
-    'fallen_height_m': (0.0, 1.0, False, False, 'torso height below which it has fallen'),
-}
+
+def knob(low: float, high: float, unit: str, group: str, text: str,
+         low_open: bool = False, high_open: bool = False) -> Any:
+    """Declare a parameter: its range [low, high] (ends open or not), unit, group, meaning."""
+    return field(metadata={'range': (low, high, low_open, high_open), 'unit': unit,
+                           'group': group, 'text': text})
 
 
 @dataclass(frozen=True)
 class GaitParams:
-    """The six-step D-shape gait's parameters (see ``config/skater.yaml`` for each)."""
+    """The six-step D-shape gait's parameters, by concern."""
 
-    control_rate_hz: float
-    stroke_period_s: float
-    ground_fraction: float
-    push_width_m: float
-    push_length_m: float
-    lift_height_m: float
-    hip_height_m: float
-    stance_width_m: float
-    splay_max_rad: float
-    splay_min_rad: float
-    speed_margin_mps: float
-    speed_margin_fast_mps: float
-    margin_fast_from_mps: float
-    margin_fast_at_mps: float
-    com_inside_m: float
-    com_shift_fraction: float
-    start_ramp_s: float
-    crouch_time_s: float
-    push_scale_at_rest: float
-    push_full_speed_mps: float
-    target_speed_mps: float
-    speed_effort_gain: float
-    speed_band_mps: float
-    speed_effort_rate: float
-    speed_effort_gain_fast: float
-    speed_effort_rate_fast: float
-    speed_filter_hz: float
-    effort_min_scale: float
-    effort_min_target_mps: float
-    effort_full_target_mps: float
-    effort_step_max: float
-    stroke_period_fast_s: float
-    stroke_fast_from_mps: float
-    stroke_fast_target_mps: float
+    # -- loop ---------------------------------------------------------------------------
+    control_rate_hz: float = knob(10.0, 2000.0, 'Hz', 'loop',
+                                  'gait and balance loop rate; physics_rate_hz / this is '
+                                  'whole')
+    # -- stroke: the D and its timing -----------------------------------------------------
+    stroke_period_s: float = knob(0.0, 10.0, 's', 'stroke',
+                                  'the longest stroke (three steps of one leg; a cycle is '
+                                  'two): targets below the design speed use it',
+                                  low_open=True)
+    ground_fraction: float = knob(0.0, 1.0, '-', 'stroke',
+                                  'share of a stroke the pushing skate is on the floor',
+                                  low_open=True, high_open=True)
+    push_width_m: float = knob(0.0, 0.15, 'm', 'stroke',
+                               'how far the pushing skate is pushed out sideways (full D)')
+    push_length_m: float = knob(0.0, 0.1, 'm', 'stroke',
+                                'how far back, relative to the hip, it travels in the push')
+    lift_height_m: float = knob(0.0, 0.08, 'm', 'stroke',
+                                'wheel clearance at the top of the air return')
+    hip_height_m: float = knob(0.05, 0.3, 'm', 'stroke',
+                               'hip joints above the floor while skating (the crouch)')
+    stance_width_m: float = knob(0.05, 0.3, 'm', 'stroke',
+                                 "distance between the two skates' lines when together")
+    start_ramp_s: float = knob(0.0, 30.0, 's', 'stroke',
+                               'the D grows from nothing to full size over this from rest')
+    crouch_time_s: float = knob(0.0, 30.0, 's', 'stroke',
+                                'time to crouch from the standing pose to hip_height_m')
+    # -- push: how the D drives the skater ------------------------------------------------
+    push_splay_rad: float = knob(0.0, 1.2, 'rad', 'push',
+                                 "design toe-out: each stroke's period and least D are set so "
+                                 'the mean outward push speed is tan(this) times the target '
+                                 'speed', low_open=True)
+    splay_max_rad: float = knob(0.0, 1.2, 'rad', 'push',
+                                'largest toe-out of the pushing skate (at low speed)')
+    speed_margin_mps: float = knob(0.0, 5.0, 'm/s', 'push',
+                                   'speed the push aims above the measured at rest and full '
+                                   'effort; it falls with the Froude number, (1 - v^2/(g L))')
+    com_inside_m: float = knob(-0.1, 0.1, 'm', 'push',
+                               "CoM inside the stance skate's line when the other lifts")
+    # -- speed loop -----------------------------------------------------------------------
+    target_speed_mps: float = knob(0.0, 3.0, 'm/s', 'speed loop',
+                                   'forward speed the strokes hold (above it the skater '
+                                   'glides)')
+    speed_effort_gain: float = knob(0.0, 100.0, 's/m', 'speed loop',
+                                    "the strokes' effort (0..1) per m/s of speed error where "
+                                    'the effort sizes the whole D; divided by the lever '
+                                    'share where it does not')
+    speed_effort_rate: float = knob(0.0, 10.0, '1/s', 'speed loop',
+                                    "fastest change of the effort's integral, times the "
+                                    'lever share')
+    speed_band_mps: float = knob(0.0, 2.0, 'm/s', 'speed loop',
+                                 "speed error at which the effort's integral changes "
+                                 'fastest', low_open=True)
+    speed_filter_hz: float = knob(0.0, 100.0, 'Hz', 'speed loop',
+                                  'low-pass on the odometry speed the loop feeds back and '
+                                  'the splay follows', low_open=True)
+    effort_min_scale: float = knob(0.0, 1.0, '-', 'speed loop',
+                                   "a stroke's least D at the least effort above 0, share of "
+                                   'full size (more where the design toe-out needs it)')
 
     @property
     def cycle_period_s(self) -> float:
@@ -175,88 +101,199 @@ class GaitParams:
 
 @dataclass(frozen=True)
 class BalanceParams:
-    """The balance loop's gains and the fall criteria (see ``config/skater.yaml``)."""
+    """The balance loop's gains, by concern."""
 
-    tilt_gain: float
-    single_support_roll_gain: float
-    tilt_filter_hz: float
-    load_share_gain: float
-    load_share_limit_m: float
-    capture_gain: float
-    heading_gain: float
-    turn_heading_gain: float
-    turn_lead_limit_rad: float
-    turn_lead_s: float
-    turn_slow_boost: float
-    turn_slow_full_mps: float
-    turn_slow_from_mps: float
-    turn_landing_limit_rad: float
-    turn_outer_share: float
-    turn_outer_shove_mps: float
-    turn_push_align_gain: float
-    turn_effort_min: float
-    steer_limit_rad: float
-    lean_steer_gain: float
-    lean_steer_speed_gain: float
-    capture_min_m: float
-    capture_max_m: float
-    max_wait_s: float
-    push_hold_share: float
-    push_hold_max_s: float
-    push_hold_from_mps: float
-    fallen_tilt_rad: float
-    fallen_height_m: float
+    # -- tilt -----------------------------------------------------------------------------
+    tilt_gain: float = knob(0.0, 2.0, '-', 'tilt',
+                            'share of the torso tilt the legs take out in double support')
+    single_support_roll_gain: float = knob(-2.0, 4.0, '-', 'tilt',
+                                           'roll fed back in single support, the foot moved '
+                                           'under the lean')
+    tilt_filter_hz: float = knob(0.0, 500.0, 'Hz', 'tilt', 'low-pass on the measured tilt',
+                                 low_open=True)
+    # -- landing and steering -------------------------------------------------------------
+    capture_gain: float = knob(0.0, 3.0, '-', 'landing',
+                               'landing offset of a returning skate per capture-point offset')
+    heading_gain: float = knob(0.0, 20.0, '1/s', 'landing',
+                               'rate the torso is turned back over its skate')
+    steer_limit_rad: float = knob(0.0, 0.8, 'rad', 'landing',
+                                  'largest steering angle of the stationary skate')
+    lean_steer_gain: float = knob(0.0, 5.0, 'rad s/m', 'landing',
+                                  'stationary-skate steering per lateral CoM speed')
+    lean_steer_speed_gain: float = knob(0.0, 5.0, 'rad s^2/m^2', 'landing',
+                                        '... plus this per m/s of forward speed')
+    # -- lift-off and push gates ----------------------------------------------------------
+    capture_min_m: float = knob(-0.2, 0.2, 'm', 'lift-off',
+                                "lift off only with the CoM's capture point this far inside "
+                                "the stationary skate's line")
+    capture_max_m: float = knob(-0.2, 0.3, 'm', 'lift-off', '... and at most this far')
+    max_wait_s: float = knob(0.0, 2.0, 's', 'lift-off', 'longest a lift-off waits for that')
+    push_hold_share: float = knob(0.0, 1.0, '-', 'lift-off',
+                                  'in mid-push the push waits while the stationary skate '
+                                  'carries less than this share of the load (0: never)')
+    push_hold_max_s: float = knob(0.0, 2.0, 's', 'lift-off',
+                                  'longest a push waits for that, a stroke')
+    # -- turn -----------------------------------------------------------------------------
+    turn_lead_limit_rad: float = knob(0.0, 1.0, 'rad', 'turn',
+                                      'most the commanded heading leads the measured one')
+    turn_lead_s: float = knob(0.0, 5.0, 's', 'turn',
+                              'a landing skate is set down along the heading this far ahead '
+                              'at the asked rate (at least; see turn_lead_m)')
+    turn_lead_m: float = knob(0.0, 5.0, 'm', 'turn',
+                              '... or as far ahead as the skater takes to roll this far at '
+                              'the target speed, if later; the torso then turns back over '
+                              'its skate faster by the same factor')
+    turn_heading_gain: float = knob(0.0, 20.0, '1/s', 'turn',
+                                    'rate the torso is turned back over its skate while '
+                                    'turning')
+    turn_landing_limit_rad: float = knob(0.0, 1.2, 'rad', 'turn',
+                                         'most a landing skate is set down turned from the '
+                                         'torso')
+    turn_outer_share: float = knob(0.0, 1.0, '-', 'turn',
+                                   "share of that lead the turn's outer skate lands with")
+    turn_outer_shove_mps: float = knob(0.0, 2.0, 'm/s', 'turn',
+                                       "most sideways speed v sin(landing turn) the turn's "
+                                       'outer skate is set down with (0: no such limit)')
+    turn_push_align_gain: float = knob(0.0, 50.0, '1/s', 'turn',
+                                       'rate the pushing skate is turned to the stationary '
+                                       'one while turning (0: it holds its heading)')
+    turn_effort_min: float = knob(0.0, 1.0, '-', 'turn',
+                                  'least effort (0..1) of a stroke while turning: a glide '
+                                  'makes no landings, and the landings turn the skater')
 
 
-def _read(cls: type, ranges: Mapping[str, tuple], values: Mapping[str, Any], where: str):
-    known = {f.name for f in fields(cls)}
-    unknown = sorted(set(values) - known)
+@dataclass(frozen=True)
+class FallParams:
+    """The rule a run is judged by (not the controller's): when it counts as fallen."""
+
+    tilt_rad: float = knob(0.0, math.pi, 'rad', 'fall',
+                           'a run has fallen beyond this torso tilt', low_open=True)
+    height_m: float = knob(0.0, 1.0, 'm', 'fall',
+                           '... or with the torso origin below this height')
+
+
+def _ranges(cls: type) -> Dict[str, Tuple[float, float, bool, bool, str]]:
+    """Return ``{field: (low, high, low_open, high_open, 'meaning [unit]')}`` of ``cls``."""
+    out = {}
+    for f in fields(cls):
+        m = f.metadata
+        unit = '' if m['unit'] == '-' else f' [{m["unit"]}]'
+        out[f.name] = (*m['range'], f'{m["text"]}{unit}')
+    return out
+
+
+# field: (low, high, low_open, high_open, description), generated from the declarations.
+GAIT_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = _ranges(GaitParams)
+BALANCE_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = _ranges(BalanceParams)
+FALL_RANGES: Dict[str, Tuple[float, float, bool, bool, str]] = _ranges(FallParams)
+SECTION_CLASSES = {'gait': GaitParams, 'balance': BalanceParams, 'fall': FallParams}
+
+
+def describe(section: str) -> List[Dict[str, Any]]:
+    """Return each parameter of ``section`` as a dict: name, group, unit, range, meaning."""
+    out = []
+    for f in fields(SECTION_CLASSES[section]):
+        m = f.metadata
+        low, high, lo_open, hi_open = m['range']
+        out.append({'name': f.name, 'group': m['group'], 'unit': m['unit'], 'low': low,
+                    'high': high, 'low_open': lo_open, 'high_open': hi_open,
+                    'text': m['text']})
+    return out
+
+
+def range_text(low: float, high: float, low_open: bool, high_open: bool) -> str:
+    """Return a range as ``[0, 1)``."""
+    return f'{"(" if low_open else "["}{low:g}, {high:g}{")" if high_open else "]"}'
+
+
+def _read(cls: type, values: Mapping[str, Any], where: str):
+    ranges = _ranges(cls)
+    unknown = sorted(set(values) - set(ranges))
     if unknown:
         raise ConfigError(f'{where}: unknown parameter(s) {unknown}')
     kwargs = {}
-    for name in known:
-        low, high, lo_open, hi_open, _ = ranges[name]
+    for name, (low, high, lo_open, hi_open, _) in ranges.items():
         kwargs[name] = number(values, name, where, low, high, lo_open, hi_open)
     return cls(**kwargs)
 
 
-def _check_order(params: Any, low: str, high: str, source: str, section: str) -> None:
-    """Refuse ``params`` whose field ``low`` exceeds its field ``high``, naming both."""
-    lo, hi = getattr(params, low), getattr(params, high)
-    if lo > hi:
-        raise ConfigError(f'{source}: {section}.{low} ({lo:g}) must not exceed '
-                          f'{section}.{high} ({hi:g})')
+def _section(raw: Mapping[str, Any], name: str, source: str) -> Mapping[str, Any]:
+    section = raw.get(name)
+    if not isinstance(section, dict):
+        raise ConfigError(f'{source}: section "{name}" is missing or not a mapping')
+    return section
 
 
 def gait_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> GaitParams:
     """Return the validated ``gait`` section of a configuration mapping."""
-    section = raw.get('gait')
-    if not isinstance(section, dict):
-        raise ConfigError(f'{source}: section "gait" is missing or not a mapping')
-    params = _read(GaitParams, GAIT_RANGES, section, f'{source}: gait')
-    for low, high in (('splay_min_rad', 'splay_max_rad'),
-                      ('effort_min_target_mps', 'effort_full_target_mps'),
-                      ('margin_fast_from_mps', 'margin_fast_at_mps'),
-                      ('stroke_fast_from_mps', 'stroke_fast_target_mps')):
-        _check_order(params, low, high, source, 'gait')
-    return params
+    return _read(GaitParams, _section(raw, 'gait', source), f'{source}: gait')
 
 
 def balance_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> BalanceParams:
     """Return the validated ``balance`` section of a configuration mapping."""
-    section = raw.get('balance')
-    if not isinstance(section, dict):
-        raise ConfigError(f'{source}: section "balance" is missing or not a mapping')
-    params = _read(BalanceParams, BALANCE_RANGES, section, f'{source}: balance')
-    _check_order(params, 'turn_slow_full_mps', 'turn_slow_from_mps', source, 'balance')
+    params = _read(BalanceParams, _section(raw, 'balance', source), f'{source}: balance')
+    if params.capture_min_m > params.capture_max_m:
+        raise ConfigError(f'{source}: balance.capture_min_m ({params.capture_min_m:g}) must '
+                          f'not exceed balance.capture_max_m ({params.capture_max_m:g})')
     return params
+
+
+def fall_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> FallParams:
+    """Return the validated ``fall`` section of a configuration mapping (the fall rule)."""
+    return _read(FallParams, _section(raw, 'fall', source), f'{source}: fall')
 
 
 def with_changes(params: Any, source: str = 'override', **changes: float) -> Any:
     """Return a copy of ``params`` with ``changes``, each checked against its range."""
-    ranges = GAIT_RANGES if isinstance(params, GaitParams) else BALANCE_RANGES
-    section = 'gait' if isinstance(params, GaitParams) else 'balance'
+    section = {v: k for k, v in SECTION_CLASSES.items()}[type(params)]
     merged = {f.name: getattr(params, f.name) for f in fields(params)}
     merged.update(changes)
-    checked = _read(type(params), ranges, merged, f'{source}: {section}')
+    checked = _read(type(params), merged, f'{source}: {section}')
     return replace(params, **{f.name: getattr(checked, f.name) for f in fields(params)})
+
+
+def yaml_comment(section: str, name: str) -> str:
+    """Return the comment ``config/skater.yaml`` gives a parameter: unit, range, meaning."""
+    d = next(d for d in describe(section) if d['name'] == name)
+    return (f"[{d['unit']}] {range_text(d['low'], d['high'], d['low_open'], d['high_open'])}"
+            f": {d['text']}")
+
+
+def markdown() -> str:
+    """Return the table of every parameter by section and group (docs/parameters.md)."""
+    lines = ['<!-- generated from skate_ros/gait/params.py by '
+             '`python3 -m skate_ros.gait.params --update docs/parameters.md`: edit that -->']
+    for section in SECTION_CLASSES:
+        lines += ['', f'### `{section}:`', '', '| group | parameter | unit | range | meaning |',
+                  '|---|---|---|---|---|']
+        for d in describe(section):
+            rng = range_text(d['low'], d['high'], d['low_open'], d['high_open'])
+            lines.append(f"| {d['group']} | `{section}.{d['name']}` | {d['unit']} | {rng} | "
+                         f"{d['text']} |")
+    return '\n'.join(lines) + '\n'
+
+
+BEGIN = '<!-- parameters:begin -->'
+END = '<!-- parameters:end -->'
+
+
+def with_table(doc: str, table: str) -> str:
+    """Return ``doc`` with the block between :data:`BEGIN` and :data:`END` set to ``table``."""
+    head, rest = doc.split(BEGIN + '\n', 1)
+    _, tail = rest.split(END, 1)
+    return head + BEGIN + '\n' + table + END + tail
+
+
+if __name__ == '__main__':
+    import argparse
+    from pathlib import Path
+    ap = argparse.ArgumentParser(description='print or rewrite the parameter table')
+    ap.add_argument('--update', metavar='DOC', default=None,
+                    help=f'rewrite the table between {BEGIN} and {END} in this file')
+    args = ap.parse_args()
+    if args.update:
+        path = Path(args.update)
+        path.write_text(with_table(path.read_text(encoding='utf-8'), markdown()),
+                        encoding='utf-8')
+    else:
+        print(markdown(), end='')

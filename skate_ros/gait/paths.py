@@ -14,7 +14,7 @@ Offsets are in the level frame (x forward, z up), with ``out`` measured away fro
 """
 
 import math
-from typing import NamedTuple
+from typing import NamedTuple, Optional
 
 from skate_ros.gait.params import GaitParams
 
@@ -38,18 +38,6 @@ def smoothstep(x: float) -> float:
     """Return 3x² − 2x³ on [0, 1], clamped outside: 0 → 1 with zero slope at both ends."""
     x = min(max(x, 0.0), 1.0)
     return x * x * (3.0 - 2.0 * x)
-
-
-def blend(x: float, low: float, high: float) -> float:
-    """
-    Return 0 for ``x`` up to ``low``, 1 from ``high``, a smoothstep between.
-
-    With ``low`` equal to ``high``, a step: 1 from ``low`` on. Used to schedule a setting
-    on a speed [m/s]: on the target (the least D, the stroke's period, the speed loop's
-    gains) or on the measured speed (the push's speed margin).
-    """
-    span = high - low
-    return smoothstep((x - low) / span) if span > 0.0 else float(x >= low)
 
 
 def _push_profile(tau: float) -> tuple:
@@ -95,7 +83,7 @@ def d_offset(params: GaitParams, ground_phase: float, air_phase: float, in_air: 
 
 
 def push_splay(params: GaitParams, offset: FootOffset, speed_mps: float,
-               effort: float = 1.0) -> float:
+               effort: float = 1.0, margin_mps: Optional[float] = None) -> float:
     """
     Return the toe-out [rad] that lets the pushing skate push at measured ``speed_mps``.
 
@@ -104,18 +92,12 @@ def push_splay(params: GaitParams, offset: FootOffset, speed_mps: float,
     v = back_rate + out_rate / tan β. Choosing tan β = out_rate / (v_meas + effort ·
     margin − back_rate) makes the push ask for a little more than the present speed, so
     it accelerates the skater; ``effort`` (0..1, the speed loop's) scales that margin:
-    at 0 the push only keeps pace. The margin is ``speed_margin_mps`` up to a measured
-    speed of ``margin_fast_from_mps`` and ``speed_margin_fast_mps`` from
-    ``margin_fast_at_mps`` (a smoothstep between): near the top speed a smaller margin
-    turns the skate out further, and pushes harder there (docs/gait.md). β is kept
-    within [splay_min, splay_max] once the push moves.
+    at 0 the push only keeps pace. ``margin_mps`` is the full-effort margin [m/s]
+    (:func:`skate_ros.gait.laws.push_margin`; None: ``speed_margin_mps``). β is at most
+    ``splay_max_rad``.
     """
     if offset.out_rate <= 1e-6:
         return 0.0
-    margin = params.speed_margin_mps + (params.speed_margin_fast_mps - params.speed_margin_mps) \
-        * blend(speed_mps, params.margin_fast_from_mps, params.margin_fast_at_mps)
+    margin = params.speed_margin_mps if margin_mps is None else margin_mps
     aim = max(speed_mps + margin * effort - offset.back_rate, 1e-3)
-    beta = math.atan2(offset.out_rate, aim)
-    # The floor on β grows with the push so the skate turns out smoothly from parallel.
-    grown = smoothstep(offset.out / (0.2 * params.push_width_m)) if params.push_width_m else 0
-    return min(max(beta, params.splay_min_rad * grown), params.splay_max_rad)
+    return min(math.atan2(offset.out_rate, aim), params.splay_max_rad)

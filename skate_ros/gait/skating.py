@@ -16,12 +16,13 @@ from typing import Dict, Mapping, NamedTuple, Optional, Tuple
 import numpy as np
 
 from skate_ros.config import ConfigError
-from skate_ros.gait.balance import (capture_offset, lever_share, LoadSharing, LowPass,
-                                    roll_pitch_yaw, TiltCompensation)
+from skate_ros.gait.balance import capture_offset, LowPass, roll_pitch_yaw, TiltCompensation
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
+from skate_ros.gait.laws import (effort_lever, push_margin, shortest_stroke_s, stroke_for,
+                                 turn_factor)
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
-from skate_ros.gait.paths import blend, d_offset, push_splay, smoothstep
+from skate_ros.gait.paths import d_offset, push_splay, smoothstep
 from skate_ros.gait.phase import GaitPhase, phase_at
 from skate_ros.gait.speed import SpeedLoop
 from skate_ros.readouts import ImuSample, JointReadout
@@ -46,7 +47,6 @@ class GaitCommand(NamedTuple):
     phase: GaitPhase
     splay_rad: float
     feet_level: Dict[str, np.ndarray]
-    load_delta_m: float
     capture_inside_m: float = float('nan')   # capture point inside the stance line [m]
     holding: bool = False                    # the lift-off is held for balance
     push_held: bool = False                  # the push waits for the stationary skate's load
@@ -80,7 +80,6 @@ class DShapeGait:
     def reset(self) -> None:
         """Start again from standing at time 0."""
         self.tilt = TiltCompensation(self.balance, self.dt)
-        self.load = LoadSharing(self.balance, self.dt)
         self.com_filter_x = LowPass(10.0, self.dt)
         self.com_filter_y = LowPass(10.0, self.dt)
         self.com_vel_filter = LowPass(8.0, self.dt)
@@ -99,7 +98,6 @@ class DShapeGait:
         self._stat_share = 1.0      # the stationary skate's share of the load, last tick
         self._stroke = 0
         self._sized_stroke = -1
-        self._speed_scale = 1.0
         self._splay = 0.0
         self._landing = 0.0
         self._landed = 0.0
@@ -109,9 +107,9 @@ class DShapeGait:
         self.speed_loop = SpeedLoop.from_params(p, self.dt)
         self._stroke_effort = 1.0
         self._stroke_least = p.effort_min_scale
-        # This stroke's parameters: the configured ones with its period
-        # (stroke_period_fast_s for fast targets); the clock runs at the configured period's
-        # pace times _clock_rate, so the phase stays continuous when the period changes.
+        # This stroke's parameters: the configured ones with its period (laws.stroke_for);
+        # the clock runs at the configured period's pace times _clock_rate, so the phase
+        # stays continuous when the period changes.
         self._stroke_params = p
         self._clock_rate = 1.0
         # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
@@ -166,8 +164,8 @@ class DShapeGait:
 
         In mid-push (:data:`PUSH_HOLD_PHASES` of the ground phase) the push waits, for at
         most ``push_hold_max_s`` a stroke, while the stationary skate carries less than
-        ``push_hold_share`` of the load (measured at the last tick), for targets from
-        ``push_hold_from_mps``: the body has rolled onto the pushing skate, and pushed on,
+        ``push_hold_share`` of the load (measured at the last tick): the body has rolled
+        onto the pushing skate, and pushed on,
         the leg's extension shoves it sideways over the stationary skate with nothing to
         take the load (falls at 0.8 m/s asked). Held, the body settles back onto the
         stationary skate before the push goes on.
@@ -179,7 +177,6 @@ class DShapeGait:
         lo, hi = PUSH_HOLD_PHASES
         self._push_holding = (not now.in_air and lo < now.ground_phase < hi
                               and self._stat_share < b.push_hold_share
-                              and self._target_mps() >= b.push_hold_from_mps
                               and self._push_held < b.push_hold_max_s)
         if self._push_holding:
             self._push_held += dt
@@ -221,13 +218,13 @@ class DShapeGait:
         sense = self._sense(imu, joints, ph, dt)
         self._land_rel = self._steer_heading(time_s, sense.yaw, speed_mps)
         c_target = self._plan_com(ph, scale)
-        feet, yaws, splay, delta = self._place_feet(time_s, ph, scale, sense, c_target,
-                                                    foot_forces, speed_mps)
+        feet, yaws, splay = self._place_feet(time_s, ph, scale, sense, c_target,
+                                             foot_forces, speed_mps)
         positions = self._solve_ik(feet, yaws, sense.plan_rows)
         velocities = np.zeros(12) if self._q_prev is None else (positions - self._q_prev) / dt
         self._q_prev = positions
         return GaitCommand(positions=positions, velocities=velocities, phase=ph,
-                           splay_rad=splay, feet_level=feet, load_delta_m=delta,
+                           splay_rad=splay, feet_level=feet,
                            capture_inside_m=self._capture_inside, holding=self._holding,
                            push_held=self._push_holding,
                            roll_rad=sense.roll, heading_rad=self._heading)
@@ -247,13 +244,12 @@ class DShapeGait:
         """
         Advance the gait's clock; return the phase and the D's scale (0..1) for this tick.
 
-        From rest the strokes grow over ``start_ramp_s``; each stroke's D is sized at its
-        start from the measured speed (``push_scale_at_rest`` of full size at rest; full
-        size since the splay follows the low-passed speed, docs/gait.md). The speed
-        loop's effort (0..1), latched at the stroke's start, sets how hard the stroke
-        pushes (:func:`~skate_ros.gait.paths.push_splay`): the effort
-        comes from the speed error against ``target_speed_mps``
-        (:class:`~skate_ros.gait.speed.SpeedLoop`); at 0 the skater glides. A disabled
+        From rest the strokes grow over ``start_ramp_s``. At each stroke's start its period
+        and least D follow from the target (:func:`~skate_ros.gait.laws.stroke_for`: the
+        push's outward speed in proportion to the target), and it latches the speed loop's
+        effort (0..1, :class:`~skate_ros.gait.speed.SpeedLoop`), which sizes the D between
+        that least and full size and sets how hard the stroke pushes
+        (:func:`~skate_ros.gait.paths.push_splay`); at 0 the skater glides. A disabled
         gait keeps the D at 0.
         """
         p = self.params
@@ -262,73 +258,57 @@ class DShapeGait:
         target = self._target_mps()
         if ph.stroke != self._sized_stroke:
             self._sized_stroke = ph.stroke
-            grow = smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps) \
-                if p.push_full_speed_mps > 0 else 1.0
-            self._speed_scale = p.push_scale_at_rest + (1.0 - p.push_scale_at_rest) * grow
-            last = self._stroke_effort
-            # The least D the effort may shrink this stroke to grows with the target
-            # speed, from effort_min_scale up to effort_min_target_mps to full size from
-            # effort_full_target_mps: at 0.2-0.6 m/s strokes of 0.4-0.5 size kept the runs up; at
-            # 0.8 m/s strokes that could shrink to half fell 4 of 4, full-size ones 1 of 20
-            # (60 s runs). Grown with the measured speed, 2 of 10 at 0.8 fell (gait.md).
-            fast = blend(target, p.effort_min_target_mps, p.effort_full_target_mps)
-            self._stroke_least = p.effort_min_scale + (1.0 - p.effort_min_scale) * fast
-            # At fast targets the latched effort moves at most effort_step_max from one
-            # stroke to the next (none at effort_min_target_mps and below).
-            step = 1.0 - (1.0 - p.effort_step_max) * fast
+            period, self._stroke_least = stroke_for(p, target, self._shortest_stroke())
             effort = self.speed_loop.effort
             if self._turning and target > 0.0:
                 # A turn is made by the landings, and a glide makes none.
                 effort = max(effort, self.balance.turn_effort_min)
-            self._stroke_effort = min(max(effort, last - step), last + step)
-            self._set_stroke_period(target)
+            self._stroke_effort = effort
+            self._set_stroke_period(period)
+            self.speed_loop.lever = effort_lever(p, self._stroke_least)
         # The speed loop (speed.py): the strokes' effort (0..1); at 0 (and at once when
         # asked to stop) the skater glides on both skates from the next stroke on.
         self.speed_loop.update(target, speed_mps)
         # The effort sets how hard the strokes push (their splay, _place_feet) and, down
-        # to effort_min_scale of full size, how big they are: strokes shrunk to a fifth of
-        # full size near a target below the default fell in 1 of 10 straight runs at
-        # 0.4 m/s and in 3 of 20 turning; full-size ones fell at 0.2 m/s. At an effort of
-        # 0 the skater glides.
+        # to the least D, how big they are: strokes shrunk to a fifth of full size near a
+        # target below the default fell in 1 of 10 straight runs at 0.4 m/s and in 3 of
+        # 20 turning; full-size ones fell at 0.2 m/s (docs/gait.md). At an effort of 0 the
+        # skater glides.
         e, least = self._stroke_effort, self._stroke_least
-        scale *= self._speed_scale * (least + (1.0 - least) * e) if e > 0.0 else 0.0
+        scale *= (least + (1.0 - least) * e) if e > 0.0 else 0.0
         if not self.enabled:
             scale = 0.0
         if ph.stroke != self._stroke:
             self._stroke = ph.stroke
-            self.load.hand_over()
             # The skate that just landed, now stationary, starts where it touched down:
             # its landing offset is carried into this stroke and blended out.
             self._landed = self._landing
             self._landing = 0.0
             # The D's scale changes from one stroke to the next (the speed loop's effort,
-            # the speed the stroke starts at); the CoM's sideways plan starts from the
-            # last stroke's (_plan_com) and blends to this one's.
+            # the target); the CoM's sideways plan starts from the last stroke's
+            # (_plan_com) and blends to this one's.
             self._scale_from = self._scale
         self._scale = scale
         return ph, scale
+
+    def _shortest_stroke(self) -> float:
+        """Return the shortest stroke [s] the hip roll's velocity limit allows (laws)."""
+        rate = min(self.robot.joints[f'{s}_hip_roll'].velocity for s in SIDES)
+        return shortest_stroke_s(self.params, rate)
 
     def _target_mps(self) -> float:
         """Return the speed target [m/s]: the driver's, else ``gait.target_speed_mps``."""
         t = self.target_speed_mps
         return self.params.target_speed_mps if t is None else t
 
-    def _set_stroke_period(self, target_mps: float) -> None:
+    def _set_stroke_period(self, period: float) -> None:
         """
-        Set the period of the stroke that starts now from the target speed [m/s].
+        Set the period [s] of the stroke that starts now (:func:`laws.stroke_for`).
 
-        ``stroke_period_s`` up to ``stroke_fast_from_mps``, ``stroke_period_fast_s`` from
-        ``stroke_fast_target_mps``, a smoothstep between (``stroke_period_fast_s`` 0:
-        always ``stroke_period_s``). The D keeps its size, so a
-        shorter stroke pushes it out faster and the splay stays wider at speed (at
-        0.9 m/s the 0.7 s stroke's splay had shrunk to 0.17 rad). The phase carries on
-        where it is: the clock's pace changes, not its place in the stroke.
+        The phase carries on where it is: the clock's pace changes, not its place in the
+        stroke.
         """
         p = self.params
-        period = p.stroke_period_s
-        if p.stroke_period_fast_s > 0.0:
-            fast = blend(target_mps, p.stroke_fast_from_mps, p.stroke_fast_target_mps)
-            period += (p.stroke_period_fast_s - p.stroke_period_s) * fast
         if period == p.stroke_period_s:
             self._stroke_params, self._clock_rate = p, 1.0
         else:
@@ -394,8 +374,8 @@ class DShapeGait:
 
         The CoM starts the push where the last stroke left it, com_inside_m inside the
         skate that now pushes (continuous across the stroke boundary), and crosses to
-        com_inside_m inside the stationary skate's line over com_shift_fraction of the
-        push: the pushing skate carries weight while it pushes. In the air it stays there.
+        com_inside_m inside the stationary skate's line over the push: the pushing skate
+        carries weight while it pushes. In the air it stays there.
         Both places are sized by the D's scale; the push starts from the last stroke's
         place, sized by that stroke's scale, so the plan does not step when the scale
         (the speed loop's effort) changes at the stroke change.
@@ -406,14 +386,14 @@ class DShapeGait:
         if ph.in_air:
             return c_lift
         start = c_lift if self._scale_from is None else inside * self._scale_from
-        shift = smoothstep(ph.ground_phase / p.com_shift_fraction)
+        shift = smoothstep(ph.ground_phase)
         return c_lift * shift - start * (1.0 - shift)
 
     def _place_feet(self, time_s: float, ph: GaitPhase, scale: float, sense: '_Sensed',
                     c_target: float, foot_forces: Mapping[str, float],
                     speed_mps: float) -> tuple:
         """
-        Return the feet's targets (level frame), their yaws, the splay and the load delta.
+        Return the feet's targets (level frame), their yaws and the splay.
 
         The pushing skate follows the D beside the stationary one; in the air it lands
         where the capture point says. The pushing skate is turned out by the splay; the
@@ -440,22 +420,21 @@ class DShapeGait:
             # the raw odometry swings within a stroke, at 0.2 m/s from -0.1 to 0.5 m/s
             # tick to tick, and turned the pushing skate by 0.4 rad in 5 ms; the hip yaw's
             # reaction turned the skater 10-20° off its heading (docs/gait.md).
-            self._splay = push_splay(self._stroke_params, offset, self.speed_loop.speed_mps,
-                                     self._stroke_effort) * scale
+            v = self.speed_loop.speed_mps
+            margin = push_margin(p, v, self.robot.gravity_mps2, self.robot.leg_length_m)
+            self._splay = push_splay(self._stroke_params, offset, v, self._stroke_effort,
+                                     margin) * scale
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
         k_steer = b.lean_steer_gain + b.lean_steer_speed_gain * max(speed_mps, 0.0)
         steer = min(max(k_steer * sense.com_vel_y, -b.steer_limit_rad), b.steer_limit_rad)
         world_yaw = {stat: steer * scale, push: SIGN[push] * yaw_push}
-        # Vertical: hips at hip_height; the load-sharing loop lengthens one leg.
-        share_wanted = lever_share(0.0, y_stat, y_push)
+        # The stationary skate's share of the load, for the push's hold (_advance_clock).
         f_stat = max(float(foot_forces.get(stat, 0.0)), 0.0)
         f_push = max(float(foot_forces.get(push, 0.0)), 0.0)
         total = f_stat + f_push
-        share = f_stat / total if total > 1e-3 else share_wanted
-        self._stat_share = share if total > 1.0 else 1.0
-        delta = self.load.update(share_wanted, share, not ph.in_air and total > 1.0)
+        self._stat_share = f_stat / total if total > 1.0 else 1.0
         # The skater crouches from its standing pose to hip_height_m over crouch_time_s
         # (at once it jolted the start); it stays crouched while the gait is disabled.
         crouch = smoothstep(time_s / p.crouch_time_s) if p.crouch_time_s > 0 else 1.0
@@ -463,13 +442,12 @@ class DShapeGait:
         z_foot = self._hip_z() - (hip_height - self._ankle_z())
         com = sense.com
         feet = {
-            stat: np.array([com[0], com[1] + y_stat, z_foot - delta / 2.0]),
-            push: np.array([com[0] - offset.back, com[1] + y_push,
-                            z_foot + offset.up + delta / 2.0]),
+            stat: np.array([com[0], com[1] + y_stat, z_foot]),
+            push: np.array([com[0] - offset.back, com[1] + y_push, z_foot + offset.up]),
         }
         yaws = self._skate_yaws(ph, world_yaw)
         splay = yaw_push if not ph.in_air else self._splay
-        return feet, yaws, splay, delta
+        return feet, yaws, splay
 
     def _steer_heading(self, time_s: float, imu_yaw: float, speed_mps: float) -> float:
         """
@@ -480,28 +458,33 @@ class DShapeGait:
         begun while the speed loop let the skater glide), held within
         ``turn_lead_limit_rad`` of the IMU's (unwrapped) heading so that it cannot wind up
         far ahead of a skater that turns slower than asked, yet a turn that ends is
-        completed. A skate in the air is set down along it, plus the rate times
-        ``turn_lead_s`` (where the heading will be by the time the skate carries the
-        skater), at most ``turn_landing_limit_rad`` round from the torso.
-        From the start the rate is taken in only once the strokes are full-size, over a
-        second ``start_ramp_s``, and with the speed (a smoothstep of it over
-        ``push_full_speed_mps``): turned skates set down while the strokes grew threw
-        the skater over (6 of 16 seeds).
+        completed. A skate in the air is set down along it, plus the rate times the lead
+        time (where the heading will be by the time the skate carries the skater:
+        ``turn_lead_s``, or the time to roll ``turn_lead_m`` at the target speed, if
+        longer; :func:`~skate_ros.gait.laws.turn_factor`), at most
+        ``turn_landing_limit_rad`` round from the torso.
+        The heading turns on a circle no tighter than ``turn_lead_m`` (the rate at most
+        the speed loop's filtered speed over it: a tighter one would ask a landing lead of
+        more than a radian); and from the start the rate is taken in only once the strokes are
+        full-size, over a second ``start_ramp_s``: turned skates set down while the
+        strokes grew threw the skater over (6 of 16 seeds).
         """
         if self._yaw is None:
             self._yaw = imu_yaw
         else:
             self._yaw += math.remainder(imu_yaw - self._yaw, 2 * math.pi)
         rate = self.target_yaw_rate_radps or 0.0
-        p = self.params
-        if rate and p.push_full_speed_mps > 0.0:
-            rate *= smoothstep(max(speed_mps, 0.0) / p.push_full_speed_mps)
+        p, b = self.params, self.balance
+        if rate and b.turn_lead_m > 0.0:
+            most = max(self.speed_loop.speed_mps, 0.0) / b.turn_lead_m
+            rate = min(max(rate, -most), most)
         if rate and p.start_ramp_s > 0.0:
             rate *= smoothstep(time_s / p.start_ramp_s - 1.0)
         self._heading += rate * self.dt
         lim = self.balance.turn_lead_limit_rad
         self._heading = min(max(self._heading, self._yaw - lim), self._yaw + lim)
-        land = self._heading + rate * self.balance.turn_lead_s * self._turn_boost() - self._yaw
+        lead_s = b.turn_lead_s * turn_factor(b, self._target_mps())
+        land = self._heading + rate * lead_s - self._yaw
         # Turning lasts from a yaw rate asked until the heading is caught up with; while it
         # does, the landings are limited and turned as below. Straight on, a skate is set
         # down along the heading whatever the error (after a sideways push, a limit of
@@ -512,20 +495,6 @@ class DShapeGait:
         elif self._turning and abs(land) < TURN_DONE_RAD:
             self._turning = False
         return min(max(land, -cap), cap) if self._turning else land
-
-    def _turn_boost(self) -> float:
-        """
-        Return the factor on turn_lead_s and turn_heading_gain at the target speed (>= 1).
-
-        ``turn_slow_boost`` for targets up to ``turn_slow_full_mps``, 1 from
-        ``turn_slow_from_mps``, a smoothstep between. A slower skater rolls less far along
-        a turned skate in a second, so its heading follows the skate more slowly: asked for
-        0.3 rad/s at 0.4 m/s, the settings that turned 90° on time at 0.6 m/s took up to
-        6.4 s, against the 6.0 s the goal allows (docs/balance.md).
-        """
-        b = self.balance
-        fast = blend(self._target_mps(), b.turn_slow_full_mps, b.turn_slow_from_mps)
-        return 1.0 + (b.turn_slow_boost - 1.0) * (1.0 - fast)
 
     def _skate_yaws(self, ph: GaitPhase, world_yaw: Mapping[str, float]) -> Dict[str, float]:
         """
@@ -554,7 +523,10 @@ class DShapeGait:
                 v = max(self._speed, b.turn_outer_shove_mps)
                 most = math.asin(b.turn_outer_shove_mps / v)
                 land = min(max(land, -most), most)
-        gain = b.turn_heading_gain * self._turn_boost() if turning else b.heading_gain
+        # The torso turns back over its skate faster by the turn's factor (laws.turn_factor),
+        # at most by half the angle a tick.
+        gain = min(b.turn_heading_gain * turn_factor(b, self._target_mps()),
+                   0.5 / self.dt) if turning else b.heading_gain
         for side in SIDES:
             if ph.in_air and side == push:
                 w = smoothstep(ph.air_phase / 0.7)

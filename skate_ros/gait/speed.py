@@ -11,64 +11,53 @@ between 0.1 and 0.5 m/s. The proportional part damps it. The speed fed back is t
 wheel odometry's, low-passed (the strokes make it swing within each stroke). The
 integral does not wind up: it stops while the error holds the effort at 0 or 1.
 
-The gains are scheduled on the target. Up to ``effort_min_target_mps`` the effort sizes
-the D as well as its push, a strong lever; from ``effort_full_target_mps`` the D is full
-size and the effort sets only the splay's speed margin, a lever about half as strong
-(near 1 m/s an effort of 1 gains some 0.02 m/s per s, one of 0.2 loses 0.03). With the
-slow targets' gains there the loop was underdamped: at a 1.0 m/s target the speed swung
-0.94-1.04 m/s over about 9 s. The fast targets' gains (``speed_effort_gain_fast``, a
-larger proportional part, and ``speed_effort_rate_fast``, a slower integral) damp it.
-Plain Python; speeds in m/s, times in s.
+The gains follow the effort's lever (:func:`skate_ros.gait.laws.effort_lever`, set by
+the gait at each stroke's start): where the effort sizes the D as well as its push, a
+strong lever, the gains are the configured ones; where the least D is the full D the
+effort sets only the push's margin, a lever about half as strong (near 1 m/s an effort of
+1 gains some 0.02 m/s per s, one of 0.2 loses 0.03). There the proportional gain is divided
+by the lever's share and the integral's rate multiplied by it: with the configured gains
+the loop was underdamped at the top (at a 1.0 m/s target the speed swung 0.94-1.04 m/s
+over about 9 s). Plain Python; speeds in m/s, times in s.
 """
-
-from typing import Optional
 
 from skate_ros.gait.balance import LowPass
 from skate_ros.gait.params import GaitParams
-from skate_ros.gait.paths import blend
 
 
 class SpeedLoop:
     """Proportional + integral effort (0..1) on a low-passed forward-speed error."""
 
     def __init__(self, gain: float, integral_rate: float, band_mps: float,
-                 filter_hz: float, dt: float, gain_fast: Optional[float] = None,
-                 integral_rate_fast: Optional[float] = None,
-                 fast_from_mps: float = float('inf'),
-                 fast_full_mps: float = float('inf')) -> None:
+                 filter_hz: float, dt: float) -> None:
         """
         Set the loop up.
 
-        :param gain: effort per m/s of speed error (the proportional part) [1/(m/s)].
-        :param integral_rate: fastest change of the integral part [1/s], reached at an
-            error of ``band_mps`` [m/s] (below it, in proportion to the error).
+        :param gain: effort per m/s of speed error (the proportional part) [1/(m/s)], at a
+            lever of 1.
+        :param integral_rate: fastest change of the integral part [1/s] at a lever of 1,
+            reached at an error of ``band_mps`` [m/s] (below it, in proportion to the
+            error).
         :param filter_hz: cut-off of the low-pass on the measured speed [Hz].
         :param dt: the period of :meth:`update` [s].
-        :param gain_fast: the proportional gain from a target of ``fast_full_mps`` [m/s]
-            on, a smoothstep from ``gain`` at ``fast_from_mps`` (None: ``gain``).
-        :param integral_rate_fast: the same for ``integral_rate`` (None: ``integral_rate``).
         """
         self.gain = gain
         self.integral_rate = integral_rate
-        self.gain_fast = gain if gain_fast is None else gain_fast
-        self.integral_rate_fast = (integral_rate if integral_rate_fast is None
-                                   else integral_rate_fast)
-        self.fast_from_mps = fast_from_mps
-        self.fast_full_mps = fast_full_mps
         self.band_mps = band_mps
         self.dt = dt
         self.filter = LowPass(filter_hz, dt)
         self.integral = 0.0
         self.effort = 1.0
         self.speed_mps = 0.0
+        #: The effort's lever on the speed, share of the strongest (0.5..1]: the gain is
+        #: divided by it, the integral's rate multiplied.
+        self.lever = 1.0
 
     @classmethod
     def from_params(cls, params: GaitParams, dt: float) -> 'SpeedLoop':
         """Build the loop of the gait section's speed_* values, updated every ``dt`` [s]."""
         return cls(params.speed_effort_gain, params.speed_effort_rate, params.speed_band_mps,
-                   params.speed_filter_hz, dt, params.speed_effort_gain_fast,
-                   params.speed_effort_rate_fast, params.effort_min_target_mps,
-                   params.effort_full_target_mps)
+                   params.speed_filter_hz, dt)
 
     def update(self, target_mps: float, speed_mps: float) -> float:
         """
@@ -82,15 +71,14 @@ class SpeedLoop:
             self.effort = 0.0
             return 0.0
         error = target_mps - v
-        fast = blend(target_mps, self.fast_from_mps, self.fast_full_mps)
-        p = (self.gain + (self.gain_fast - self.gain) * fast) * error
+        lever = self.lever
+        p = self.gain / lever * error
         # Conditional integration: the integral stops while the error holds the effort at
         # 1 (too slow) or at 0 (too fast). Run only within the band instead, the 0.2 and
         # 0.3 m/s runs swung more and one of three at 0.3 m/s fell (seeds 0-2).
         if not (self.integral + p >= 1.0 and error > 0.0
                 or self.integral + p <= 0.0 and error < 0.0):
-            rate = self.integral_rate + (self.integral_rate_fast - self.integral_rate) * fast
-            rate *= min(max(error / self.band_mps, -1.0), 1.0)
+            rate = self.integral_rate * lever * min(max(error / self.band_mps, -1.0), 1.0)
             self.integral = min(max(self.integral + rate * self.dt, 0.0), 1.0)
         self.effort = min(max(self.integral + p, 0.0), 1.0)
         return self.effort

@@ -16,7 +16,7 @@ from typing import Any, List, Mapping, Optional, Tuple
 
 from skate_ros.config import ConfigError
 from skate_ros.drive import DriveCommand
-from skate_ros.gait.balance import LoadSharing, TiltCompensation
+from skate_ros.gait.balance import TiltCompensation
 from skate_ros.gait.params import balance_params, gait_params
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.gait.speed import SpeedLoop
@@ -130,10 +130,10 @@ def retune(gait: DShapeGait, values: Mapping[str, Any], source: str = 'parameter
     """
     Apply ``gait.*`` and ``balance.*`` values to a running gait, or refuse them all.
 
-    Each value is checked as the configuration file's is (range, splay order), and the D
+    Each value is checked as the configuration file's is (range, capture gate order), and the D
     they give must be within the legs' reach. Applied live: the gait and balance sections
     (read on every tick) and the loops built from them at reset (the tilt loop's gains and
-    filter, the load-sharing loop's gain and limit, the speed loop's gains and filter),
+    filter, the speed loop's gains and filter),
     whose state carries on.
 
     :raises ConfigError: naming the first value refused and why; nothing changes then.
@@ -155,14 +155,12 @@ def retune(gait: DShapeGait, values: Mapping[str, Any], source: str = 'parameter
 
 def _rebuild_loops(gait: DShapeGait) -> None:
     """Rebuild the loops that copy parameters at reset, carrying their state over."""
-    old_tilt, old_load, old_speed = gait.tilt, gait.load, gait.speed_loop
+    old_tilt, old_speed = gait.tilt, gait.speed_loop
     tilt = TiltCompensation(gait.balance, gait.dt)
     tilt.filter.value = old_tilt.filter.value
     tilt.roll, tilt.pitch = old_tilt.roll, old_tilt.pitch
-    load = LoadSharing(gait.balance, gait.dt)
-    load.delta = min(max(old_load.delta, -load.limit), load.limit)
     speed = SpeedLoop.from_params(gait.params, gait.dt)
     speed.filter.value = old_speed.filter.value
     speed.integral, speed.effort = old_speed.integral, old_speed.effort
-    speed.speed_mps = old_speed.speed_mps
-    gait.tilt, gait.load, gait.speed_loop = tilt, load, speed
+    speed.speed_mps, speed.lever = old_speed.speed_mps, old_speed.lever
+    gait.tilt, gait.speed_loop = tilt, speed

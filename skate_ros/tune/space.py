@@ -2,7 +2,8 @@
 What ``skate tune`` searches: gait and balance parameters, each over a window of its range.
 
 A parameter is named by its section and field, ``gait.push_width_m``. Its declared range is
-the one beside it in :mod:`skate_ros.gait.params` (``GAIT_RANGES``, ``BALANCE_RANGES``);
+the one declared with it in :mod:`skate_ros.gait.params` (``GAIT_RANGES``,
+``BALANCE_RANGES``, generated from the declarations);
 the search covers that range or a window inside it (``NAME=LOW:HIGH`` on the command line,
 else :data:`DEFAULT_WINDOWS`). The search runs in normalised coordinates: 0 is the
 window's low end, 1 its high end. An open end of the declared range (``(0, 1)``) is kept
@@ -25,16 +26,15 @@ from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
 SECTIONS: Dict[str, Mapping[str, Tuple[float, float, bool, bool, str]]] = {
     'gait': GAIT_RANGES, 'balance': BALANCE_RANGES}
 
-#: Fields never searched: the control rate (physics steps per tick must stay whole) and the
-#: fall rule the objective is judged by.
-NOT_SEARCHABLE = frozenset({'gait.control_rate_hz', 'balance.fallen_tilt_rad',
-                            'balance.fallen_height_m'})
+#: Fields never searched: the control rate (physics steps per tick must stay whole). The
+#: fall rule the objective is judged by is a section of its own (``fall``), not searched.
+NOT_SEARCHABLE = frozenset({'gait.control_rate_hz'})
 
 #: The default search (``skate tune`` without ``--param``) and the window of each, inside
 #: its declared range, where a working gait of this 0.25 m leg lies [SI units, rad]: the
 #: D's size and timing, the crouch, the splay, the CoM plan and the lift-off's balance. A
 #: window is widened to take in the configuration's own value. Not searched by default:
-#: the start (``start_ramp_s``, ``crouch_time_s``, ``push_scale_at_rest``: a short study
+#: the start (``start_ramp_s``, ``crouch_time_s``: a short study
 #: would learn to skip it), the lift and stance width, the filters and the other gains
 #: (``--param`` adds any of them). A name this version of the gait does not have is left out.
 DEFAULT_WINDOWS: Dict[str, Tuple[float, float]] = {
@@ -44,10 +44,9 @@ DEFAULT_WINDOWS: Dict[str, Tuple[float, float]] = {
     'gait.push_length_m': (0.0, 0.05),
     'gait.hip_height_m': (0.16, 0.21),
     'gait.splay_max_rad': (0.4, 1.0),
-    'gait.splay_min_rad': (0.05, 0.35),
+    'gait.push_splay_rad': (0.08, 0.3),
     'gait.speed_margin_mps': (0.1, 0.6),
     'gait.com_inside_m': (0.0, 0.05),
-    'gait.push_full_speed_mps': (0.1, 0.6),
     'balance.single_support_roll_gain': (0.0, 1.0),
     'balance.capture_gain': (0.5, 1.5),
     'balance.capture_min_m': (0.0, 0.04),
