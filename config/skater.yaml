@@ -63,9 +63,7 @@ gait:
   # -- speed loop
   target_speed_mps: 1.0            # [m/s] [0, 3]: forward speed the strokes hold (above it the skater glides)
   speed_effort_gain: 4.0           # [s/m] [0, 100]: the strokes' effort (0..1) per m/s of speed error where the effort sizes the whole D; divided by the lever share where it does not
-  speed_effort_rate: 0.5           # [1/s] [0, 10]: fastest change of the effort's integral, times the lever share
-  speed_band_mps: 0.1              # [m/s] (0, 2]: speed error at which the effort's integral changes fastest
-  speed_filter_hz: 0.5             # [Hz] (0, 100]: low-pass on the odometry speed the loop feeds back and the splay follows
+  speed_effort_integral: 5.0       # [1/m] [0, 100]: the effort's integral per m/s of speed error per s, times the lever share
   effort_min_scale: 0.4            # [-] [0, 1]: a stroke's least D at the least effort above 0, share of full size (more where the design toe-out needs it)
 
 balance:
@@ -74,16 +72,13 @@ balance:
   # -- tilt
   tilt_gain: 0.5                   # [-] [0, 2]: share of the torso tilt the legs take out in double support
   single_support_roll_gain: 0.583604 # [-] [-2, 4]: roll fed back in single support, the foot moved under the lean
-  tilt_filter_hz: 20.0             # [Hz] (0, 500]: low-pass on the measured tilt
   # -- landing
   capture_gain: 1.19947            # [-] [0, 3]: landing offset of a returning skate per capture-point offset
   heading_gain: 1.0                # [1/s] [0, 20]: rate the torso is turned back over its skate
   steer_limit_rad: 0.3             # [rad] [0, 0.8]: largest steering angle of the stationary skate
-  lean_steer_gain: 0.5             # [rad s/m] [0, 5]: stationary-skate steering per lateral CoM speed
-  lean_steer_speed_gain: 0.5       # [rad s^2/m^2] [0, 5]: ... plus this per m/s of forward speed
+  lean_steer_gain: 0.6             # [rad s/m] [0, 5]: stationary-skate steering per lateral CoM speed at rest, growing as (1 + v / sqrt(g L)) with the forward speed v
   # -- lift-off
-  capture_min_m: 0.0140472         # [m] [-0.2, 0.2]: lift off only with the CoM's capture point this far inside the stationary skate's line
-  capture_max_m: 0.0780641         # [m] [-0.2, 0.3]: ... and at most this far
+  capture_min_m: 0.0140472         # [m] [-0.2, 0.2]: lift off only with the CoM's capture point this far inside the stationary skate's line (and at most a stance width inside it, where the returning skate lands)
   max_wait_s: 0.5                  # [s] [0, 2]: longest a lift-off waits for that
   push_hold_share: 0.1             # [-] [0, 1]: in mid-push the push waits while the stationary skate carries less than this share of the load (0: never)
   push_hold_max_s: 0.3             # [s] [0, 2]: longest a push waits for that, a stroke
@@ -93,10 +88,8 @@ balance:
   turn_lead_m: 0.84                # [m] [0, 5]: ... or as far ahead as the skater takes to roll this far at the target speed, if later; the torso then turns back over its skate faster by the same factor
   turn_heading_gain: 3.0           # [1/s] [0, 20]: rate the torso is turned back over its skate while turning
   turn_landing_limit_rad: 0.55     # [rad] [0, 1.2]: most a landing skate is set down turned from the torso
-  turn_outer_share: 0.7            # [-] [0, 1]: share of that lead the turn's outer skate lands with
   turn_outer_shove_mps: 0.06       # [m/s] [0, 2]: most sideways speed v sin(landing turn) the turn's outer skate is set down with (0: no such limit)
   turn_push_align_gain: 4.0        # [1/s] [0, 50]: rate the pushing skate is turned to the stationary one while turning (0: it holds its heading)
-  turn_effort_min: 0.2             # [-] [0, 1]: least effort (0..1) of a stroke while turning: a glide makes no landings, and the landings turn the skater
 
 fall:
   # The rule a run is judged by (skate_ros.runner), not the controller's.

@@ -93,8 +93,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                                              target_yaw_rate_radps=args.yaw_rate),
                                   robot, progress)
     if args.out:
-        bal = robot.config.raw.get('balance', {})
-        band = (bal.get('capture_min_m'), bal.get('capture_max_m'))
+        bal, gait = robot.config.raw.get('balance', {}), robot.config.raw.get('gait', {})
+        band = (bal.get('capture_min_m'), gait.get('stance_width_m'))
         files = write_outputs(summary, record, Path(args.out), plots=not args.no_plots,
                               band=band if None not in band else None)
         summary['files'] = [str(f) for f in files]

@@ -306,8 +306,8 @@ def plot_balance(record: Columns, path: Union[str, Path],
     Draw how the balance loop works over a run: capture point, roll, loads, lift-offs.
 
     Top: the centre of mass's capture point inside the stationary skate's line (positive
-    toward the pushing skate), with the band ``band_m`` [m] (balance.capture_min_m and
-    capture_max_m) in which a lift-off may start; spans where
+    toward the pushing skate), with the band ``band_m`` [m] (balance.capture_min_m to
+    gait.stance_width_m) in which a lift-off may start; spans where
     the gait holds a lift-off for balance are marked, air returns shaded. Middle: the
     IMU's roll. Bottom: the two skates' normal forces (the wheels share the load).
     """

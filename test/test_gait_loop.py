@@ -148,12 +148,12 @@ def test_restart_forgets_the_cmd_vel_command(robot, joints):
 LIVE_CHANGES = [
     {'balance.tilt_gain': 1.2},
     {'balance.single_support_roll_gain': -0.5},
-    {'balance.tilt_filter_hz': 2.0},
+    {'gait.stroke_period_s': 0.8},
     {'gait.push_splay_rad': 0.2},
     {'gait.speed_margin_mps': 0.3, 'balance.turn_lead_m': 0.5},
     {'gait.push_width_m': 0.05, 'balance.capture_gain': 0.5},
     {'gait.speed_effort_gain': 1.0},
-    {'gait.speed_effort_rate': 0.1, 'gait.speed_effort_gain': 1.0},
+    {'gait.speed_effort_integral': 1.0, 'gait.speed_effort_gain': 1.0},
 ]
 
 
@@ -178,15 +178,15 @@ def test_a_gait_retuned_live_answers_as_one_built_with_the_values(robot, joints,
 
 
 def test_a_live_change_keeps_the_loops_state(robot, joints):
-    """The tilt filter carries on through a change of its cut-off."""
+    """The tilt filter carries on through a change of the tilt loop's gains."""
     dt = 1.0 / robot.config.raw['gait']['control_rate_hz']
     gait = DShapeGait(robot)
     loop = GaitLoop(gait)
     feed(loop, joints, stamps(0.0, 1.0, dt))
     filtered = gait.tilt.filter.value.copy()
-    retune(gait, {'balance.tilt_filter_hz': 5.0})
+    retune(gait, {'balance.tilt_gain': 0.8, 'balance.single_support_roll_gain': 0.2})
     np.testing.assert_array_equal(gait.tilt.filter.value, filtered)
-    assert gait.tilt.filter.alpha == pytest.approx(1.0 - math.exp(-2.0 * math.pi * 5.0 * dt))
+    assert (gait.tilt.gain, gait.tilt.single_gain) == (0.8, 0.2)
 
 
 def test_a_live_change_keeps_the_speed_loops_state(robot, joints):
@@ -198,7 +198,7 @@ def test_a_live_change_keeps_the_speed_loops_state(robot, joints):
     speed = gait.speed_loop
     speed.integral, speed.lever = 0.3, 0.6
     filtered = speed.filter.value
-    retune(gait, {'gait.speed_effort_gain': 2.0, 'gait.speed_filter_hz': 1.0})
+    retune(gait, {'gait.speed_effort_gain': 2.0, 'gait.speed_effort_integral': 1.0})
     assert gait.speed_loop is not speed and gait.speed_loop.gain == 2.0
     assert gait.speed_loop.filter.value == filtered
     assert (gait.speed_loop.integral, gait.speed_loop.lever) == (0.3, 0.6)
@@ -206,8 +206,8 @@ def test_a_live_change_keeps_the_speed_loops_state(robot, joints):
 
 @pytest.mark.parametrize('changes, words', [
     ({'balance.tilt_gain': 5.0}, 'balance.tilt_gain'),
-    ({'balance.tilt_filter_hz': 0.0}, 'balance.tilt_filter_hz'),
-    ({'balance.capture_min_m': 0.1}, 'capture_min_m'),
+    ({'balance.tilt_filter_hz': 20.0}, 'tilt_filter_hz'),
+    ({'balance.capture_min_m': 0.1}, 'capture_min_m.*stance_width_m'),
     ({'gait.push_splay_rad': 0.0}, 'push_splay_rad'),
     ({'balance.turn_lead_m': -1.0}, 'turn_lead_m'),
     ({'gait.stroke_period_fast_s': 0.6}, 'stroke_period_fast_s'),

@@ -73,7 +73,7 @@ def test_the_parameter_table_in_the_docs_is_current():
     ('gait', 'push_splay_rad', 0.0, r'\(0, 1.2\]'),
     ('gait', 'speed_margin_mps', 'fast', 'must be a number'),
     ('balance', 'turn_lead_m', -0.1, r'\[0, 5\]'),
-    ('balance', 'capture_min_m', 0.1, 'must not exceed balance.capture_max_m'),
+    ('balance', 'capture_min_m', 0.5, r'\[-0.2, 0.2\]'),
     ('fall', 'tilt_rad', 0.0, r'\(0, 3.14159\]'),
     ('gait', 'stroke_period_fast_s', 0.6, 'unknown parameter'),
 ])

@@ -12,7 +12,7 @@ import pytest
 
 from skate_ros.cli import main
 from skate_ros.config import ConfigError
-from skate_ros.gait.laws import design_speed_mps, push_margin, stroke_for
+from skate_ros.gait.laws import design_speed_mps, push_margin, return_peak_rate, stroke_for
 from skate_ros.gait.paths import FootOffset, push_splay
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
@@ -180,7 +180,7 @@ def test_asked_to_stop_it_glides_to_a_stop_standing():
 
 # -- the loop alone (skate_ros/gait/speed.py) ----------------------------------------------
 def _loop(lever=1.0, **kw):
-    args = {'gain': 8.0, 'integral_rate': 0.5, 'band_mps': 0.1, 'filter_hz': 0.5, 'dt': 0.005}
+    args = {'gain': 8.0, 'integral_gain': 5.0, 'filter_hz': 0.5, 'dt': 0.005}
     args.update(kw)
     loop = SpeedLoop(**args)
     loop.lever = lever
@@ -237,7 +237,8 @@ def test_near_the_top_speed_the_push_aims_a_smaller_margin_ahead():
         margin = push_margin(params, speed, g, leg)
         assert margin == pytest.approx(m0 * (1.0 - speed ** 2 / (g * leg)))
         for effort in (1.0, 0.5):
-            expected = math.atan2(0.2, speed + margin * effort - 0.01)
+            expected = min(math.atan2(0.2, speed + margin * effort - 0.01),
+                           params.splay_max_rad)
             assert push_splay(params, offset, speed, effort, margin) == pytest.approx(expected)
     margins = [push_margin(params, 0.01 * k, g, leg) for k in range(131)]
     assert np.all(np.diff(margins) <= 0.0) and np.max(-np.diff(margins)) < 0.01
@@ -254,10 +255,10 @@ def test_where_the_effort_no_longer_sizes_the_d_the_loop_is_stiffer_and_slower()
     lever: the proportional gain doubles, the integral's rate halves. Between, no step.
     """
     dt = 0.005
-    loop = _loop(gain=4.0, integral_rate=0.5, lever=0.5)
+    loop = _loop(gain=4.0, integral_gain=5.0, lever=0.5)
     loop.filter.value = 0.95
-    # 0.05 m/s too slow (within the band: half the integral's fastest rate).
-    assert loop.update(1.0, 0.95) == pytest.approx(8.0 * 0.05 + 0.25 * 0.5 * dt)
+    # 0.05 m/s too slow: the proportional gain 8, the integral's 2.5 per m/s per s.
+    assert loop.update(1.0, 0.95) == pytest.approx(8.0 * 0.05 + 2.5 * 0.05 * dt)
     gait = DShapeGait(load_robot())
     levers = []
     for k in range(121):
@@ -283,14 +284,21 @@ def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
 
     A stroke lasts stroke_period_s up to the design speed v*; above it, its period is
     such that the full D's mean outward speed, push_width / (ground_fraction T), is
-    tan(push_splay_rad) times the target. A target changed mid-stroke changes the period
-    from the next stroke on, and the phase does not jump.
+    tan(push_splay_rad) times the target, down to the shortest stroke whose air return
+    the hip roll can follow (the returning foot's peak speed at the joint's velocity
+    limit times the hip's height: about 0.57 s). A target changed mid-stroke changes the
+    period from the next stroke on, and the phase does not jump.
     """
     robot = load_robot()
     gait = DShapeGait(robot)
     p = gait.params
     v_star = design_speed_mps(p)
     tan = math.tan(p.push_splay_rad)
+    shortest = gait._shortest_stroke()
+    assert 0.5 < shortest < 0.6
+    air = (1.0 - p.ground_fraction) * shortest
+    peak = return_peak_rate(p) * math.hypot(p.push_width_m, p.push_length_m) / air
+    assert peak == pytest.approx(robot.joints['left_hip_roll'].velocity * p.hip_height_m)
     for target in (0.3, 0.6, v_star, 0.9, 1.0, 1.3):
         gait.reset()
         gait.target_speed_mps = target
@@ -298,12 +306,15 @@ def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
         period = gait._stroke_params.stroke_period_s
         if target <= v_star:
             assert period == pytest.approx(p.stroke_period_s)
-        else:
+        elif period > shortest:
             u = p.push_width_m / (p.ground_fraction * period)
             assert u == pytest.approx(tan * target)
+        else:
+            assert period == pytest.approx(shortest)
+            assert p.push_width_m / (p.ground_fraction * period) < tan * target
     # Asked for 0.6 m/s, then for 1.0 m/s at 1.0 s (in the second stroke, 0.7-1.4 s): that
     # stroke keeps its 0.7 s, the next ones are shorter.
-    short = p.stroke_period_s * v_star / 1.0
+    short = max(p.stroke_period_s * v_star / 1.0, shortest)
     gait.reset()
     gait.target_speed_mps = 0.6
     starts, last = [], None

@@ -68,16 +68,16 @@ def _landings(gait, standing_inputs, speed_mps):
     return landed['left'], landed['right']
 
 
-def test_the_outer_skate_lands_with_a_share_of_the_lead(robot, standing_inputs):
-    # Turning left, the right skate is the outer one: set down with turn_outer_share of
-    # the lead the left one gets (the limit on its sideways shove off: the next test).
+def test_without_the_shove_limit_both_skates_land_along_the_lead(robot, standing_inputs):
+    # Turning left, the right skate is the outer one; with its sideways shove not limited
+    # (turn_outer_shove_mps 0) it is set down along the lead, as the left one is.
     from skate_ros.gait.params import with_changes
     gait = DShapeGait(robot, balance=with_changes(
         DShapeGait(robot).balance, 'test', turn_outer_shove_mps=0.0))
     gait.target_yaw_rate_radps = 0.3
     (left, lead_l), (right, lead_r) = _landings(gait, standing_inputs, 0.4)
     assert left == pytest.approx(lead_l)
-    assert right == pytest.approx(gait.balance.turn_outer_share * lead_r)
+    assert right == pytest.approx(lead_r)
     assert left > 0.0 and right > 0.0
 
 
@@ -175,7 +175,7 @@ def test_the_commanded_heading_turns_no_tighter_than_the_lead_length(robot):
 def test_the_outer_skate_lands_within_its_sideways_shove(robot, standing_inputs):
     # With turn_outer_shove_mps set, the outer skate (the right one, turning left) is set
     # down turned by at most asin(shove / v) at the odometry's speed v: at 0.6 m/s and
-    # 0.06 m/s, 0.1 rad, less than its share of the lead; the inner one keeps its lead.
+    # 0.06 m/s, 0.1 rad, less than the lead; the inner one keeps its lead.
     from skate_ros.gait.params import with_changes
     gait = DShapeGait(robot, balance=with_changes(
         DShapeGait(robot).balance, 'test', turn_outer_shove_mps=0.06))
@@ -183,7 +183,7 @@ def test_the_outer_skate_lands_within_its_sideways_shove(robot, standing_inputs)
     gait.target_speed_mps = 0.8     # above the speed it senses: it strokes
     (left, lead_l), (right, lead_r) = _landings(gait, standing_inputs, 0.6)
     assert left == pytest.approx(lead_l)
-    assert gait.balance.turn_outer_share * lead_r > math.asin(0.1) + 0.01
+    assert lead_r > math.asin(0.1) + 0.01
     assert right == pytest.approx(math.asin(0.1))
 
 
@@ -221,8 +221,7 @@ def test_turning_the_skater_keeps_stroking_above_its_target(robot, standing_inpu
 
     The landings turn it, and a glide makes none: a turn asked at the moment the speed
     loop let the skater glide waited up to 1.5 s (bench_turn seeds 2, 6 and 16 at 0.4 m/s
-    took 7.2-7.4 s for 90°). While turning, a stroke's effort is at least
-    balance.turn_effort_min.
+    took 7.2-7.4 s for 90°). While turning, a stroke is at least the least D.
     """
     gait = DShapeGait(robot)
     gait.target_speed_mps = 0.4
@@ -234,7 +233,7 @@ def test_turning_the_skater_keeps_stroking_above_its_target(robot, standing_inpu
         if k * gait.dt > 6.0:
             scales.append(gait._scale)
     if rate:
-        assert min(scales) > 0.5, min(scales)
+        assert min(scales) >= gait._stroke_least - 1e-9 > 0.4, min(scales)
     else:
         assert max(scales) == 0.0
 

@@ -18,8 +18,8 @@ The loops, each small (docs/balance.md explains them):
 * **Landing** (encoders + IMU): the returning skate lands where the centre of mass's
   lateral motion is heading, offset by ``capture_gain`` times its capture-point offset.
 * **Steering** (IMU): the stationary skate is turned into a lateral fall (like a bicycle),
-  by ``lean_steer_gain`` (plus ``lean_steer_speed_gain`` per m/s of forward speed: the
-  faster runs fell without it) times the lateral speed of the centre of mass over it; a
+  by ``lean_steer_gain`` times (1 + v / sqrt(g L)) (v the forward speed, L the leg: the
+  faster runs fell without the growth) times the lateral speed of the centre of mass over it; a
   skate in the air is set down along the start heading, and ``heading_gain`` [1/s] turns
   the torso back over its skate.
 """
@@ -72,14 +72,22 @@ class LowPass:
         return np.array(out)
 
 
+#: The tilt's low-pass cut-off, share of the control rate.
+TILT_FILTER_SHARE = 0.1
+
+
 class TiltCompensation:
     """The tilt loop: the rotation that maps level-frame targets into the torso frame."""
 
     def __init__(self, params: BalanceParams, dt: float) -> None:
-        """Filter roll and pitch at ``params.tilt_filter_hz`` for a loop of period ``dt``."""
+        """
+        Filter roll and pitch for a loop of period ``dt``, at a tenth of its rate.
+
+        The cut-off takes out the tick-to-tick noise and lags the tilt by a few ticks only.
+        """
         self.gain = params.tilt_gain
         self.single_gain = params.single_support_roll_gain
-        self.filter = LowPass(params.tilt_filter_hz, dt)
+        self.filter = LowPass(TILT_FILTER_SHARE / dt, dt)
         self.roll = self.pitch = 0.0
         self.rows = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 

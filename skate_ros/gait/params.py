@@ -80,15 +80,9 @@ class GaitParams:
                                     "the strokes' effort (0..1) per m/s of speed error where "
                                     'the effort sizes the whole D; divided by the lever '
                                     'share where it does not')
-    speed_effort_rate: float = knob(0.0, 10.0, '1/s', 'speed loop',
-                                    "fastest change of the effort's integral, times the "
-                                    'lever share')
-    speed_band_mps: float = knob(0.0, 2.0, 'm/s', 'speed loop',
-                                 "speed error at which the effort's integral changes "
-                                 'fastest', low_open=True)
-    speed_filter_hz: float = knob(0.0, 100.0, 'Hz', 'speed loop',
-                                  'low-pass on the odometry speed the loop feeds back and '
-                                  'the splay follows', low_open=True)
+    speed_effort_integral: float = knob(0.0, 100.0, '1/m', 'speed loop',
+                                        "the effort's integral per m/s of speed error per s, "
+                                        'times the lever share')
     effort_min_scale: float = knob(0.0, 1.0, '-', 'speed loop',
                                    "a stroke's least D at the least effort above 0, share of "
                                    'full size (more where the design toe-out needs it)')
@@ -109,8 +103,6 @@ class BalanceParams:
     single_support_roll_gain: float = knob(-2.0, 4.0, '-', 'tilt',
                                            'roll fed back in single support, the foot moved '
                                            'under the lean')
-    tilt_filter_hz: float = knob(0.0, 500.0, 'Hz', 'tilt', 'low-pass on the measured tilt',
-                                 low_open=True)
     # -- landing and steering -------------------------------------------------------------
     capture_gain: float = knob(0.0, 3.0, '-', 'landing',
                                'landing offset of a returning skate per capture-point offset')
@@ -119,14 +111,13 @@ class BalanceParams:
     steer_limit_rad: float = knob(0.0, 0.8, 'rad', 'landing',
                                   'largest steering angle of the stationary skate')
     lean_steer_gain: float = knob(0.0, 5.0, 'rad s/m', 'landing',
-                                  'stationary-skate steering per lateral CoM speed')
-    lean_steer_speed_gain: float = knob(0.0, 5.0, 'rad s^2/m^2', 'landing',
-                                        '... plus this per m/s of forward speed')
+                                  'stationary-skate steering per lateral CoM speed at rest, '
+                                  'growing as (1 + v / sqrt(g L)) with the forward speed v')
     # -- lift-off and push gates ----------------------------------------------------------
     capture_min_m: float = knob(-0.2, 0.2, 'm', 'lift-off',
                                 "lift off only with the CoM's capture point this far inside "
-                                "the stationary skate's line")
-    capture_max_m: float = knob(-0.2, 0.3, 'm', 'lift-off', '... and at most this far')
+                                "the stationary skate's line (and at most a stance width "
+                                'inside it, where the returning skate lands)')
     max_wait_s: float = knob(0.0, 2.0, 's', 'lift-off', 'longest a lift-off waits for that')
     push_hold_share: float = knob(0.0, 1.0, '-', 'lift-off',
                                   'in mid-push the push waits while the stationary skate '
@@ -149,17 +140,12 @@ class BalanceParams:
     turn_landing_limit_rad: float = knob(0.0, 1.2, 'rad', 'turn',
                                          'most a landing skate is set down turned from the '
                                          'torso')
-    turn_outer_share: float = knob(0.0, 1.0, '-', 'turn',
-                                   "share of that lead the turn's outer skate lands with")
     turn_outer_shove_mps: float = knob(0.0, 2.0, 'm/s', 'turn',
                                        "most sideways speed v sin(landing turn) the turn's "
                                        'outer skate is set down with (0: no such limit)')
     turn_push_align_gain: float = knob(0.0, 50.0, '1/s', 'turn',
                                        'rate the pushing skate is turned to the stationary '
                                        'one while turning (0: it holds its heading)')
-    turn_effort_min: float = knob(0.0, 1.0, '-', 'turn',
-                                  'least effort (0..1) of a stroke while turning: a glide '
-                                  'makes no landings, and the landings turn the skater')
 
 
 @dataclass(frozen=True)
@@ -210,7 +196,10 @@ def _read(cls: type, values: Mapping[str, Any], where: str):
     ranges = _ranges(cls)
     unknown = sorted(set(values) - set(ranges))
     if unknown:
-        raise ConfigError(f'{where}: unknown parameter(s) {unknown}')
+        source, _, section = where.rpartition(': ')
+        names = ', '.join(f'{section}.{n}' for n in unknown)
+        raise ConfigError(f'{source}: unknown parameter(s) {names} (the parameters: '
+                          'docs/parameters.md)')
     kwargs = {}
     for name, (low, high, lo_open, hi_open, _) in ranges.items():
         kwargs[name] = number(values, name, where, low, high, lo_open, hi_open)
@@ -231,11 +220,7 @@ def gait_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> GaitPara
 
 def balance_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> BalanceParams:
     """Return the validated ``balance`` section of a configuration mapping."""
-    params = _read(BalanceParams, _section(raw, 'balance', source), f'{source}: balance')
-    if params.capture_min_m > params.capture_max_m:
-        raise ConfigError(f'{source}: balance.capture_min_m ({params.capture_min_m:g}) must '
-                          f'not exceed balance.capture_max_m ({params.capture_max_m:g})')
-    return params
+    return _read(BalanceParams, _section(raw, 'balance', source), f'{source}: balance')
 
 
 def fall_params(raw: Mapping[str, Any], source: str = 'skater.yaml') -> FallParams:

@@ -33,6 +33,9 @@ LANDING_BLEND = 0.3     # share of the push over which a landing offset fades
 #: A turn ends once a landing would be within this of the commanded heading [rad]. Not a
 #: share of turn_landing_limit_rad: at half a limit of 0.55 rad a 52° turn stopped 17° short.
 TURN_DONE_RAD = 0.1
+#: The effort (0..1) a stroke keeps at the least while turning: above 0, so that it
+#: strokes (an effort of 0 glides); the least D and a push that only keeps pace.
+TURN_EFFORT = 1e-3
 #: The share of the ground phase in which a push waits for the stationary skate's load
 #: (balance.push_hold_share): not its start, where the load passes from the landed skate,
 #: nor its end, where the lift-off gate takes over.
@@ -72,6 +75,8 @@ class DShapeGait:
         self.dt = 1.0 / self.params.control_rate_hz
         self.names = robot.leg_joint_names
         self._check_reachable()
+        #: sqrt(g L) [m/s], the speed of Froude number 1 for this leg.
+        self._froude_speed = math.sqrt(robot.gravity_mps2 * robot.leg_length_m)
         pose = robot.config.initial_pose
         ankle = self.kin.forward('left', [pose.get(n, 0.0) for n in robot.leg_joints('left')])
         self._stand_height = self._hip_z() - float(ankle[0][2]) + self._ankle_z()
@@ -148,6 +153,11 @@ class DShapeGait:
                 f'{self.robot.config.path.name}: gait.push_width_m / gait.hip_height_m: the '
                 f"D takes the ankle {reach:.3f} m from the hip, beyond the leg's "
                 f'{self.kin.reach:.3f} m (lower hip_height_m or push_width_m)')
+        if self.balance.capture_min_m > p.stance_width_m:
+            raise ConfigError(
+                f'{self.robot.config.path.name}: balance.capture_min_m '
+                f'({self.balance.capture_min_m:g}) must not exceed gait.stance_width_m '
+                f'({p.stance_width_m:g}): a lift-off would never be ready')
         if lift_reach < abs(self.kin.thigh - self.kin.shank) + 0.02:
             raise ConfigError(
                 f'{self.robot.config.path.name}: gait.lift_height_m: lifting '
@@ -158,9 +168,10 @@ class DShapeGait:
         Advance the gait's own clock to ``time_s``, holding it before a lift-off.
 
         The pushing skate leaves the floor only once the capture point of the centre of
-        mass lies inside the stationary skate's line by ``capture_min_m`` to
-        ``capture_max_m`` (it will then fall toward the returning skate, not over the
-        stationary one); until then, for at most ``max_wait_s``, both skates stay down.
+        mass lies inside the stationary skate's line by ``capture_min_m`` to a stance width
+        (``stance_width_m``: where the returning skate lands; it will then fall toward the
+        returning skate, not over the stationary one nor past the returning one); until
+        then, for at most ``max_wait_s``, both skates stay down.
 
         In mid-push (:data:`PUSH_HOLD_PHASES` of the ground phase) the push waits, for at
         most ``push_hold_max_s`` a stroke, while the stationary skate carries less than
@@ -185,7 +196,7 @@ class DShapeGait:
         ahead = phase_at(p, self._clock + dt * self._clock_rate)
         lifting = ahead.in_air and not now.in_air and ahead.stroke == now.stroke
         xi = self._capture_inside
-        ready = xi is None or b.capture_min_m <= xi <= b.capture_max_m
+        ready = xi is None or b.capture_min_m <= xi <= p.stance_width_m
         self._holding = lifting and not ready and self._waited < b.max_wait_s
         if self._holding:
             self._waited += dt
@@ -261,8 +272,9 @@ class DShapeGait:
             period, self._stroke_least = stroke_for(p, target, self._shortest_stroke())
             effort = self.speed_loop.effort
             if self._turning and target > 0.0:
-                # A turn is made by the landings, and a glide makes none.
-                effort = max(effort, self.balance.turn_effort_min)
+                # A turn is made by the landings, and a glide makes none: while turning
+                # the skater strokes on, at the least D and a push that keeps pace.
+                effort = max(effort, TURN_EFFORT)
             self._stroke_effort = effort
             self._set_stroke_period(period)
             self.speed_loop.lever = effort_lever(p, self._stroke_least)
@@ -427,7 +439,8 @@ class DShapeGait:
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
-        k_steer = b.lean_steer_gain + b.lean_steer_speed_gain * max(speed_mps, 0.0)
+        # The bicycle rule's gain grows with the forward speed, Froude-scaled.
+        k_steer = b.lean_steer_gain * (1.0 + max(speed_mps, 0.0) / self._froude_speed)
         steer = min(max(k_steer * sense.com_vel_y, -b.steer_limit_rad), b.steer_limit_rad)
         world_yaw = {stat: steer * scale, push: SIGN[push] * yaw_push}
         # The stationary skate's share of the load, for the push's hold (_advance_clock).
@@ -503,18 +516,17 @@ class DShapeGait:
         A skate in the air is set down pointing along the commanded heading (the start
         heading while no turn was asked; see :meth:`_steer_heading`); a skate on the floor
         holds its heading in the world while the torso is turned back over it, its
-        relative yaw decaying at heading_gain [1/s] (turn_heading_gain while turning);
-        while turning, the pushing skate is turned toward the stationary skate's yaw at
-        turn_push_align_gain [1/s] instead.
+        relative yaw decaying at heading_gain [1/s] (turn_heading_gain while turning, by
+        the turn's factor); while turning, the pushing skate is turned toward the
+        stationary skate's yaw at turn_push_align_gain [1/s] instead.
         """
         b, push = self.balance, ph.pushing
         land = self._land_rel
         turning = self._turning
         limit = max(b.steer_limit_rad * 2, abs(land)) if turning else b.steer_limit_rad * 2
         if turning and SIGN[push] * land < 0.0:
-            # The skate on the outside of the turn lands with a share of the lead only:
-            # set down along the full lead, the skater fell over it to the outside.
-            land *= b.turn_outer_share
+            # The skate on the outside of the turn: set down along the full lead, the
+            # skater fell over it to the outside.
             if b.turn_outer_shove_mps > 0.0:
                 # A skate set down turned by d from the way the body moves at v must turn
                 # it: a sideways shove of v·sin d at the floor, which rolls the body over

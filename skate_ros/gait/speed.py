@@ -21,6 +21,8 @@ the loop was underdamped at the top (at a 1.0 m/s target the speed swung 0.94-1.
 over about 9 s). Plain Python; speeds in m/s, times in s.
 """
 
+import math
+
 from skate_ros.gait.balance import LowPass
 from skate_ros.gait.params import GaitParams
 
@@ -28,36 +30,40 @@ from skate_ros.gait.params import GaitParams
 class SpeedLoop:
     """Proportional + integral effort (0..1) on a low-passed forward-speed error."""
 
-    def __init__(self, gain: float, integral_rate: float, band_mps: float,
-                 filter_hz: float, dt: float) -> None:
+    def __init__(self, gain: float, integral_gain: float, filter_hz: float,
+                 dt: float) -> None:
         """
         Set the loop up.
 
         :param gain: effort per m/s of speed error (the proportional part) [1/(m/s)], at a
             lever of 1.
-        :param integral_rate: fastest change of the integral part [1/s] at a lever of 1,
-            reached at an error of ``band_mps`` [m/s] (below it, in proportion to the
-            error).
+        :param integral_gain: the integral part's change per m/s of error per s [1/m], at a
+            lever of 1.
         :param filter_hz: cut-off of the low-pass on the measured speed [Hz].
         :param dt: the period of :meth:`update` [s].
         """
         self.gain = gain
-        self.integral_rate = integral_rate
-        self.band_mps = band_mps
+        self.integral_gain = integral_gain
         self.dt = dt
         self.filter = LowPass(filter_hz, dt)
         self.integral = 0.0
         self.effort = 1.0
         self.speed_mps = 0.0
         #: The effort's lever on the speed, share of the strongest (0.5..1]: the gain is
-        #: divided by it, the integral's rate multiplied.
+        #: divided by it, the integral's gain multiplied.
         self.lever = 1.0
 
     @classmethod
     def from_params(cls, params: GaitParams, dt: float) -> 'SpeedLoop':
-        """Build the loop of the gait section's speed_* values, updated every ``dt`` [s]."""
-        return cls(params.speed_effort_gain, params.speed_effort_rate, params.speed_band_mps,
-                   params.speed_filter_hz, dt)
+        """
+        Build the loop of the gait section's values, updated every ``dt`` [s].
+
+        The speed is low-passed with a time constant of half the longest stroke (a cut-off
+        of 1 / (pi stroke_period_s)): the odometry swings within each stroke, as the load
+        passes between the skates.
+        """
+        return cls(params.speed_effort_gain, params.speed_effort_integral,
+                   1.0 / (math.pi * params.stroke_period_s), dt)
 
     def update(self, target_mps: float, speed_mps: float) -> float:
         """
@@ -72,13 +78,14 @@ class SpeedLoop:
             return 0.0
         error = target_mps - v
         lever = self.lever
-        p = self.gain / lever * error
+        gain = self.gain / lever
+        p = gain * error
         # Conditional integration: the integral stops while the error holds the effort at
         # 1 (too slow) or at 0 (too fast). Run only within the band instead, the 0.2 and
         # 0.3 m/s runs swung more and one of three at 0.3 m/s fell (seeds 0-2).
         if not (self.integral + p >= 1.0 and error > 0.0
                 or self.integral + p <= 0.0 and error < 0.0):
-            rate = self.integral_rate * lever * min(max(error / self.band_mps, -1.0), 1.0)
+            rate = self.integral_gain * lever * error
             self.integral = min(max(self.integral + rate * self.dt, 0.0), 1.0)
         self.effort = min(max(self.integral + p, 0.0), 1.0)
         return self.effort

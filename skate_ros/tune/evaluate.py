@@ -5,7 +5,7 @@ Each run is in-process (:func:`skate_ros.runner.run_skating`) on a robot loaded 
 changed configuration, written as a YAML file and read back through
 :func:`skate_ros.robot.load_robot`, so a candidate is checked exactly as ``skate run
 --config`` checks ``best.yaml``. A configuration the gait refuses (a D out of the leg's
-reach, ``capture_min_m`` above ``capture_max_m``) is an evaluation too: it is recorded with
+reach, ``capture_min_m`` beyond ``stance_width_m``) is an evaluation too: it is recorded with
 its error and no run. Runs go to a pool: this process (one worker), local worker processes,
 or a Ray cluster (:class:`RayPool`, the optional ``cluster`` extra).
 """

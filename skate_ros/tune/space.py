@@ -45,12 +45,12 @@ DEFAULT_WINDOWS: Dict[str, Tuple[float, float]] = {
     'gait.hip_height_m': (0.16, 0.21),
     'gait.splay_max_rad': (0.4, 1.0),
     'gait.push_splay_rad': (0.08, 0.3),
+    'gait.effort_min_scale': (0.25, 0.7),
     'gait.speed_margin_mps': (0.1, 0.6),
     'gait.com_inside_m': (0.0, 0.05),
     'balance.single_support_roll_gain': (0.0, 1.0),
     'balance.capture_gain': (0.5, 1.5),
     'balance.capture_min_m': (0.0, 0.04),
-    'balance.capture_max_m': (0.05, 0.12),
     'gait.target_speed_mps': (0.3, 1.5),
 }
 
