@@ -85,7 +85,7 @@ balance:
   # -- turn
   turn_lead_limit_rad: 0.8         # [rad] [0, 1]: most the commanded heading leads the measured one
   turn_lead_s: 1.5                 # [s] [0, 5]: a landing skate is set down along the heading this far ahead at the asked rate (at least; see turn_lead_m)
-  turn_lead_m: 0.84                # [m] [0, 5]: ... or as far ahead as the skater takes to roll this far at the target speed, if later; the torso then turns back over its skate faster by the same factor
+  turn_lead_m: 0.75                # [m] [0, 5]: ... or as far ahead as the skater takes to roll this far at the target speed, if later; the torso then turns back over its skate faster by the same factor
   turn_heading_gain: 3.0           # [1/s] [0, 20]: rate the torso is turned back over its skate while turning
   turn_landing_limit_rad: 0.55     # [rad] [0, 1.2]: most a landing skate is set down turned from the torso
   turn_outer_shove_mps: 0.06       # [m/s] [0, 2]: most sideways speed v sin(landing turn) the turn's outer skate is set down with (0: no such limit)

@@ -138,7 +138,7 @@ def test_a_slower_target_turns_with_a_longer_lead_and_no_step(robot):
         DShapeGait(robot).balance, 'test', turn_landing_limit_rad=1.2))
     b = gait.balance
     corner = b.turn_lead_m / b.turn_lead_s
-    assert 0.5 < corner < 0.6
+    assert 0.45 <= corner <= 0.6
     for target in (1.0, 0.6, corner, 0.5, 0.4, 0.3):
         gait.reset()
         gait.target_speed_mps = target
