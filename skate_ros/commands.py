@@ -104,8 +104,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                                              randomize=args.randomize),
                                   robot, progress)
     if args.out:
-        bal = robot.config.raw.get('balance', {})
-        band = (bal.get('capture_min_m'), bal.get('capture_max_m'))
+        bal, gait = robot.config.raw.get('balance', {}), robot.config.raw.get('gait', {})
+        band = (bal.get('capture_min_m'), gait.get('stance_width_m'))
         files = write_outputs(summary, record, Path(args.out), plots=not args.no_plots,
                               band=band if None not in band else None)
         summary['files'] = [str(f) for f in files]
