@@ -32,7 +32,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from results import record  # noqa: E402, I100
+from results import report  # noqa: E402, I100
 from skate_ros.randomize import with_sensor_changes  # noqa: E402
 from skate_ros.robot import load_robot  # noqa: E402
 from skate_ros.runner import run_skating, RunOptions  # noqa: E402
@@ -131,11 +131,7 @@ def main() -> None:
                      'measured': ' / '.join(f'{m:.3f}' for m in means) + f' m/s (worst step '
                                  f'{worst:+.3f})',
                      'goal': f'never slower with more grip (>= -{GRIP_TOLERANCE:g})'})
-    for row in rows:
-        print(f'{row["what"]}: {row["measured"]} (goal {row["goal"]})')
-    if not a.no_record:
-        command = ('python3 bench/bench_robust.py ' + ' '.join(sys.argv[1:])).strip()
-        print(f'wrote {record("robust", rows, command)}')
+    report('robust', rows, sys.argv, write=not a.no_record)
 
 
 if __name__ == '__main__':

@@ -28,7 +28,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from results import record  # noqa: E402, I100
+from results import report  # noqa: E402, I100
 from skate_ros.runner import run_skating, RunOptions  # noqa: E402
 
 TOLERANCE = 0.10        # the share of the target the steady speed may miss it by
@@ -103,11 +103,7 @@ def main() -> None:
                      'measured': ' / '.join(f'{abs(r["yaw_rate"]):.2f}' for r in turns)
                      + f' rad/s; {sum(r["fell"] for r in turns)} fell',
                      'goal': 'no fall; reported'})
-    for row in rows:
-        print(f'{row["what"]}: {row["measured"]} (goal {row["goal"]})')
-    if not a.no_record:
-        command = ('python3 bench/bench_sweep.py ' + ' '.join(sys.argv[1:])).strip()
-        print(f'wrote {record("sweep", rows, command)}')
+    report('sweep', rows, sys.argv, write=not a.no_record)
 
 
 if __name__ == '__main__':

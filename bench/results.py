@@ -158,3 +158,18 @@ def record(section: str, rows: List[Dict[str, Any]], command: str,
     tmp.write_text(text, encoding='utf-8')
     os.replace(tmp, path)
     return path
+
+
+def report(section: str, rows: List[Dict[str, Any]], argv: Sequence[str],
+           write: bool = True) -> None:
+    """
+    Print a benchmark's rows (what: measured (goal)) and, unless ``write`` is False, record.
+
+    :param argv: the benchmark's ``sys.argv``: its script and flags make the command.
+    """
+    for row in rows:
+        print(f'{row["what"]}: {row["measured"]} (goal {row["goal"]})')
+    if write:
+        script = Path(argv[0]).name
+        command = (f'python3 bench/{script} ' + ' '.join(argv[1:])).strip()
+        print(f'wrote {record(section, rows, command)}')
