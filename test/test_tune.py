@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 from skate_ros.cli import main
-from skate_ros.config import load_yaml
+from skate_ros.config import ConfigError, load_yaml
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
 from skate_ros.resources import default_config_path
 import yaml
@@ -189,3 +189,39 @@ def test_a_start_the_gait_refuses_is_refused(tmp_path, capsys):
                  '--generations', '1']) == 2
     assert 'gait.push_width_m' in capsys.readouterr().err
     assert not (tmp_path / 'x').exists()
+
+
+def test_a_study_across_randomised_worlds_scores_its_quantile(tmp_path):
+    """
+    With --randomize each seed draws its world; --quantile 0 scores a candidate by its worst.
+
+    A study of one generation, two 1 s runs a candidate: the rows are the runs in their drawn
+    worlds (the same summary as ``skate run --randomize nominal --seed K``), and the
+    objective is the lower of the two scores.
+    """
+    from skate_ros.runner import run_skating, RunOptions
+    from skate_ros.tune.evaluate import make_pool
+    from skate_ros.tune.study import Study, StudySettings
+    settings = StudySettings(config=str(default_config_path()),
+                             params=('gait.push_width_m',), generations=1, population=2,
+                             seeds=2, duration_s=1.0, randomize='nominal', quantile=0.0)
+    study = Study(settings, tmp_path / 'study', log=lambda text: None)
+    pool = make_pool(1)
+    try:
+        study.run(pool)
+    finally:
+        pool.close()
+        study.close()
+    first = study.candidates[0]
+    scores = [row['objective'] for row in first.rows]
+    assert first.objective == pytest.approx(min(scores))
+    alone, _ = run_skating(RunOptions(duration_s=1.0, seed=1, randomize='nominal'))
+    assert first.rows[0]['distance_m'] == pytest.approx(alone['distance_m'], abs=1e-12)
+
+
+def test_a_band_the_configuration_lacks_is_refused(tmp_path):
+    from skate_ros.tune.study import Study, StudySettings
+    settings = StudySettings(config=str(default_config_path()), params=(), generations=1,
+                             population=2, seeds=1, duration_s=1.0, randomize='rough')
+    with pytest.raises(ConfigError, match="randomize has no band 'rough'"):
+        Study(settings, tmp_path / 'study', log=lambda text: None)

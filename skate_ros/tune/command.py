@@ -58,6 +58,12 @@ def add_tune_parser(sub: argparse._SubParsersAction) -> None:
                         "one on this machine); needs the 'cluster' extra")
     p.add_argument('--resume', action='store_true',
                    help='continue the study in DIR (its settings; --generations may grow)')
+    p.add_argument('--randomize', metavar='BAND', default=None,
+                   help="each seed draws its run's world from the configuration's "
+                        'randomize: band BAND (nominal, wide): tune across worlds')
+    p.add_argument('--quantile', type=float, default=None, metavar='Q',
+                   help="a candidate's objective: the Q quantile of its runs' scores "
+                        '(0: the worst; default: their mean)')
     p.add_argument('--json', action='store_true', help='print the result as one JSON object')
     p.set_defaults(func=cmd_tune)
 
@@ -99,7 +105,8 @@ def _settings(args: argparse.Namespace):
         'generations': args.generations, 'population': args.population,
         'seeds': args.seeds, 'duration_s': args.duration_s, 'seed': args.seed,
         'sigma': args.sigma, 'fall_penalty': args.fall_penalty,
-        'cot_weight': args.cot_weight}
+        'cot_weight': args.cot_weight, 'randomize': args.randomize,
+        'quantile': args.quantile}
     if args.resume and (Path(args.out) / STUDY_JSON).exists():
         return resume_settings(Path(args.out), given)
     values = {k: (DEFAULTS.get(k) if v is None else v) for k, v in given.items()}

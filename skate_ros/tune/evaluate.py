@@ -42,6 +42,7 @@ class RunTask:
     seed: int               # the run's seed (its initial perturbation, skate run --seed)
     duration_s: float       # simulated time [s]
     config: Dict[str, Any]  # the whole configuration mapping, with the candidate's values
+    randomize: Optional[str] = None   # a randomize: band: the seed draws the run's world
 
     @property
     def key(self) -> Tuple[int, int, int]:
@@ -77,8 +78,8 @@ def evaluate(task: RunTask) -> Dict[str, Any]:
         path.write_text(yaml.safe_dump(task.config, sort_keys=False))
         try:
             robot = load_robot(path)
-            summary, _ = run_skating(RunOptions(duration_s=task.duration_s, seed=task.seed),
-                                     robot)
+            summary, _ = run_skating(RunOptions(duration_s=task.duration_s, seed=task.seed,
+                                                randomize=task.randomize), robot)
         except (ConfigError, UnreachableError) as err:
             out: Dict[str, Any] = dict.fromkeys(METRIC_KEYS)
             out.update(sustained_speed_mps=0.0, mean_speed_mps=0.0, distance_m=0.0,

@@ -1,17 +1,19 @@
 """
 A ``skate tune`` study: CMA-ES over the search space, its record on disk and its result.
 
-The search maximises the objective of a candidate: over the seeds 1..K, the mean of each
-run's score (:func:`run_score`): its ``sustained_speed_mps`` (the torso's mean speed over
-its last 5 s, or the whole run if shorter), less a fall penalty if it fell (the whole
-``fall_penalty`` [m/s] for a fall at the start, half of it for one at the end, so that
-the search can tell a gait that lasts longer from one that falls at once), less
-``cot_weight`` times its ``cost_of_transport`` (where the run's summary has it). A
-configuration the gait refuses scores as a fall at the start. CMA-ES (the ``cma``
-package) runs in the normalised coordinates of :class:`~skate_ros.tune.space.SearchSpace`,
-bounded to [0, 1], from the configuration's own values, with its own seeded random
-numbers (``seed``): the same settings give the same study. Generation 0 is the starting
-configuration itself.
+The search maximises the objective of a candidate: over the seeds 1..K, the mean (or,
+with ``quantile``, that quantile: 0 the worst) of each run's score (:func:`run_score`):
+its ``sustained_speed_mps`` (the torso's mean speed over its last 5 s, or the whole run if
+shorter), less a fall penalty if it fell (the whole ``fall_penalty`` [m/s] for a fall at
+the start, half of it for one at the end, so that the search can tell a gait that lasts
+longer from one that falls at once), less ``cot_weight`` times its ``cost_of_transport``
+(where the run's summary has it). A configuration the gait refuses scores as a fall at
+the start. With ``randomize`` (a band of the configuration's ``randomize:`` section) each
+seed draws its run's world, so the search asks for a gait that holds across worlds, not
+one fitted to the nominal one. CMA-ES (the ``cma`` package) runs in the normalised
+coordinates of :class:`~skate_ros.tune.space.SearchSpace`, bounded to [0, 1], from the
+configuration's own values, with its own seeded random numbers (``seed``): the same
+settings give the same study. Generation 0 is the starting configuration itself.
 
 Files in the study's folder: ``study.json`` (the settings), ``evaluations.csv`` (one row
 per run, written as it finishes), ``best.yaml`` (the best configuration so far, a full
@@ -66,6 +68,8 @@ class StudySettings:
     sigma: float = 0.1           # initial step, share of each parameter's window
     fall_penalty: float = 1.0    # [m/s] taken off a run that fell
     cot_weight: float = 0.0      # [m/s] per unit of cost of transport
+    randomize: Optional[str] = None   # a randomize: band: each seed draws its run's world
+    quantile: Optional[float] = None  # the objective: this quantile of the runs (None: mean)
 
     def check(self) -> None:
         """Raise :class:`ConfigError` naming the first setting out of range."""
@@ -84,6 +88,9 @@ class StudySettings:
                             ('--cot-weight', self.cot_weight)):
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f'{flag} must be >= 0, got {value:g}')
+        q = self.quantile
+        if q is not None and not (math.isfinite(q) and 0.0 <= q <= 1.0):
+            raise ConfigError(f'--quantile must be in [0, 1], got {q:g}')
 
 
 def default_population(dimensions: int) -> int:
@@ -216,6 +223,9 @@ class Study:
         self.log = log
         robot = load_robot(settings.config)
         DShapeGait(robot)  # the start must be a gait: its parameters and its D's reach
+        if settings.randomize is not None:
+            from skate_ros.randomize import draw
+            draw(robot, settings.randomize, 1)  # refuse a band the configuration lacks
         self.base = copy.deepcopy(robot.config.raw)
         self.base['robot']['urdf'] = portable_urdf(robot)
         self.space: SearchSpace = build_space(settings.params, self.base)
@@ -333,7 +343,7 @@ class Study:
                     scores[(c, seed)] = (row['objective'], row)
                     self._tick(g)
                     continue
-                tasks.append(RunTask(g, c, seed, s.duration_s, config))
+                tasks.append(RunTask(g, c, seed, s.duration_s, config, s.randomize))
         for task, metrics in pool.run(tasks):
             score = run_score(metrics, s.duration_s, s.fall_penalty, s.cot_weight)
             row = {'generation': g, 'candidate': task.candidate, 'seed': task.seed,
@@ -347,7 +357,9 @@ class Study:
         objectives = []
         for c, values in enumerate(points):
             runs = [scores[(c, seed)] for seed in self.run_seeds]
-            objective = float(np.mean([r[0] for r in runs]))
+            scored = [r[0] for r in runs]
+            objective = float(np.mean(scored) if s.quantile is None
+                              else np.quantile(scored, s.quantile))
             objectives.append(objective)
             self.candidates.append(Candidate(g, c, values, [r[1] for r in runs], objective))
         best = self.best()
