@@ -26,7 +26,7 @@ needs, as a legged robot does:
 
 Why imufusion and not ``ahrs`` (Madgwick, Mahony, EKF in numpy): replayed on the same
 skating stream (bench/bench_attitude.py) they are about as accurate (roll RMS 0.04-0.08
-deg at their default gains), and imufusion's update (in C) costs 17-27 times less: a
+deg at their default gains), and imufusion's update (in C) costs 16-23 times less: a
 controller's loop budget is better spent elsewhere. It is kept by a sensor maker (x-io
 Technologies). Angles in rad, the torso frame (base_link, REP 103).
 """
