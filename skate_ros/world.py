@@ -409,7 +409,6 @@ class SkateWorld:
                 right += self._load_rng.gauss(0.0, sigma)
             self._odom.update_counts(dt, self._wheel_angles(states), (left, right),
                                      float(self._imu_now.angular_velocity[2]))
-        self.time_s = self.steps * dt
 
     def _imu_step(self, ang: Sequence[float]) -> None:
         """Add one physics step to the IMU's window; close a sample when it is full."""

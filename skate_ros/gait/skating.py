@@ -245,9 +245,7 @@ class DShapeGait:
         :param speed_mps: forward speed from the wheel odometry [m/s].
         """
         if self._start_s is None:
-            cmd = self._calibrate(time_s, imu, joints, foot_forces)
-            if cmd is not None:
-                return cmd
+            return self._calibrate(time_s, imu, joints, foot_forces)
         time_s = max(time_s - self._start_s, 0.0)
         dt = self._tick_period(time_s)
         self._speed = speed_mps
@@ -281,9 +279,11 @@ class DShapeGait:
         self.reset()
 
     def _calibrate(self, time_s: float, imu: ImuSample, joints: JointReadout,
-                   foot_forces: Mapping[str, float]) -> Optional[GaitCommand]:
+                   foot_forces: Mapping[str, float]) -> GaitCommand:
         """
-        Stand still and calibrate the IMU; return the standing command, or None once done.
+        Stand still and calibrate the IMU; return the standing command.
+
+        The tick that ends the calibration stands too; the strokes' clock starts at the next.
 
         The floor's normal in the torso comes from the four wheels (:meth:`_floor_normal`).
         """
