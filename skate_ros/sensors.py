@@ -181,8 +181,8 @@ def rpy_matrix(roll: float, pitch: float, yaw: float) -> Tuple[tuple, tuple, tup
             (-sp, cp * sr, cp * cr))
 
 
-def _t_apply(rows: Sequence[Sequence[float]], v: Sequence[float]) -> Tuple[float, ...]:
-    """Return R^T v for R given as rows."""
+def transpose_apply(rows: Sequence[Sequence[float]], v: Sequence[float]) -> Tuple[float, ...]:
+    """Return Rᵀ·v for R given as rows (a vector of the outer frame in the inner frame)."""
     (a, b, c), (d, e, f), (g, h, i) = rows
     x, y, z = v
     return (a * x + d * y + g * z, b * x + e * y + h * z, c * x + f * y + i * z)
@@ -226,8 +226,8 @@ class ImuModel:
         for k in range(3):
             gb[k] += g(0.0, self.gyro_walk) if self.gyro_walk else 0.0
             ab[k] += g(0.0, self.accel_walk) if self.accel_walk else 0.0
-        w = _t_apply(self.mount, rate)
-        f = _t_apply(self.mount, specific_force)
+        w = transpose_apply(self.mount, rate)
+        f = transpose_apply(self.mount, specific_force)
         gs, as_ = self.gyro_sigma, self.accel_sigma
         gyro = tuple(w[k] + gb[k] + (g(0.0, gs) if gs else 0.0) for k in range(3))
         accel = tuple(f[k] + ab[k] + (g(0.0, as_) if as_ else 0.0) for k in range(3))

@@ -28,7 +28,7 @@ from skate_ros.readouts import (FootState, ImuSample, JointReadout, quat_to_rows
                                 WheelOdometry)
 from skate_ros.robot import load_robot, Robot, SIDES, WHEELS
 from skate_ros.sensors import (ImuModel, joint_step_rad, quantise, sensor_spec, SensorSpec,
-                               wheel_step_rad)
+                               transpose_apply, wheel_step_rad)
 
 Targets = Union[Mapping[str, float], Sequence[float], np.ndarray]
 
@@ -210,8 +210,8 @@ class SkateWorld:
         self._feet = None           # (steps, the last foot readings)
         self._odom = OdometryIntegrator(self.robot.wheel_radius_m,
                                         speed_window_steps=self._imu_steps)
-        self._odom.start(self._wheel_angles(pb.getJointStates(
-            self.body, self._wheels, physicsClientId=c)))
+        self._odom.start(self._wheel_angles([s[0] for s in pb.getJointStates(
+            self.body, self._wheels, physicsClientId=c)]))
 
     def _reset_sensors(self, seed: int) -> None:
         """Start the sensor models afresh: new turn-on biases, empty delay lines."""
@@ -250,10 +250,10 @@ class SkateWorld:
         pos, vel, _, eff = zip(*states)
         return pos, vel, eff
 
-    def _wheel_angles(self, states: Sequence[tuple]) -> List[float]:
-        """Return the wheel encoders' angles [rad]: whole counts of ``_wheel_step``."""
+    def _wheel_angles(self, positions: Sequence[float]) -> List[float]:
+        """Return the wheel encoders' angles [rad] of the wheels' ``positions``: whole counts."""
         step = self._wheel_step
-        return [quantise(st[0], step) for st in states]
+        return [quantise(q, step) for q in positions]
 
     def _imu_reading(self, orn: Sequence[float], sum_w: Sequence[float],
                      dv: Sequence[float], window: float) -> ImuSample:
@@ -272,12 +272,8 @@ class SkateWorld:
         else:
             accel = (-gx, -gy, -gz)
         rows = quat_to_rows(orn)
-        body = tuple(rows[0][k] * accel[0] + rows[1][k] * accel[1] + rows[2][k] * accel[2]
-                     for k in range(3))
-        w = tuple(v / n for v in sum_w)
-        rate = tuple(rows[0][k] * w[0] + rows[1][k] * w[1] + rows[2][k] * w[2]
-                     for k in range(3))
-        gyro, acc = self._imu_model.sample(rate, body)
+        rate = transpose_apply(rows, tuple(v / n for v in sum_w))
+        gyro, acc = self._imu_model.sample(rate, transpose_apply(rows, accel))
         return ImuSample(stamp_s=self.time_s, orientation=NO_ORIENTATION,
                          angular_velocity=np.array(gyro), linear_acceleration=np.array(acc),
                          accel_window_s=window)
@@ -400,14 +396,18 @@ class SkateWorld:
             self._v_last = lin
             self._imu_step(ang)
             if self._joint_delay:
-                self._joint_line.append(self._read_joints())
-            states = pb.getJointStates(body, wheels, physicsClientId=c)
+                # Every joint is read for the encoders' delay line: the wheels' angles too.
+                read = self._read_joints()
+                self._joint_line.append(read)
+                wheel_pos = read[0][-len(wheels):]
+            else:
+                wheel_pos = [s[0] for s in pb.getJointStates(body, wheels, physicsClientId=c)]
             left, right = self._normal_loads()
             sigma = self._force_sigma
             if sigma:
                 left += self._load_rng.gauss(0.0, sigma)
                 right += self._load_rng.gauss(0.0, sigma)
-            self._odom.update_counts(dt, self._wheel_angles(states), (left, right),
+            self._odom.update_counts(dt, self._wheel_angles(wheel_pos), (left, right),
                                      float(self._imu_now.angular_velocity[2]))
 
     def _imu_step(self, ang: Sequence[float]) -> None:
