@@ -127,6 +127,21 @@ class TorsoState(_Values):
 
 
 @dataclass(slots=True)
+class ComState:
+    """
+    Ground truth of the whole robot's centre of mass, in the ``odom`` frame.
+
+    ``position`` [m] and ``velocity`` [m/s] are the mass-weighted means of every link's
+    centre of mass and its velocity (the torso, the legs, the skates and their wheels, a
+    payload included); ``mass_kg`` is the sum of the masses they are weighted by.
+    """
+
+    position: np.ndarray
+    velocity: np.ndarray
+    mass_kg: float
+
+
+@dataclass(slots=True)
 class ImuSample:
     """
     An IMU sample in ``imu_link`` as a real IMU gives it (REP 145).

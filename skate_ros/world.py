@@ -24,8 +24,8 @@ import numpy as np
 import pybullet as pb
 
 from skate_ros.odometry import OdometryIntegrator
-from skate_ros.readouts import (FootState, ImuSample, JointReadout, quat_to_rows, TorsoState,
-                                WheelOdometry)
+from skate_ros.readouts import (ComState, FootState, ImuSample, JointReadout, quat_to_rows,
+                                TorsoState, WheelOdometry)
 from skate_ros.robot import load_robot, Robot, SIDES, WHEELS
 from skate_ros.sensors import (ImuModel, joint_step_rad, quantise, sensor_spec, SensorSpec,
                                transpose_apply, wheel_step_rad)
@@ -148,6 +148,11 @@ class SkateWorld:
                               physicsClientId=c)
         pb.setJointMotorControlArray(self.body, self._wheels, pb.VELOCITY_CONTROL,
                                      forces=[0.0] * len(self._wheels), physicsClientId=c)
+        # Every link's mass as the physics has it (the payload on the torso included), for
+        # the centre of mass: the torso (-1), then the links in their joints' order.
+        self._links = list(range(pb.getNumJoints(self.body, physicsClientId=c)))
+        self._masses = np.array([pb.getDynamicsInfo(self.body, j, physicsClientId=c)[0]
+                                 for j in [-1] + self._links])
 
     def _place_on_floor(self) -> None:
         c = self._cid
@@ -207,6 +212,7 @@ class SkateWorld:
         self._contact_window = 0.0
         self._last_points = None
         self._torso = None
+        self._com = None
         self._feet = None           # (steps, the last foot readings)
         self._odom = OdometryIntegrator(self.robot.wheel_radius_m,
                                         speed_window_steps=self._imu_steps)
@@ -502,6 +508,29 @@ class SkateWorld:
             lin, ang = pb.getBaseVelocity(self.body, physicsClientId=c)
             self._torso = (self.steps, TorsoState(pos + orn + lin + ang))
         return self._torso[1]
+
+    def com_state(self) -> ComState:
+        """
+        Return the true centre of mass of the whole robot and its velocity (odom frame).
+
+        Ground truth, from every link's mass and the position and velocity of its centre
+        of mass as the physics has them (pybullet's link frames sit at the links' centres
+        of mass): what a motion-capture room would measure, not a sensor.
+        """
+        if self._com is None or self._com[0] != self.steps:
+            c, body = self._cid, self.body
+            pos = [pb.getBasePositionAndOrientation(body, physicsClientId=c)[0]]
+            vel = [pb.getBaseVelocity(body, physicsClientId=c)[0]]
+            for s in pb.getLinkStates(body, self._links, computeLinkVelocity=1,
+                                      computeForwardKinematics=1, physicsClientId=c):
+                pos.append(s[0])
+                vel.append(s[6])
+            m = self._masses
+            total = float(m.sum())
+            self._com = (self.steps, ComState(position=m @ np.array(pos) / total,
+                                              velocity=m @ np.array(vel) / total,
+                                              mass_kg=total))
+        return self._com[1]
 
     def imu(self) -> ImuSample:
         """

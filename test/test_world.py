@@ -624,3 +624,37 @@ def test_push_with_non_number_is_refused(world):
         world.push_torso(['a', 'b', 'c'], 0.1)
     with pytest.raises((ValueError, TypeError)):
         world.push_torso([1.0, 0.0, 0.0], 'long')
+
+
+# -- the centre of mass (ground truth) -------------------------------------------------------
+
+def test_centre_of_mass_weighs_every_link_and_its_velocity_is_its_positions_rate(world):
+    """
+    com_state: the robot's mass, a point between the skates, a velocity that moves it.
+
+    Standing, the CoM is midway between the skates (|y| < 5 mm) above the floor, at rest;
+    its mass is the URDF's M_t. With the legs swinging, the CoM's position changes by its
+    velocity over each step (semi-implicit Euler: x' = x + v'·dt) to 1 mm/s, and its
+    velocity equals the links' momentum over M_t (an independent sum).
+    """
+    settle(world)
+    com = world.com_state()
+    assert com.mass_kg == pytest.approx(world.robot.total_mass_kg, rel=1e-9)
+    assert abs(com.position[1]) < 0.005 and 0.05 < com.position[2] < 0.4
+    assert np.linalg.norm(com.velocity) < 0.01
+    world.set_joint_targets({'left_hip_pitch': -0.5, 'right_knee_pitch': 1.2})
+    for _ in range(40):
+        before = world.com_state().position.copy()
+        world.step(1)
+        after = world.com_state()
+        np.testing.assert_allclose((after.position - before) / world.dt, after.velocity,
+                                   atol=1e-3)
+    np.testing.assert_allclose(after.velocity, linear_momentum(world) / com.mass_kg,
+                               atol=1e-9)
+    assert np.linalg.norm(after.velocity) > 0.05, 'the swing moved the CoM'
+
+
+def test_centre_of_mass_counts_a_payload():
+    """A 0.2 kg payload on the torso: the CoM's mass is M_t + 0.2 kg."""
+    with SkateWorld(payload_kg=0.2) as w:
+        assert w.com_state().mass_kg == pytest.approx(w.robot.total_mass_kg + 0.2, rel=1e-9)
