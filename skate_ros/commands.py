@@ -164,10 +164,18 @@ def format_summary(s: dict) -> str:
         f'cost of transport {num(s.get("cost_of_transport"))}',
         f'  fell            {"yes, at %.2f s" % s["fell_at_s"] if s["fell"] else "no"}'
         f'   max tilt {s["max_tilt_deg"]:.1f} deg',
-        f'  eq. (17)        RMSE {num(e["rmse_mps2"])} m/s², correlation '
-        f'{num(e["correlation"])} over {e["samples"]} samples (paper vs measured)',
-        f'                  consistent model: RMSE {num(e["consistent"]["rmse_mps2"])} m/s², '
-        f'correlation {num(e["consistent"]["correlation"])}',
+        f'  eq. (17)        against the CoM\'s acceleration from {e["from_s"]:.1f} s: '
+        f'{e["samples"]} ticks, {e["strokes"]} strokes; r per tick / 0.1 s / stroke, '
+        'stroke RMSE',
+    ] + [
+        f'    {label:<14}{num(e[k]["tick"]["correlation"])} / '
+        f'{num(e[k]["mean_100ms"]["correlation"])} / {num(e[k]["stroke"]["correlation"])}'
+        f'   {num(e[k]["stroke"]["rmse_mps2"])} m/s² (bias '
+        f'{num(e[k]["stroke"]["bias_mps2"], "+.3f")})'
+        for k, label in (('paper', 'paper'), ('consistent', 'consistent'),
+                         ('contact', 'contact / M_t'), ('sensed', 'sensors only'),
+                         ('torso', 'torso'))
+    ] + [
         f'  speed of sim    {num(s["physics_steps_per_s"], ".0f")} physics steps/s, '
         f'real-time factor {num(s["real_time_factor"], ".2f")}',
     ]

@@ -234,46 +234,42 @@ def force_balance_y_ddot(
 
 def consistent_y_ddot(
     consts: ModelConstants,
-    f_p: ArrayLike,
-    alpha: ArrayLike,
-    beta: ArrayLike,
+    push_along_travel: ArrayLike,
+    stationary_load: ArrayLike,
 ) -> ArrayOrFloat:
     """
-    Compute ÿ (m/s², along ROS x) from a physically consistent rolling model.
+    Compute ÿ (m/s², along the travel direction) from a physically consistent rolling model.
 
     The physically consistent model beside the paper's (docs/equation17.md)::
 
-        ÿ = (F_p·cos(β − α) − C_rr·M_t·g) / (M_t + 2·n·I/r²)
+        ÿ = (F_t − C_rr·N_s) / (M_t + n·I/r²)
 
-    with n = ``consts.wheels_per_skate``.  Inputs: ``f_p`` F_p in N,
-    ``alpha`` α and ``beta`` β in rad; they broadcast.
+    with n = ``consts.wheels_per_skate``. Inputs (they broadcast):
+
+    * ``push_along_travel`` F_t [N]: the pushing skate's horizontal contact force's part
+      along the direction of travel, with its sign: F_p·cos φ, φ the signed angle in the
+      ground plane between that force and the travel. (The paper's α and β are folded
+      into [0, π/2], so cos(β − α) is never negative: it counts a push with a backward
+      part as a forward one.) 0 while no skate pushes.
+    * ``stationary_load`` N_s [N]: the stationary skate's normal force.
 
     Assumptions:
 
-    * The stationary skate rolls: no sliding friction is charged.  The only
-      resistance is rolling resistance C_rr·M_t·g (N) over the whole weight,
-      taken to oppose forward motion, so the formula holds while the robot
-      rolls forward (it does not model static friction at rest, nor rolling
-      backwards).
-    * The pushing skate's horizontal ground reaction has magnitude F_p and
-      acts at α to that skate's long axis, which itself lies at β to the
-      direction of travel, both measured in the ground plane so that the
-      force lies at β − α to the travel direction.  Its component along
-      travel is F_p·cos(β − α): β = α = 90° (skate across the travel, pushing
-      square to its axis) gives the whole force along travel; β = 0, α = 90°
-      (skate along the travel, pushing sideways) gives none.  The sideways
-      component is taken up by the stance and not modelled.
-    * Every wheel (n on each of the two skates) rolls without slip, so its
-      spin adds effective mass I/r² (kg); all 2·n wheels together add
-      2·n·I/r².
-    * Air drag, bearing friction and the legs' own dynamics are neglected.
+    * The pushing skate's force is measured at the floor, so it already holds that skate's
+      own rolling resistance and its wheels' spin-up; the model adds neither again.
+    * The stationary skate rolls: no sliding friction. It resists by rolling resistance
+      on its own load, C_rr·N_s (not on the whole weight: the pushing skate carries the
+      rest), taken to oppose forward motion, so the formula holds while the robot rolls
+      forward (no static friction at rest, no rolling backwards); and its n wheels, rolling
+      without slip at the robot's acceleration, add the effective mass n·I/r² [kg].
+    * The stationary skate takes no other force along travel (it points along it), the
+      skate in the air (steps 3 and 6) none, and air drag and bearing friction are
+      neglected. These are what the model leaves out; docs/equation17.md measures them.
     """
-    (f_p, alpha, beta), shape = _as_float_arrays(f_p, alpha, beta)
-    m = consts.mass_kg
-    effective_mass = m + 2 * consts.wheels_per_skate * consts.wheel_inertia_kgm2 / (
+    (push, load), shape = _as_float_arrays(push_along_travel, stationary_load)
+    effective_mass = consts.mass_kg + consts.wheels_per_skate * consts.wheel_inertia_kgm2 / (
         consts.wheel_radius_m ** 2)
-    drive = f_p * np.cos(beta - alpha) - consts.c_rr * m * consts.gravity_mps2
-    return _shaped(drive / effective_mass, shape)
+    return _shaped((push - consts.c_rr * load) / effective_mass, shape)
 
 
 def rolling_y_ddot(consts: ModelConstants, theta_ddot: ArrayLike) -> ArrayOrFloat:

@@ -287,7 +287,8 @@ class SkateRun:
         # batches of ticks, vectorised.
         # The monitor sees the attitude as the controller estimates it (the IMU reports none).
         self.monitor.observe_readouts(cmd.phase, torso, joints, feet,
-                                      replace(imu, orientation=g.attitude.quaternion), legs)
+                                      replace(imu, orientation=g.attitude.quaternion),
+                                      w.com_state(), legs)
         self._saturated.append(g.speed_loop.effort >= SATURATED_EFFORT)
         self._power.append((joints.efforts, joints.velocities))
         if len(self._power) == KEEP_TICKS:

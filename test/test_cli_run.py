@@ -39,9 +39,10 @@ def test_skate_run_json_summary_and_files(tmp_path, capsys, drawn_png):
     assert summary['max_tilt_deg'] < 20.0
     assert summary['physics_steps_per_s'] > 0 and summary['real_time_factor'] > 0
     assert 0.0 <= summary['push_friction_use'] <= 1.02 * info['mu_f']
-    assert summary['eq17']['samples'] == 400    # 2 s at the gait's 200 Hz
-    for key in ('rmse_mps2', 'correlation'):
-        assert np.isfinite(summary['eq17'][key]), key
+    assert summary['eq17']['samples'] == 200    # 2 s at the gait's 200 Hz: its second half
+    for model in ('paper', 'consistent', 'contact', 'sensed', 'torso'):
+        for key in ('rmse_mps2', 'correlation'):
+            assert np.isfinite(summary['eq17'][model]['tick'][key]), (model, key)
     columns = read_run_csv(tmp_path / 'run.csv')
     assert {'time_s', 'x_m', 'vx_mps', 'step', 'left_front_wheel_vel',
             'eq17_y_ddot_model'} <= set(columns)

@@ -197,37 +197,43 @@ def test_model_constants_accept_zero_rolling_resistance(sanity_consts):
 # (f) The consistent model.
 
 def test_consistent_coasting_decelerates_by_rolling_resistance(sanity_consts):
-    """Without a push the rolling robot decelerates by C_rr·g·M/(M + 4I/r²)."""
+    """No push, the whole weight on one skate: ÿ = −C_rr·M·g/(M + 2I/r²)."""
     c = sanity_consts
     m, i, r = c.mass_kg, c.wheel_inertia_kgm2, c.wheel_radius_m
-    expected = -c.c_rr * c.gravity_mps2 * m / (m + 4 * i / r ** 2)
-    coasting = consistent_y_ddot(c, 0.0, math.pi / 2, math.pi / 2)
+    expected = -c.c_rr * c.gravity_mps2 * m / (m + 2 * i / r ** 2)
+    coasting = consistent_y_ddot(c, 0.0, m * c.gravity_mps2)
     assert coasting == pytest.approx(expected, rel=1e-12)
-    # Different from the bare −C_rr·g: the wheels' spin inertia shows.
-    assert expected != pytest.approx(-c.c_rr * c.gravity_mps2, rel=1e-3)
+    # Different from the bare −C_rr·g: the stationary wheels' spin inertia shows.
+    assert expected != pytest.approx(-c.c_rr * c.gravity_mps2, rel=1e-4)
 
 
-def test_consistent_push_geometry(sanity_consts):
-    """β = α = 90° passes the whole F_p; β = 0, α = 90° passes none."""
+def test_consistent_push_keeps_its_sign_and_resists_only_the_stationary_load(sanity_consts):
+    """
+    The push's part along travel passes whole, a backward one brakes; C_rr on N_s only.
+
+    A push of +3 N and of −3 N along travel move ÿ by ±3 N/(M + 2I/r²); with a third of
+    the weight on the stationary skate the resistance is a third of the whole weight's.
+    """
     c = sanity_consts
-    m_eff = c.mass_kg + 4 * c.wheel_inertia_kgm2 / c.wheel_radius_m ** 2
-    coast = consistent_y_ddot(c, 0.0, math.pi / 2, math.pi / 2)
-    whole = consistent_y_ddot(c, 30.0, math.pi / 2, math.pi / 2)
-    none = consistent_y_ddot(c, 30.0, math.pi / 2, 0.0)
-    assert whole - coast == pytest.approx(30.0 / m_eff, rel=1e-12)
-    assert none == pytest.approx(coast, abs=1e-12)
-    half = consistent_y_ddot(c, 30.0, math.pi / 2, math.pi / 6)
-    assert half - coast == pytest.approx(30.0 * 0.5 / m_eff, rel=1e-12)
-    arr = consistent_y_ddot(c, np.array([0.0, 30.0]), math.pi / 2, math.pi / 2)
-    np.testing.assert_allclose(arr, [coast, whole], rtol=1e-14)
+    m_eff = c.mass_kg + 2 * c.wheel_inertia_kgm2 / c.wheel_radius_m ** 2
+    weight = c.mass_kg * c.gravity_mps2
+    coast = consistent_y_ddot(c, 0.0, weight)
+    forward = consistent_y_ddot(c, 3.0, weight)
+    backward = consistent_y_ddot(c, -3.0, weight)
+    assert forward - coast == pytest.approx(3.0 / m_eff, rel=1e-12)
+    assert backward - coast == pytest.approx(-3.0 / m_eff, rel=1e-12)
+    third = consistent_y_ddot(c, 0.0, weight / 3)
+    assert third == pytest.approx(coast / 3, rel=1e-12)
+    arr = consistent_y_ddot(c, np.array([0.0, 3.0]), weight)
+    np.testing.assert_allclose(arr, [coast, forward], rtol=1e-14)
 
 
-def test_consistent_uses_every_wheel(sanity_consts):
-    """The effective mass counts 2·wheels_per_skate wheels."""
+def test_consistent_counts_the_stationary_skates_wheels(sanity_consts):
+    """The effective mass counts the stationary skate's wheels_per_skate wheels."""
     c3 = replace(sanity_consts, wheels_per_skate=3)
-    m_eff = c3.mass_kg + 6 * c3.wheel_inertia_kgm2 / c3.wheel_radius_m ** 2
-    expected = (10.0 - c3.c_rr * c3.mass_kg * c3.gravity_mps2) / m_eff
-    assert consistent_y_ddot(c3, 10.0, 1.0, 1.0) == pytest.approx(expected, rel=1e-12)
+    m_eff = c3.mass_kg + 3 * c3.wheel_inertia_kgm2 / c3.wheel_radius_m ** 2
+    expected = (10.0 - c3.c_rr * 20.0) / m_eff
+    assert consistent_y_ddot(c3, 10.0, 20.0) == pytest.approx(expected, rel=1e-12)
 
 
 def test_rolling_y_ddot_is_radius_times_theta_ddot(sanity_consts):

@@ -120,7 +120,8 @@ def watch(w: SkateWorld, monitors, seconds: float, targets=None) -> dict:
         torso, joints, feet = w.torso_state(), w.joint_state(), w.foot_states()
         imu = replace(w.imu(), orientation=torso.orientation)
         for i, (monitor, phase) in enumerate(monitors):
-            out['terms'][i].append(monitor.update(phase, torso, joints, feet, imu))
+            out['terms'][i].append(monitor.update(phase, torso, joints, feet, imu,
+                                                  w.com_state()))
         for s in SIDES:
             out['force'][s].append(feet[s].force.copy())
         out['torso'].append(torso)
@@ -343,6 +344,66 @@ def test_push_along_travel_spins_the_wheels_up_at_the_known_rate(ideal_world, sh
                                measured, atol=0.05 * y_ddot)
 
 
+# -- the measured ÿ is the centre of mass's, not the torso's ----------------------------------
+
+def glide(w: SkateWorld, swing_rad: float, seconds: float = 1.5) -> dict:
+    """
+    Glide from 0.5 m/s on both skates, the legs held (``swing_rad`` 0) or swinging.
+
+    A swing tilts both legs forward and back about the ankles at 2 Hz by ``swing_rad``
+    (hip pitch +d, ankle pitch −d: the knee and the torso's pitch stay), so the torso
+    moves fore and aft over the rolling skates while the floor's forces, and so the CoM's
+    acceleration, stay those of the glide.
+    """
+    pose = dict(zip(w.robot.leg_joint_names, w.joint_targets.tolist()))
+    w.reset(forward_speed=0.5)
+
+    def swing(k):
+        t = k * control_period(w.robot)[0]
+        d = swing_rad * math.sin(2 * math.pi * 2.0 * t) * min(1.0, t / 0.3)
+        return {f'{s}_{j}': pose[f'{s}_{j}'] + sign * d for s in SIDES
+                for j, sign in (('hip_pitch', 1.0), ('ankle_pitch', -1.0))}
+    return watch(w, [(new_monitor(w), phase_of(w.robot, 1))], seconds,
+                 swing if swing_rad else None)
+
+
+def test_legs_still_the_torso_and_the_centre_of_mass_accelerate_alike(ideal_world):
+    """
+    A glide with the legs held: the torso's ÿ equals the CoM's within 0.01 m/s².
+
+    Both are −C_rr·g within 5% (the rigid robot rolls out). Ideal sensors: the physics.
+    """
+    r = glide(ideal_world, 0.0)
+    settled = r['t'] >= SETTLE_S
+    measured = series(r, 'y_ddot_measured')[settled]
+    np.testing.assert_allclose(series(r, 'y_ddot_torso')[settled], measured, atol=0.01)
+    rb = ideal_world.robot
+    np.testing.assert_allclose(measured, -rb.c_rr * rb.gravity_mps2, rtol=0.05)
+
+
+def test_legs_swinging_the_measured_y_ddot_follows_the_centre_of_mass(ideal_world):
+    """
+    The same glide with the legs swinging 0.12 rad at 2 Hz: the torso's ÿ swings, the CoM's not.
+
+    The torso's ÿ varies with a spread (σ) above 0.5 m/s², the measured one (the CoM's)
+    with less than a tenth of it, on a mean of −C_rr·g within 10%; the contact forces
+    over M_t follow the measured within 0.01 m/s² at every sample (Newton), and the
+    torso's do not. Ideal sensors: the physics.
+    """
+    r = glide(ideal_world, 0.12)
+    settled = r['t'] >= SETTLE_S
+    measured = series(r, 'y_ddot_measured')[settled]
+    torso = series(r, 'y_ddot_torso')[settled]
+    assert np.std(torso) > 0.5
+    assert np.std(measured) < 0.1 * np.std(torso)
+    rb = ideal_world.robot
+    assert float(np.mean(measured)) == pytest.approx(-rb.c_rr * rb.gravity_mps2, rel=0.10)
+    contact = series(r, 'y_ddot_contact')[settled]
+    np.testing.assert_allclose(contact, measured, atol=0.01)
+    assert np.max(np.abs(contact - torso)) > 0.5
+    assert max(t.tilt_rad for t in r['torso']) < math.radians(5.0), 'it must not tip'
+
+
 # -- which skate's wheels: the stationary one, whatever came before -------------------------
 
 def wheel_ramp(monitor: Eq17Monitor, step: int, n: int, rates: dict) -> list:
@@ -352,7 +413,8 @@ def wheel_ramp(monitor: Eq17Monitor, step: int, n: int, rates: dict) -> list:
         wheels = {s: (rates[s] * k, rates[s] * k) for s in SIDES}
         forces = {s: (0.0, 0.0, 20.0) for s in SIDES}
         axes = {s: (1.0, 0.0, 0.0) for s in SIDES}
-        out.append(monitor.estimate(step, forces, axes, wheels, (0.0, 0.0, 0.0), 0.0))
+        out.append(monitor.estimate(step, forces, axes, wheels, (0.0, 0.0, 0.0),
+                                    (0.0, 0.0, 0.0), 0.0))
     return out
 
 
@@ -396,7 +458,8 @@ def test_stroke_change_does_not_difference_one_skates_wheels_against_the_others(
         wheels = {'left': (10.0 - 2.0 * t,) * 2, 'right': (20.0 - 3.0 * t,) * 2}
         forces = {s: (0.0, 0.0, 20.0) for s in SIDES}
         axes = {s: (1.0, 0.0, 0.0) for s in SIDES}
-        out.append(monitor.estimate(step, forces, axes, wheels, (0.0, 0.0, 0.0), 0.0))
+        out.append(monitor.estimate(step, forces, axes, wheels, (0.0, 0.0, 0.0),
+                                    (0.0, 0.0, 0.0), 0.0))
     theta_ddot = np.array([o['theta_ddot'] for o in out])[per_step:]
     assert np.all((theta_ddot >= -3.0 - 1e-3) & (theta_ddot <= -2.0 + 1e-3))
     assert theta_ddot[2 * per_step - 1] == pytest.approx(-2.0)
@@ -409,14 +472,16 @@ def test_summary_reads_known_values_from_a_controlled_history(world):
     """
     Fed samples whose ÿ are known by hand, summary() reports their RMSE, bias and count.
 
-    Step 1 (the right skate pushes), the torso rolling at a steady 0.5 m/s along x (so the
-    measured ÿ is 0 at every sample), both skates along x, the wheels at a steady rate
-    (θ̈ = 0), and the right skate's horizontal force across its axis, F_p alternately
-    10 N and 30 N: α = 90° and β = 0, so by (17)-(20) (docs/equation17.md) the paper's ÿ is
-    F_p·(1 − μ_f)/M_t − μ_f·g·(3 − C_rr/μ_f + C_rr) and the consistent model's
-    (F_p·cos(β − α) − C_rr·M_t·g)/(M_t + 4·I/r²) = −C_rr·M_t·g/(M_t + 4·I/r²). Against a
+    Step 1 (the right skate pushes), the CoM and the torso rolling at a steady 0.5 m/s
+    along x (so the measured ÿ is 0 at every sample), both skates along x, the wheels at a
+    steady rate (θ̈ = 0), and the right skate's horizontal force across its axis, F_p
+    alternately 10 N and 30 N, the left skate (stationary) loaded with 23 N: α = 90° and
+    β = 0, so by (17)-(20) (docs/equation17.md) the paper's ÿ is
+    F_p·(1 − μ_f)/M_t − μ_f·g·(3 − C_rr/μ_f + C_rr), and the consistent model's
+    (F_t − C_rr·N_s)/(M_t + 2·I/r²) with F_t = 0 (the push is square to the travel) and
+    N_s = 23 N. The run is shorter than 10 s: its second half is compared. Against a
     measured 0, the bias is the models' mean, the RMSE their root mean square, and the
-    correlation undefined (the measured series does not vary).
+    correlation undefined (the measured series does not vary); one step only: no stroke.
     """
     rb = world.robot
     m, g, mu, crr = rb.total_mass_kg, rb.gravity_mps2, rb.mu_f, rb.c_rr
@@ -425,20 +490,25 @@ def test_summary_reads_known_values_from_a_controlled_history(world):
     for f_p in pushes:
         monitor.estimate(1, {'right': (0.0, f_p, 20.0), 'left': (0.0, 0.0, 23.0)},
                          {s: (1.0, 0.0, 0.0) for s in SIDES},
-                         {s: (25.0, 25.0) for s in SIDES}, (0.5, 0.0, 0.0), 0.0)
+                         {s: (25.0, 25.0) for s in SIDES}, (0.5, 0.0, 0.0), (0.5, 0.0, 0.0),
+                         0.0)
     c = mu * g * (3.0 - crr / mu + crr)
-    paper = [f * (1.0 - mu) / m - c for f in pushes]
-    consistent = -crr * m * g / effective_mass(rb)
+    compared = pushes[len(pushes) // 2:]
+    paper = [f * (1.0 - mu) / m - c for f in compared]
+    consistent = -crr * 23.0 / (m + 2 * rb.wheel_inertia_kgm2 / rb.wheel_radius_m ** 2)
     s = monitor.summary()
-    assert s['samples'] == len(pushes)
-    assert s['bias_mps2'] == pytest.approx(sum(paper) / len(paper), rel=1e-9)
-    assert s['rmse_mps2'] == pytest.approx(
+    assert s['samples'] == len(compared)
+    assert s['strokes'] == 0 and s['stroke_table'] == []
+    tick = s['paper']['tick']
+    assert tick['bias_mps2'] == pytest.approx(sum(paper) / len(paper), rel=1e-9)
+    assert tick['rmse_mps2'] == pytest.approx(
         math.sqrt(sum(y * y for y in paper) / len(paper)), rel=1e-9)
-    assert s['correlation'] is None
-    assert s['consistent']['samples'] == len(pushes)
-    assert s['consistent']['bias_mps2'] == pytest.approx(consistent, rel=1e-9)
-    assert s['consistent']['rmse_mps2'] == pytest.approx(abs(consistent), rel=1e-9)
-    assert s['consistent']['correlation'] is None
+    assert tick['correlation'] is None
+    tick = s['consistent']['tick']
+    assert tick['samples'] == len(compared)
+    assert tick['bias_mps2'] == pytest.approx(consistent, rel=1e-9)
+    assert tick['rmse_mps2'] == pytest.approx(abs(consistent), rel=1e-9)
+    assert tick['correlation'] is None
 
 
 def test_real_gait_history_pushes_only_in_the_pushing_steps():
@@ -465,7 +535,8 @@ def test_real_gait_history_pushes_only_in_the_pushing_steps():
     assert n == run.n_ticks == len(steps_fed)
     assert set(steps_fed) == {1, 2, 3, 4, 5, 6}
     assert all(len(v) == n for v in h.values())
-    assert run.monitor.summary()['samples'] == n
+    assert len(run.monitor.steps) == n
+    assert run.monitor.summary()['samples'] == n - n // 2, 'a short run: its second half'
     between = np.isin(steps_fed, (3, 6))
     assert np.all(np.array(h['F_p'])[between] == 0.0), 'steps 3 and 6: nothing pushes'
     assert np.all(np.isnan(np.array(h['alpha'])[between]))
@@ -484,10 +555,10 @@ class _Tee:
         for m in (self.kept, self.kept_no_legs, self.live):
             m.reset()
 
-    def observe_readouts(self, phase, torso, joints, feet, imu, legs=None):
-        self.kept.observe_readouts(phase, torso, joints, feet, imu, legs)
-        self.kept_no_legs.observe_readouts(phase, torso, joints, feet, imu)
-        self.terms.append(self.live.update(phase, torso, joints, feet, imu))
+    def observe_readouts(self, phase, torso, joints, feet, imu, com, legs=None):
+        self.kept.observe_readouts(phase, torso, joints, feet, imu, com, legs)
+        self.kept_no_legs.observe_readouts(phase, torso, joints, feet, imu, com)
+        self.terms.append(self.live.update(phase, torso, joints, feet, imu, com))
 
 
 def test_kept_readouts_give_the_terms_estimating_each_sample_gives():
@@ -511,11 +582,12 @@ def test_kept_readouts_give_the_terms_estimating_each_sample_gives():
         # The attitude the monitor sees in a run: the gait's estimate (the IMU reports none).
         imu = replace(run.world.imu(), orientation=run.gait.attitude.quaternion.copy())
         joints = run.world.joint_state()
+        com = run.world.com_state()
     finally:
         run.close()
     assert n > 1024
     phase = run.last_command.phase
-    after = tee.live.update(phase, torso, joints, feet, imu)
+    after = tee.live.update(phase, torso, joints, feet, imu, com)
     for monitor in (tee.kept, tee.kept_no_legs):
         h = monitor.history
         for key in tee.terms[0]:
@@ -523,6 +595,6 @@ def test_kept_readouts_give_the_terms_estimating_each_sample_gives():
             assert len(h[key]) == n
             np.testing.assert_allclose(h[key], live, rtol=1e-9, atol=1e-9, err_msg=key)
         # One more sample, estimated at once: the same terms as the live monitor's.
-        terms = monitor.update(phase, torso, joints, feet, imu)
+        terms = monitor.update(phase, torso, joints, feet, imu, com)
         for key in after:
             assert terms[key] == pytest.approx(after[key], rel=1e-9, abs=1e-9, nan_ok=True)

@@ -130,16 +130,17 @@ class MonitorNode(Node):
         s = self.monitor.summary()
         status = DiagnosticStatus(name='skate_ros: eq17 monitor', hardware_id='model')
         status.level = DiagnosticStatus.OK
-        status.message = 'paper model against the simulation'
+        status.message = "models against the centre of mass's acceleration, per tick"
 
         def fmt(v):
             return 'nan' if v is None else f'{v:.4g}'
         status.values = [KeyValue(key='samples', value=str(s['samples'])),
-                         KeyValue(key='skipped_samples', value=str(self.gate.skipped)),
-                         KeyValue(key='rmse_mps2', value=fmt(s['rmse_mps2'])),
-                         KeyValue(key='correlation', value=fmt(s['correlation'])),
-                         KeyValue(key='consistent_rmse_mps2',
-                                  value=fmt(s['consistent']['rmse_mps2']))]
+                         KeyValue(key='skipped_samples', value=str(self.gate.skipped))]
+        for model in ('paper', 'consistent', 'sensed'):
+            tick = s[model]['tick']
+            status.values += [KeyValue(key=f'{model}_rmse_mps2', value=fmt(tick['rmse_mps2'])),
+                              KeyValue(key=f'{model}_correlation',
+                                       value=fmt(tick['correlation']))]
         arr = DiagnosticArray(status=[status])
         arr.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)
