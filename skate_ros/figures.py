@@ -9,7 +9,7 @@ robot's acceleration along ROS x.
 from dataclasses import replace
 import math
 from pathlib import Path
-from typing import Sequence, Tuple, Union
+from typing import Optional, Sequence, Tuple, Union
 
 import matplotlib
 matplotlib.use('Agg')
@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from skate_ros.csvio import as_arrays, Columns  # noqa: E402
+from skate_ros.eq17_compare import first_sample  # noqa: E402
 from skate_ros.model import agreement  # noqa: E402
 from skate_ros.model import ModelConstants, paper_terms  # noqa: E402
 
@@ -168,21 +169,51 @@ def _shade_air(ax: plt.Axes, time_s: np.ndarray, in_air: np.ndarray,
                    label=label if k == 0 else None)
 
 
-def _agreement_text(model: np.ndarray, measured: np.ndarray) -> str:
-    """Return 'RMSE … m/s², r = …' of a model's ÿ against the measured ÿ."""
+def _agreement_text(model: np.ndarray, measured: np.ndarray,
+                    time_s: Optional[np.ndarray] = None) -> str:
+    """
+    Return 'RMSE … m/s², r = …' of a model's ÿ against the measured ÿ, per sample.
+
+    With ``time_s`` [s], over the samples the run's summary compares
+    (skate_ros.eq17_compare: from 5 s, or the second half of a shorter run), and says so.
+    """
+    since = ''
+    if time_s is not None and len(time_s) > 1:
+        k0 = first_sample(len(time_s), float(time_s[1] - time_s[0]))
+        model, measured = model[k0:], measured[k0:]
+        since = f' (from {time_s[k0]:.1f} s)'
     a = agreement(model, measured)
     rmse = 'n/a' if a['rmse_mps2'] is None else f'{a["rmse_mps2"]:.2f} m/s²'
     corr = 'n/a' if a['correlation'] is None else f'{a["correlation"]:+.2f}'
-    return f'RMSE {rmse}, r = {corr}'
+    return f'RMSE {rmse}, r = {corr}{since}'
+
+
+def _faint_torso(ax: plt.Axes, t: np.ndarray, cols: dict, measured: np.ndarray) -> None:
+    """
+    Draw the torso's ÿ along travel faintly behind the CoM's, if the record has it.
+
+    The y-range stays the CoM's (with a margin): the torso's swings, several times
+    larger, are cut off rather than flattening the body's curve.
+    """
+    torso = cols.get('eq17_y_ddot_torso')
+    if torso is None:
+        return
+    ax.plot(t, torso, color='0.6', linewidth=0.6, alpha=0.5, label="torso's ÿ (faint)")
+    finite = measured[np.isfinite(measured)]
+    if finite.size:
+        lo, hi = np.percentile(finite, [0.5, 99.5])
+        pad = 0.5 * (hi - lo) if hi > lo else 1.0
+        ax.set_ylim(lo - pad, hi + pad)
 
 
 def fig7_fig8_run(record: Columns, path: Union[str, Path]) -> Path:
     """
-    Plot the paper's Fig. 7 and Fig. 8 from a run: torso and wheel accelerations over time.
+    Plot the paper's Fig. 7 and Fig. 8 from a run: body and wheel accelerations over time.
 
-    Fig. 7: the torso's acceleration along the travel direction (odom x, the paper's
-    Y), ``eq17_y_ddot_measured`` [m/s²], as the monitor measures it (low-passed
-    difference of the torso velocity). Fig. 8: a wheel's angular acceleration
+    Fig. 7: the robot's acceleration along the direction of travel (the paper's Y):
+    the centre of mass's, ``eq17_y_ddot_measured`` [m/s²], as the monitor measures it
+    (the change of the true CoM velocity over each tick), and faintly the torso's
+    (``eq17_y_ddot_torso``, where the record has it). Fig. 8: a wheel's angular acceleration
     [rad/s²]: the monitor's θ̈ of the stationary skate (``eq17_theta_ddot``,
     low-passed) and the left front wheel's, the raw time derivative of
     ``left_front_wheel_vel``. The raw derivative's y-range is clipped to the 1st-99th
@@ -197,10 +228,12 @@ def fig7_fig8_run(record: Columns, path: Union[str, Path]) -> Path:
         _shade_air(ax7, t, cols['foot_in_air'])
         _shade_air(ax8, t, cols['foot_in_air'])
     acc = cols['eq17_y_ddot_measured']
-    ax7.plot(t, acc, color='k', linewidth=1.0, label='torso ÿ along travel (measured)')
+    _faint_torso(ax7, t, cols, acc)
+    ax7.plot(t, acc, color='k', linewidth=1.0, label='centre of mass ÿ along travel (measured)')
     ax7.axhline(0.0, color='0.5', linewidth=0.8)
     ax7.set_ylabel('ÿ [m/s²]')
-    ax7.set_title('Fig. 7: torso acceleration along travel (odom x = paper Y)', fontsize=10)
+    ax7.set_title("Fig. 7: the centre of mass's acceleration along travel (paper Y)",
+                  fontsize=10)
     ax7.legend(fontsize=8, loc='upper right')
     ax7.grid(True, alpha=0.3)
 
@@ -238,9 +271,11 @@ def overlay_model_vs_sim(record: Columns, path: Union[str, Path]) -> Path:
     Overlay the models' ÿ on the simulation's measured ÿ over a run.
 
     Left: the paper's ÿ = A + B·θ̈ − C (``eq17_y_ddot_model``) and the measured
-    torso acceleration along travel (``eq17_y_ddot_measured``); right: the physically
-    consistent model's ÿ (``eq17_y_ddot_consistent``) against the same. All in m/s²
-    along odom x (the paper's Y); RMSE and correlation in each title. ``record`` is a
+    ÿ, the centre of mass's acceleration along travel (``eq17_y_ddot_measured``), the
+    torso's faintly behind it (``eq17_y_ddot_torso``, where the record has it); right:
+    the physically consistent model's ÿ (``eq17_y_ddot_consistent``) against the same.
+    All in m/s² along the direction of travel (the paper's Y); RMSE and correlation
+    against the CoM's in each title (the paper's panel keeps its own scale). ``record`` is a
     RunRecord or a mapping of columns. Writes a PNG to ``path`` and returns it as a Path.
     """
     cols = _run_columns(record, 'time_s', 'eq17_y_ddot_model', 'eq17_y_ddot_consistent',
@@ -252,10 +287,12 @@ def overlay_model_vs_sim(record: Columns, path: Union[str, Path]) -> Path:
             (axes[0], 'eq17_y_ddot_model', 'paper, eq. (17)', 'tab:red'),
             (axes[1], 'eq17_y_ddot_consistent', 'consistent model', 'tab:green')):
         model = cols[key]
-        ax.plot(t, measured, color='k', linewidth=0.9, label='simulation (measured)')
+        if key == 'eq17_y_ddot_consistent':
+            _faint_torso(ax, t, cols, np.concatenate([measured, model]))
+        ax.plot(t, measured, color='k', linewidth=0.9, label='centre of mass (measured)')
         ax.plot(t, model, color=colour, linewidth=1.3, label=name)
         ax.axhline(0.0, color='0.5', linewidth=0.8)
-        ax.set_title(f'{name} vs simulation\n{_agreement_text(model, measured)}',
+        ax.set_title(f'{name} vs the CoM\n{_agreement_text(model, measured, t)}',
                      fontsize=10)
         ax.set_xlabel('time [s]')
         ax.set_ylabel('ÿ along travel (odom x) [m/s²]')

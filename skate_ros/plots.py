@@ -234,8 +234,9 @@ def plot_eq17(record: Columns, path: Union[str, Path]) -> Path:
     Plot the equation-(17) monitor over a run: the models' ÿ against the measured ÿ.
 
     Top: the paper's ÿ (``eq17_y_ddot_model``), the consistent model's
-    (``eq17_y_ddot_consistent``) and the measured torso acceleration along travel
-    (``eq17_y_ddot_measured``) over time [m/s²]. Bottom left: each model against the
+    (``eq17_y_ddot_consistent``) and the measured ÿ, the centre of mass's acceleration
+    along travel (``eq17_y_ddot_measured``), over time [m/s²], the torso's faintly
+    (``eq17_y_ddot_torso``, where the record has it). Bottom left: each model against the
     measured ÿ with the line y = x, RMSE and correlation in the title. Bottom right: the
     estimated inputs F_p [N] and α, β [deg] (NaN, so gaps, while nothing pushes).
     Writes a PNG to ``path`` and returns its Path.
@@ -249,7 +250,10 @@ def plot_eq17(record: Columns, path: Union[str, Path]) -> Path:
     fig = plt.figure(figsize=(10.0, 6.5))
     grid = fig.add_gridspec(2, 2, height_ratios=[1, 1.1])
     ax = fig.add_subplot(grid[0, :])
-    ax.plot(t, measured, color='k', linewidth=0.9, label='measured (simulation)')
+    if 'eq17_y_ddot_torso' in cols:
+        ax.plot(t, cols['eq17_y_ddot_torso'], color='0.6', linewidth=0.6, alpha=0.5,
+                label="torso's ÿ (faint)")
+    ax.plot(t, measured, color='k', linewidth=0.9, label='centre of mass (measured)')
     ax.plot(t, paper, color='tab:red', linewidth=1.2, label='paper, eq. (17)')
     ax.plot(t, consistent, color='tab:green', linewidth=1.2, label='consistent model')
     ax.axhline(0.0, color='0.5', linewidth=0.8)
@@ -271,8 +275,8 @@ def plot_eq17(record: Columns, path: Union[str, Path]) -> Path:
     sc.plot([lo, hi], [lo, hi], color='0.3', linestyle='--', linewidth=1.0, label='y = x')
     sc.set_xlabel('measured ÿ [m/s²]')
     sc.set_ylabel('model ÿ [m/s²]')
-    sc.set_title(f'paper: {_agreement_text(paper, measured)}\n'
-                 f'consistent: {_agreement_text(consistent, measured)}', fontsize=9)
+    sc.set_title(f'paper: {_agreement_text(paper, measured, t)}\n'
+                 f'consistent: {_agreement_text(consistent, measured, t)}', fontsize=9)
     sc.grid(True, alpha=0.3)
     sc.legend(fontsize=8, loc='center right', markerscale=2.5)
 
