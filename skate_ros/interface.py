@@ -121,6 +121,10 @@ ODOM = Topic('odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link', 
              'wheel odometry (heading from the gyro)')
 TRUTH = Topic('ground_truth/odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link',
               SAMPLE_RATE, "the simulator's true torso pose and body-frame twist")
+TRUTH_COM = Topic('ground_truth/com', 'nav_msgs/msg/Odometry', 'reliable', 'odom → com',
+                  SAMPLE_RATE, "the simulator's true centre of mass of the whole robot (every "
+                  "link's mass): pose.position [m] and twist.linear [m/s], both in odom (the "
+                  "frame com has odom's axes: orientation identity, no angular twist)")
 IMU = Topic('imu/data', 'sensor_msgs/msg/Imu', 'sensor_data', 'imu_link', SAMPLE_RATE,
             'a raw IMU (BMI088 class, config sensors:): gyro and specific force, each the mean '
             'over its 5 ms sample; no orientation (REP 145: orientation_covariance[0] -1)')
@@ -131,7 +135,8 @@ WRENCHES = tuple(
     for side in ('left', 'right'))
 SENSOR_SAMPLE = Topic('skate/sensor_sample', 'std_msgs/msg/Float64MultiArray', 'reliable', '',
                       SAMPLE_RATE, 'the same sample in one message (joints, IMU, foot wrenches, '
-                      'odometry, ground truth; its one dimension is labelled with each field '
+                      'odometry, ground truth of the torso and the centre of mass; its one '
+                      'dimension is labelled with each field '
                       "and its size, skate_ros/sample.py): what the package's controller and "
                       'monitor read')
 TF = Topic('/tf', 'tf2_msgs/msg/TFMessage', 'tf', 'odom → base_link', SAMPLE_RATE,
@@ -155,7 +160,7 @@ EQ17 = Topic('skate/eq17', 'std_msgs/msg/Float64MultiArray', 'reliable', '', 'ra
 #: The standard topics gait_node and monitor_node read in place of /skate/sensor_sample
 #: when their ``sensor_sample`` parameter is false.
 GAIT_SENSORS = (IMU, JOINT_STATES, ODOM) + WRENCHES
-MONITOR_SENSORS = (JOINT_STATES, IMU, TRUTH) + WRENCHES
+MONITOR_SENSORS = (JOINT_STATES, IMU, TRUTH, TRUTH_COM) + WRENCHES
 
 
 def sensor_sample_parameter(standard: Tuple[Topic, ...]) -> Parameter:
@@ -194,7 +199,7 @@ SIM_NODE = NodeInterface(
         Parameter('gait_reset_service', '/gait_node/reset', 'std_srvs/Trigger service that '
                   '~/reset calls to restart the controller first ("": none)'),
     ),
-    publishes=((SENSOR_SAMPLE, JOINT_STATES, ODOM, TRUTH, IMU) + WRENCHES
+    publishes=((SENSOR_SAMPLE, JOINT_STATES, ODOM, TRUTH, TRUTH_COM, IMU) + WRENCHES
                + (TF, CLOCK, DIAGNOSTICS)),
     subscribes=(TRAJECTORY,),
     services=(

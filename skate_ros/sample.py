@@ -2,8 +2,8 @@
 One sensor sample in one message: the layout of ``/skate/sensor_sample``.
 
 sim_node publishes each sample's sensors on the standard topics (/joint_states,
-/imu/data, both foot wrenches, /odom, /ground_truth/odom) for users, RViz and other
-tools, and the same numbers packed into one ``std_msgs/Float64MultiArray`` for the
+/imu/data, both foot wrenches, /odom, /ground_truth/odom, /ground_truth/com) for users,
+RViz and other tools, and the same numbers packed into one ``std_msgs/Float64MultiArray`` for the
 package's own controller and monitor. Over ROS a message costs its reader an executor wait,
 a take and a callback in Python whatever its size: one message a sample instead of five
 or six is what keeps the lockstep loop short (docs/lockstep.md).
@@ -17,7 +17,8 @@ robot's order (its leg joints, then its wheels: the URDF plus ``config/`` YAML b
 load), so the size of the joint fields depends on the robot.
 Plain Python: no rclpy, no message classes. Frames as on the standard topics: the IMU in
 ``imu_link`` (REP 145), each foot's wrench in ``<side>_foot_link`` about the ankle, the
-odometry and the ground truth in ``odom`` (REP 105), the truth's twist in ``base_link``.
+odometry and the ground truth in ``odom`` (REP 105), the torso's twist in ``base_link``,
+the centre of mass's position and velocity in ``odom``.
 """
 
 from dataclasses import dataclass
@@ -44,6 +45,8 @@ TAIL_FIELDS: Tuple[Tuple[str, int], ...] = (
     ('truth_orientation_xyzw', 4),          # base_link -> odom
     ('truth_linear_velocity_body', 3),      # [m/s] in base_link
     ('truth_angular_velocity_body', 3),     # [rad/s] in base_link
+    ('truth_com_position', 3),              # the whole robot's centre of mass [m] in odom
+    ('truth_com_velocity', 3),              # its velocity [m/s] in odom
 )
 
 
@@ -60,7 +63,8 @@ class SensorSample:
     force [N] and moment about the ankle [N·m] in its ``<side>_foot_link``; ``odom`` is
     (x [m], y [m], yaw [rad], speed [m/s], yaw rate [rad/s]); ``truth_orientation`` is the
     torso's quaternion (x, y, z, w) in odom and ``truth_velocity_body`` its linear
-    velocity [m/s] in base_link.
+    velocity [m/s] in base_link; ``truth_com_position`` [m] and ``truth_com_velocity``
+    [m/s] are the whole robot's true centre of mass and its velocity, in odom.
     """
 
     stamp_s: float
@@ -73,6 +77,8 @@ class SensorSample:
     truth_orientation: np.ndarray
     truth_velocity_body: np.ndarray
     truth_angular_velocity_body: np.ndarray
+    truth_com_position: np.ndarray
+    truth_com_velocity: np.ndarray
 
 
 class SampleLayout:
@@ -133,7 +139,8 @@ class SampleLayout:
         :param joints: the encoders, in :attr:`joint_names`' order.
         :param odom: (x, y, yaw, speed, yaw rate) of the wheel odometry.
         :param truth: the torso's position (3), orientation (4), linear and angular
-            velocity in base_link (3 and 3): 13 numbers.
+            velocity in base_link (3 and 3), then the centre of mass's position and
+            velocity in odom (3 and 3): 19 numbers.
         """
         s = self.slices
         out[0] = stamp_s
@@ -148,7 +155,7 @@ class SampleLayout:
             out[s[f'{side}_foot_torque']] = foot_torques[side]
         out[s['odom_x_y_yaw']] = odom[:3]
         out[s['odom_speed_yaw_rate']] = odom[3:5]
-        out[s['truth_position'].start:s['truth_angular_velocity_body'].stop] = truth
+        out[s['truth_position'].start:s['truth_com_velocity'].stop] = truth
 
     def unpack(self, data: np.ndarray) -> SensorSample:
         """Return the sample in ``data`` (float64, as :meth:`pack` filled it); copies it."""
@@ -174,4 +181,6 @@ class SampleLayout:
             odom=odom, truth_position=d[s['truth_position']],
             truth_orientation=d[s['truth_orientation_xyzw']],
             truth_velocity_body=d[s['truth_linear_velocity_body']],
-            truth_angular_velocity_body=d[s['truth_angular_velocity_body']])
+            truth_angular_velocity_body=d[s['truth_angular_velocity_body']],
+            truth_com_position=d[s['truth_com_position']],
+            truth_com_velocity=d[s['truth_com_velocity']])

@@ -37,6 +37,7 @@ import launch_testing  # noqa: E402
 import launch_testing.actions  # noqa: E402
 import launch_testing.asserts  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
+import numpy as np  # noqa: E402
 from rcl_interfaces.msg import Log  # noqa: E402
 from rcl_interfaces.srv import GetParameters, SetParameters  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
@@ -53,7 +54,8 @@ from skate_ros.interface import gait_node_interface, MONITOR_NODE, SIM_NODE  # n
 from skate_ros.robot import load_robot  # noqa: E402
 
 EQ17_LABELS = ['F_p', 'alpha', 'beta', 'theta_ddot', 'A', 'B_theta_ddot', 'C',
-               'y_ddot_model', 'y_ddot_measured']
+               'y_ddot_model', 'y_ddot_measured', 'y_ddot_consistent', 'y_ddot_torso',
+               'y_ddot_contact', 'y_ddot_sensed']
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {    # topic: (type, QoS of its publisher)
     '/joint_states': (JointState, RELIABLE),
@@ -215,10 +217,35 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
                         f'{timeouts} lockstep timeouts in {samples:.0f} samples')
 
     def test_eq17_names_each_entry(self):
-        """/skate/eq17's layout labels name the nine terms, one entry each."""
+        """/skate/eq17's layout labels name its thirteen terms, one entry each."""
         msg = self.wait_for('/skate/eq17')
         self.assertEqual([d.label for d in msg.layout.dim], EQ17_LABELS)
         self.assertEqual(len(msg.data), len(EQ17_LABELS))
+
+    def test_eq17_measured_is_the_centre_of_mass_s_acceleration(self):
+        """
+        Over ROS, /skate/eq17's measured ÿ is the CoM's: the contact forces over M_t follow it.
+
+        400 samples while skating (Newton's check, r ≥ 0.9 per sample; the torso's ÿ, which
+        the legs' swing moves, is no such match).
+        """
+        self.wait_for('/skate/eq17')
+        self.wait_for('/joint_trajectory')
+        end = time.monotonic() + 60.0
+        while time.monotonic() < end:
+            with self.lock:
+                msgs = [m for _, m in self.received['/skate/eq17'][-400:]]
+            moving = [m for m in msgs if dict(zip((d.label for d in m.layout.dim),
+                                                  m.data))['F_p'] > 1e-3]
+            if len(msgs) == 400 and len(moving) > 200:
+                break
+            time.sleep(0.5)
+        self.assertEqual(len(msgs), 400, 'too few /skate/eq17 samples')
+        rows = np.array([m.data for m in msgs])
+        col = {k: rows[:, i] for i, k in enumerate(EQ17_LABELS)}
+        r = np.corrcoef(col['y_ddot_measured'], col['y_ddot_contact'])[0, 1]
+        self.assertGreaterEqual(r, 0.9)
+        self.assertLess(np.corrcoef(col['y_ddot_torso'], col['y_ddot_contact'])[0, 1], r)
 
     def test_eq17_terms_are_finite_and_b_positive_while_a_skate_pushes(self):
         """

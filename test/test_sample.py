@@ -26,8 +26,10 @@ def _pack(world, layout):
     wrenches = {side: cv.wrench_in_foot(foot) for side, foot in feet.items()}
     odom = world.odometry()
     t = world.torso_state()
+    com = world.com_state()
     truth = (t.position.tolist() + t.orientation.tolist()
-             + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
+             + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist()
+             + com.position.tolist() + com.velocity.tolist())
     out = np.zeros(layout.size)
     layout.pack(out, 0.3, js, imu, {s: f for s, (f, _) in wrenches.items()},
                 {s: m for s, (_, m) in wrenches.items()},
@@ -55,6 +57,9 @@ def test_a_sample_unpacks_to_the_numbers_of_the_standard_topics(world):
     np.testing.assert_array_equal(got.truth_orientation, t.orientation)
     np.testing.assert_array_equal(got.truth_velocity_body, t.linear_velocity_body)
     np.testing.assert_array_equal(got.truth_angular_velocity_body, t.angular_velocity_body)
+    com = world.com_state()
+    np.testing.assert_array_equal(got.truth_com_position, com.position)
+    np.testing.assert_array_equal(got.truth_com_velocity, com.velocity)
     assert min(f[2] for f, _ in wrenches.values()) > 0, 'both skates carry weight at rest'
 
 
@@ -74,7 +79,7 @@ def test_the_label_names_each_field_with_its_size():
     fields = [f.rsplit(' ', 1) for f in layout.label.split(', ')]
     assert fields[0] == ['stamp_s', '1']
     assert ['joint_position', '16'] in fields
-    assert sum(int(n) for _, n in fields) == layout.size == 1 + 3 * 16 + 40
+    assert sum(int(n) for _, n in fields) == layout.size == 1 + 3 * 16 + 46
 
 
 def test_a_sample_of_another_robot_or_layout_is_refused_by_name():

@@ -58,6 +58,7 @@ TOPICS = {
     '/joint_states': (JointState, RELIABLE),
     '/odom': (Odometry, RELIABLE),
     '/ground_truth/odom': (Odometry, RELIABLE),
+    '/ground_truth/com': (Odometry, RELIABLE),
     '/imu/data': (Imu, qos_profile_sensor_data),
     '/left_foot/wrench': (WrenchStamped, RELIABLE),
     '/right_foot/wrench': (WrenchStamped, RELIABLE),
@@ -159,6 +160,13 @@ class TestSimNode(TopicListener, unittest.TestCase):
         self.assertTrue(all(odom.pose.covariance[7 * i] > 0 for i in range(6)))
         truth = self.wait_for('/ground_truth/odom')
         self.assertEqual((truth.header.frame_id, truth.child_frame_id), ('odom', 'base_link'))
+        com = self.wait_for('/ground_truth/com')
+        self.assertEqual((com.header.frame_id, com.child_frame_id), ('odom', 'com'))
+        self.assertEqual(com.header.stamp, truth.header.stamp)
+        o = com.pose.pose.orientation
+        self.assertEqual((o.x, o.y, o.z, o.w), (0.0, 0.0, 0.0, 1.0))
+        # The CoM of the skater standing or skating: between its hips and the floor.
+        self.assertTrue(0.05 < com.pose.pose.position.z < truth.pose.pose.position.z)
         imu = self.wait_for('/imu/data')
         self.assertEqual(imu.header.frame_id, 'imu_link')
         # A raw IMU (REP 145): no orientation estimate, its covariance's first element -1;
@@ -191,6 +199,7 @@ class TestSimNode(TopicListener, unittest.TestCase):
             time.sleep(0.5)     # every latest message is of the one paused sample
             js = self.wait_for('/joint_states')
             truth = self.wait_for('/ground_truth/odom')
+            com = self.wait_for('/ground_truth/com')
             left = self.wait_for('/left_foot/wrench')
             msg = self.wait_for('/skate/sensor_sample')
         finally:
@@ -208,6 +217,9 @@ class TestSimNode(TopicListener, unittest.TestCase):
         np.testing.assert_array_equal(sample.truth_position, [p.x, p.y, p.z])
         v = truth.twist.twist.linear
         np.testing.assert_array_equal(sample.truth_velocity_body, [v.x, v.y, v.z])
+        p, v = com.pose.pose.position, com.twist.twist.linear
+        np.testing.assert_array_equal(sample.truth_com_position, [p.x, p.y, p.z])
+        np.testing.assert_array_equal(sample.truth_com_velocity, [v.x, v.y, v.z])
 
     def test_clock_at_clock_rate_hz(self):
         """/clock at clock_rate_hz of sim time within 10 % (its values' median spacing)."""

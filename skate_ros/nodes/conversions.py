@@ -18,6 +18,8 @@ from skate_ros.robot import SIDES
 ODOM_POSE_VARIANCE = (0.01, 0.01, 1e6, 1e6, 1e6, 0.05)      # x, y, z, roll, pitch, yaw
 ODOM_TWIST_VARIANCE = (0.01, 0.05, 1e6, 1e6, 1e6, 0.01)     # vx, vy, vz, wx, wy, wz
 TRUTH_VARIANCE = (1e-9,) * 6
+#: The centre of mass's: its position and velocity exact; no orientation, no angular rate.
+COM_VARIANCE = (1e-9,) * 3 + (1e6,) * 3
 #: REP 145's covariance of an estimate the message does not carry (its first element -1).
 NO_ESTIMATE = [-1.0] + [0.0] * 8
 

@@ -1,16 +1,18 @@
 """
 monitor_node: equation (17)'s terms live, on /skate/eq17, and their agreement on /diagnostics.
 
-Subscribes /skate/sensor_sample (sim_node's sample in one message, the ground truth, the
-measured torso motion, in it; with ``sensor_sample`` false /joint_states, /imu/data,
-/ground_truth/odom, /left_foot/wrench and /right_foot/wrench instead) and
-/skate/gait_step. The estimators are skate_ros.monitor.Eq17Monitor, exactly as ``skate
-run`` uses them, sampled at ``rate_hz`` of sim time on the samples' stamps (with the
-standard topics, on the ground truth's, which sim_node publishes after the sample's other
-sensors): no sim-time timer, whose wake-up on each /clock would cost the executor a wait.
-The torso's attitude is the IMU's where it reports one, else (sim_node's raw IMU, its
-orientation covariance -1 as REP 145 says) the ground truth's: the monitor observes the
-simulation, it is not the controller.
+Subscribes /skate/sensor_sample (sim_node's sample in one message, the ground truth of
+the torso and of the centre of mass in it; with ``sensor_sample`` false /joint_states,
+/imu/data, /ground_truth/odom, /ground_truth/com, /left_foot/wrench and /right_foot/wrench
+instead) and /skate/gait_step. The estimators are skate_ros.monitor.Eq17Monitor, exactly as
+``skate run`` uses them, sampled at ``rate_hz`` of sim time on the samples' stamps (with
+the standard topics, on /ground_truth/com's, which sim_node publishes after the sample's
+other topics): no sim-time timer, whose wake-up on each /clock would cost the executor a
+wait. The measured ÿ is the true centre of mass's. The torso's attitude is the IMU's where
+it reports one, else (sim_node's raw IMU, its orientation covariance -1 as REP 145 says)
+the ground truth's: the monitor observes the simulation, it is not the controller, so over
+ROS the sensors-only estimate turns the foot wrenches by that attitude (``skate run``'s
+monitor by the controller's estimate).
 """
 
 from array import array
@@ -20,7 +22,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 from rclpy.node import Node
 from skate_ros.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
-                                 MONITOR_NODE, TRUTH)
+                                 MONITOR_NODE, TRUTH, TRUTH_COM)
 from skate_ros.lockstep import PeriodGate
 from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
@@ -50,6 +52,7 @@ class MonitorNode(Node):
         self.orientation = None
         self.imu_orientation = None     # the IMU's, if it reports one (REP 145)
         self.truth = None
+        self.com_velocity = None
         if p['sensor_sample']:
             self.wrench = {}
             subscribe_sensor_sample(self, robot, self._on_sensor_sample)
@@ -57,6 +60,7 @@ class MonitorNode(Node):
             subscription(self, JOINT_STATES, self._on_joints)
             subscription(self, IMU, self._on_imu)
             subscription(self, TRUTH, self._on_truth)
+            subscription(self, TRUTH_COM, self._on_com)
             self.wrench = subscribe_foot_forces(self)
         subscription(self, GAIT_STEP, self._on_step)
         self.pub_terms = publisher(self, EQ17)
@@ -78,6 +82,7 @@ class MonitorNode(Node):
         self.orientation = q if np.all(np.isfinite(q)) else sample.truth_orientation
         self.wrench = sample.foot_forces
         self._keep_truth(sample.truth_orientation, sample.truth_velocity_body)
+        self.com_velocity = sample.truth_com_velocity
         if self.gate.due(sample.stamp_s):
             self._tick()
 
@@ -103,6 +108,10 @@ class MonitorNode(Node):
         q = np.array([o.x, o.y, o.z, o.w])
         self.orientation = q if self.imu_orientation is None else self.imu_orientation
         self._keep_truth(q, np.array([v.x, v.y, v.z]))
+
+    def _on_com(self, m) -> None:
+        v = m.twist.twist.linear
+        self.com_velocity = (v.x, v.y, v.z)
         if self.gate.due(cv.seconds(m.header.stamp.sec, m.header.stamp.nanosec)):
             self._tick()
 
@@ -111,7 +120,7 @@ class MonitorNode(Node):
 
     def _tick(self) -> None:
         if self.legs is None or self.orientation is None or self.truth is None or \
-                len(self.wrench) < 2:
+                self.com_velocity is None or len(self.wrench) < 2:
             return
         try:
             forces = cv.foot_forces_world(self.monitor.kin, self.legs, self.orientation,
@@ -121,8 +130,10 @@ class MonitorNode(Node):
             self.get_logger().error(f'/joint_states lacks joint {err}',
                                     throttle_duration_sec=5.0)
             return
-        terms = self.monitor.estimate(self.step, forces, axes, self.wheels, self.truth[0],
-                                      self.truth[1])
+        rot = quat_to_matrix(np.asarray(self.orientation, dtype=float))
+        terms = self.monitor.estimate(self.step, forces, axes, self.wheels, self.com_velocity,
+                                      self.truth[0], self.truth[1],
+                                      sensed_heading=math.atan2(rot[1, 0], rot[0, 0]))
         self.terms.data = array('d', [terms[k] for k in LABELS])
         self.pub_terms.publish(self.terms)
 

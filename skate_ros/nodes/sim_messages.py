@@ -20,7 +20,7 @@ from nav_msgs.msg import Odometry
 import numpy as np
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
-from skate_ros.interface import IMU, WRENCHES
+from skate_ros.interface import IMU, TRUTH_COM, WRENCHES
 from skate_ros.nodes import conversions as cv
 from skate_ros.readouts import ImuSample, JointReadout, WheelOdometry
 from skate_ros.sample import SampleLayout
@@ -43,7 +43,7 @@ class SampleReadouts:
     ``wrenches`` maps each side to its contact force [N] and moment about the ankle [N·m]
     in ``<side>_foot_link``; ``truth`` holds the torso's position [m] and orientation
     (x, y, z, w) in odom and its linear [m/s] and angular [rad/s] velocity in base_link,
-    13 numbers.
+    then the whole robot's centre of mass [m] and its velocity [m/s] in odom, 19 numbers.
     """
 
     joints: JointReadout
@@ -101,6 +101,13 @@ class SimMessages:
         self.truth.header.stamp, self.truth.header.frame_id = self.stamp, 'odom'
         self.truth.pose.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
         self.truth.twist.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
+        # The centre of mass: a point, its frame ``com`` with odom's axes (orientation
+        # identity), its twist's linear part the CoM's velocity, in odom (= com) axes.
+        self.com = Odometry(child_frame_id=TRUTH_COM.frame.split(' → ')[1])
+        self.com.header.stamp, self.com.header.frame_id = self.stamp, 'odom'
+        self.com.pose.pose.orientation.w = 1.0
+        self.com.pose.covariance = cv.diagonal(cv.COM_VARIANCE)
+        self.com.twist.covariance = cv.diagonal(cv.COM_VARIANCE)
 
     def read(self, world: SkateWorld, now_s: float) -> SampleReadouts:
         """
@@ -115,9 +122,10 @@ class SimMessages:
             wrenches={side: cv.wrench_in_foot(foot)
                       for side, foot in world.foot_states().items()},
             odom=world.odometry(), truth=[])
-        t = world.torso_state()
+        t, com = world.torso_state(), world.com_state()
         r.truth = (t.position.tolist() + t.orientation.tolist()
-                   + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
+                   + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist()
+                   + com.position.tolist() + com.velocity.tolist())
         o = r.odom
         self.layout.pack(np.frombuffer(self.sample.data, dtype=np.float64),
                          cv.seconds(self.stamp.sec, self.stamp.nanosec), r.joints, r.imu,
@@ -149,7 +157,7 @@ class SimMessages:
         o.twist.twist.linear.x, o.twist.twist.angular.z = odom.speed, odom.yaw_rate
 
     def fill_state(self, r: SampleReadouts) -> None:
-        """Fill /tf (odom → base_link, the odometry) and the ground truth from ``r``."""
+        """Fill /tf (odom → base_link, the odometry) and the ground truths from ``r``."""
         tf = self.tf.transforms[0].transform
         tf.translation.x, tf.translation.y = r.odom.x, r.odom.y
         rot = tf.rotation
@@ -161,3 +169,6 @@ class SimMessages:
         tl, ta = msg.twist.twist.linear, msg.twist.twist.angular
         tl.x, tl.y, tl.z = truth[7:10]
         ta.x, ta.y, ta.z = truth[10:13]
+        cp, cl = self.com.pose.pose.position, self.com.twist.twist.linear
+        cp.x, cp.y, cp.z = truth[13:16]
+        cl.x, cl.y, cl.z = truth[16:19]

@@ -1,7 +1,8 @@
 """
 sim_node: the pybullet world in its own process, with ROS 2 sensors, /clock and a command.
 
-Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom, /imu/data,
+Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom,
+/ground_truth/com (the whole robot's centre of mass), /imu/data,
 /left_foot/wrench, /right_foot/wrench, the same sample in one message on
 /skate/sensor_sample (skate_ros.sample), /clock and /diagnostics; follows /joint_trajectory;
 offers ``~/reset``, ``~/pause`` and ``~/step``. Its interface is
@@ -26,7 +27,7 @@ from rclpy.node import Node
 from rclpy.task import Future
 from skate_ros.config import ConfigError
 from skate_ros.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE,
-                                 SIM_NODE, TF, TRAJECTORY, TRUTH, WRENCHES)
+                                 SIM_NODE, TF, TRAJECTORY, TRUTH, TRUTH_COM, WRENCHES)
 from skate_ros.lockstep import Lockstep
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.overrides import with_physics_rate
@@ -83,6 +84,7 @@ class SimNode(Node):
         self.pub_joints = publisher(self, JOINT_STATES)
         self.pub_odom = publisher(self, ODOM)
         self.pub_truth = publisher(self, TRUTH)
+        self.pub_com = publisher(self, TRUTH_COM)
         self.pub_tf = publisher(self, TF)
         self.pub_imu = publisher(self, IMU)
         self.pub_wrench = {t.frame.split('_', 1)[0]: publisher(self, t) for t in WRENCHES}
@@ -284,7 +286,8 @@ class SimNode(Node):
 
         The sample goes out in one message first (gait_node and monitor_node read it);
         the standard topics, filled with the same numbers, after it while the controller
-        computes, then /tf, the ground truth and /clock. All share one stamp.
+        computes, then /tf, the ground truths (the torso's, then the centre of mass's) and
+        /clock. All share one stamp.
         """
         out, now = self.out, self.now()
         readouts = out.read(self.world, now)
@@ -299,6 +302,7 @@ class SimNode(Node):
         out.fill_state(readouts)
         self.pub_tf.publish(out.tf)
         self.pub_truth.publish(out.truth)
+        self.pub_com.publish(out.com)
         if self.view is not None:
             t = self.world.torso_state()
             self.view.update(now, t.position, t.yaw_rad)
