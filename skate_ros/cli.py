@@ -19,6 +19,7 @@ import xml.etree.ElementTree as ET
 
 from skate_ros.commands import add_figures_parser, add_model_parser, add_run_parser
 from skate_ros.config import ConfigError
+from skate_ros.eq17_report import add_eq17_parser
 from skate_ros.interface import add_ros_interface_parser
 from skate_ros.resources import PACKAGE, share_dir
 from skate_ros.robot import load_robot, Robot
@@ -111,7 +112,7 @@ def format_info(robot: Robot) -> str:
 #: The subcommands, in the order ``skate --help`` lists them.
 SUBCOMMANDS: List[Callable[[argparse._SubParsersAction], None]] = [
     _add_info_parser, add_run_parser, add_model_parser, add_figures_parser, add_tune_parser,
-    add_ros_interface_parser,
+    add_ros_interface_parser, add_eq17_parser,
 ]
 
 

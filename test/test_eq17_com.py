@@ -9,9 +9,13 @@ The stroke and block arithmetic of skate_ros.eq17_compare is checked on series m
 hand.
 """
 
+from pathlib import Path
+import re
+
 import numpy as np
 import pytest
 
+from skate_ros import eq17_report
 from skate_ros.eq17_compare import block_means, compare, strokes
 from skate_ros.model import ModelConstants
 from skate_ros.runner import RunOptions, SkateRun
@@ -106,3 +110,26 @@ def test_compare_reports_each_stroke_s_means():
     assert out['stroke_table'][0]['measured'] == pytest.approx(13.0)
     assert out['consistent']['stroke']['bias_mps2'] == pytest.approx(0.5)
     assert out['consistent']['stroke']['correlation'] == pytest.approx(1.0)
+
+
+def test_the_doc_s_numbers_are_the_command_s():
+    """
+    docs/equation17.md's figures block is what its command writes now, within rounding.
+
+    The block names its command (``skate eq17 --duration D --seed S``); the test runs it
+    and compares the block with the page: the same text around the numbers, and each
+    number within one unit of its last printed digit. A stale page fails.
+    """
+    page = (Path(__file__).resolve().parent.parent / 'docs' / 'equation17.md').read_text(
+        encoding='utf-8')
+    duration, seed = eq17_report.block_command(page)
+    fresh = eq17_report.markdown(eq17_report.run_eq17(duration, seed), duration, seed)
+    old = eq17_report.block(page)
+    shape = re.compile(r'[-+−]?\d+(?:\.\d+)?')
+    assert shape.sub('#', old) == shape.sub('#', fresh)
+    pairs = list(zip(eq17_report.numbers(old), eq17_report.numbers(fresh)))
+    assert len(pairs) > 100
+    for written, now in pairs:
+        decimals = len(written.split('.')[1]) if '.' in written else 0
+        assert abs(float(written.replace('−', '-')) - float(now.replace('−', '-'))) <= \
+            1.01 * 10.0 ** -decimals, (written, now)
