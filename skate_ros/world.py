@@ -151,8 +151,9 @@ class SkateWorld:
         # Every link's mass as the physics has it (the payload on the torso included), for
         # the centre of mass: the torso (-1), then the links in their joints' order.
         self._links = list(range(pb.getNumJoints(self.body, physicsClientId=c)))
-        self._masses = np.array([pb.getDynamicsInfo(self.body, j, physicsClientId=c)[0]
-                                 for j in [-1] + self._links])
+        self._mass_list = [pb.getDynamicsInfo(self.body, j, physicsClientId=c)[0]
+                           for j in [-1] + self._links]
+        self._mass_total = float(sum(self._mass_list))
 
     def _place_on_floor(self) -> None:
         c = self._cid
@@ -519,17 +520,23 @@ class SkateWorld:
         """
         if self._com is None or self._com[0] != self.steps:
             c, body = self._cid, self.body
-            pos = [pb.getBasePositionAndOrientation(body, physicsClientId=c)[0]]
-            vel = [pb.getBaseVelocity(body, physicsClientId=c)[0]]
-            for s in pb.getLinkStates(body, self._links, computeLinkVelocity=1,
-                                      computeForwardKinematics=1, physicsClientId=c):
-                pos.append(s[0])
-                vel.append(s[6])
-            m = self._masses
-            total = float(m.sum())
-            self._com = (self.steps, ComState(position=m @ np.array(pos) / total,
-                                              velocity=m @ np.array(vel) / total,
-                                              mass_kg=total))
+            m = self._mass_list
+            (px, py, pz), (vx, vy, vz) = (
+                (m[0] * a for a in v) for v in
+                (pb.getBasePositionAndOrientation(body, physicsClientId=c)[0],
+                 pb.getBaseVelocity(body, physicsClientId=c)[0]))
+            # Forward kinematics on: without it pybullet returns the links' cached poses and
+            # velocities, which lag the step.
+            for mk, s in zip(m[1:], pb.getLinkStates(
+                    body, self._links, computeLinkVelocity=1, computeForwardKinematics=1,
+                    physicsClientId=c)):
+                (ax, ay, az), (bx, by, bz) = s[0], s[6]
+                px, py, pz = px + mk * ax, py + mk * ay, pz + mk * az
+                vx, vy, vz = vx + mk * bx, vy + mk * by, vz + mk * bz
+            total = self._mass_total
+            self._com = (self.steps, ComState(
+                position=np.array((px / total, py / total, pz / total)),
+                velocity=np.array((vx / total, vy / total, vz / total)), mass_kg=total))
         return self._com[1]
 
     def imu(self) -> ImuSample:
