@@ -213,6 +213,23 @@ def test_the_integral_does_not_wind_up_while_the_effort_is_full():
     assert loop.update(0.6, 0.6) == 0.0
 
 
+def test_too_fast_the_integral_goes_below_0_and_a_stroke_waits_for_a_slower_speed():
+    """
+    Gliding too fast winds the integral below 0 (to -1 at most): the next stroke starts
+    only once the speed is below the target by -integral / gain, so that a sawtooth of
+    glides and least-D strokes averages the target, not above it.
+    """
+    loop = _loop()
+    for _ in range(400):                    # 2 s at 0.05 m/s too fast
+        assert loop.update(0.10, 0.15) == 0.0
+    assert loop.integral == pytest.approx(-5.0 * 0.05 * 2.0, rel=0.05)
+    loop.filter.value = 0.10
+    assert loop.update(0.10, 0.10) == 0.0   # at the target it still glides
+    for _ in range(4000):
+        loop.update(0.10, 0.5)
+    assert loop.integral == -1.0
+
+
 def test_asked_to_stop_the_effort_is_0_at_once_and_the_integral_cleared():
     loop = _loop()
     loop.integral = 0.7

@@ -9,7 +9,7 @@ alone on the error (the loop of before) made a slow limit cycle, the effort swin
 from 0 to 1 and back over about eight strokes and the speed at a 0.2 m/s target
 between 0.1 and 0.5 m/s. The proportional part damps it. The speed fed back is the
 wheel odometry's, low-passed (the strokes make it swing within each stroke). The
-integral does not wind up: it stops while the error holds the effort at 0 or 1.
+integral does not wind up: it stops while the error holds the effort at 1, and spans [-1, 1].
 
 The gains follow the effort's lever (:func:`skate_ros.gait.laws.effort_lever`, set by
 the gait at each stroke's start): where the effort sizes the D as well as its push, a
@@ -81,11 +81,13 @@ class SpeedLoop:
         gain = self.gain / lever
         p = gain * error
         # Conditional integration: the integral stops while the error holds the effort at
-        # 1 (too slow) or at 0 (too fast). Run only within the band instead, the 0.2 and
-        # 0.3 m/s runs swung more and one of three at 0.3 m/s fell (seeds 0-2).
-        if not (self.integral + p >= 1.0 and error > 0.0
-                or self.integral + p <= 0.0 and error < 0.0):
+        # 1 (too slow). It spans the effort's range either way, [-1, 1]: below the speed
+        # a least-D stroke adds, the skater alternates glides and strokes, and a sawtooth
+        # whose low end is the target averages above it (0.10 and 0.15 m/s asked gave
+        # 0.138 and 0.177). A negative integral waits longer before a stroke, until the
+        # mean error is 0 (0.097 and 0.153).
+        if not (self.integral + p >= 1.0 and error > 0.0):
             rate = self.integral_gain * lever * error
-            self.integral = min(max(self.integral + rate * self.dt, 0.0), 1.0)
+            self.integral = min(max(self.integral + rate * self.dt, -1.0), 1.0)
         self.effort = min(max(self.integral + p, 0.0), 1.0)
         return self.effort
