@@ -533,6 +533,14 @@ class DShapeGait:
         # The bicycle rule's gain grows with the forward speed, Froude-scaled.
         k_steer = b.lean_steer_gain * (1.0 + max(speed_mps, 0.0) / self._froude_speed)
         steer = min(max(k_steer * sense.com_vel_y, -b.steer_limit_rad), b.steer_limit_rad)
+        # A skate just set down was placed for the CoM's sideways speed (the landing offset,
+        # capture_gain); the bicycle rule takes over as that offset blends out, over
+        # LANDING_BLEND of the push. Steered at once as well, the loaded skate swung to the
+        # steering limit and back within 50 ms of its landing. An inline skate turns only by
+        # scrubbing its wheels sideways, at a cost in proportion to the grip: mu_f 0.7 gave
+        # 0.755 m/s where 0.5 gave 1.0 (now 0.991 and 1.000; seeds 1000-1001, 40 s).
+        if not ph.in_air:
+            steer *= smoothstep(ph.ground_phase / LANDING_BLEND)
         world_yaw = {stat: steer * scale, push: SIGN[push] * yaw_push}
         # The stationary skate's share of the load, for the push's hold (_advance_clock).
         f_stat = max(float(foot_forces.get(stat, 0.0)), 0.0)
