@@ -6,7 +6,8 @@ sim_node:
   ros__parameters:
     config_file: ''
     physics_rate_hz: 0.0        # 0: config/skater.yaml's world.physics_rate_hz
-    publish_rate_hz: 200.0
+    publish_rate_hz: 200.0       # the control sample (/skate/sensor_sample) [Hz of sim time]
+    state_publish_rate_hz: 100.0  # /joint_states, /imu/data, /odom, wrenches, /tf, truth
     real_time_factor: 1.0
     gui: false
     publish_clock: true

@@ -113,28 +113,31 @@ class NodeInterface:
 CONFIG_FILE = Parameter('config_file', '', 'robot configuration YAML ("": the package\'s '
                         'config/skater.yaml)', read_only=True)
 SAMPLE_RATE = 'publish_rate_hz'
+STATE_RATE = 'state_publish_rate_hz'
 
 # -- the sensor topics sim_node publishes and the controllers read ---------------------------
 JOINT_STATES = Topic('joint_states', 'sensor_msgs/msg/JointState', 'reliable', '',
-                     SAMPLE_RATE, '16 joints: position [rad], velocity [rad/s], effort [N·m]')
-ODOM = Topic('odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link', SAMPLE_RATE,
+                     STATE_RATE, '16 joints: position [rad], velocity [rad/s], effort [N·m]')
+ODOM = Topic('odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link', STATE_RATE,
              'wheel odometry (heading from the gyro)')
 TRUTH = Topic('ground_truth/odom', 'nav_msgs/msg/Odometry', 'reliable', 'odom → base_link',
-              SAMPLE_RATE, "the simulator's true torso pose and body-frame twist")
-IMU = Topic('imu/data', 'sensor_msgs/msg/Imu', 'sensor_data', 'imu_link', SAMPLE_RATE,
+              STATE_RATE, "the simulator's true torso pose and body-frame twist")
+IMU = Topic('imu/data', 'sensor_msgs/msg/Imu', 'sensor_data', 'imu_link', STATE_RATE,
             'a raw IMU (BMI088 class, config sensors:): gyro and specific force, each the mean '
-            'over its 5 ms sample; no orientation (REP 145: orientation_covariance[0] -1)')
+            'over its 5 ms sample, the latest one at each publish; no orientation (REP 145: '
+            'orientation_covariance[0] -1)')
 WRENCHES = tuple(
     Topic(f'{side}_foot/wrench', 'geometry_msgs/msg/WrenchStamped', 'reliable',
-          f'{side}_foot_link', SAMPLE_RATE,
-          "the skate's contact wrench about the ankle (mean since the last sample)")
+          f'{side}_foot_link', STATE_RATE,
+          "the skate's contact wrench about the ankle: the force sensor's reading at the last "
+          'control sample, the mean over its period')
     for side in ('left', 'right'))
 SENSOR_SAMPLE = Topic('skate/sensor_sample', 'std_msgs/msg/Float64MultiArray', 'reliable', '',
                       SAMPLE_RATE, 'the same sample in one message (joints, IMU, foot wrenches, '
                       'odometry, ground truth; its one dimension is labelled with each field '
                       "and its size, skate_ros/sample.py): what the package's controller and "
                       'monitor read')
-TF = Topic('/tf', 'tf2_msgs/msg/TFMessage', 'tf', 'odom → base_link', SAMPLE_RATE,
+TF = Topic('/tf', 'tf2_msgs/msg/TFMessage', 'tf', 'odom → base_link', STATE_RATE,
            'the odometry as a transform')
 CLOCK = Topic('/clock', 'rosgraph_msgs/msg/Clock', 'reliable', '', 'clock_rate_hz',
               'sim time (monotonic across ~/reset), while publish_clock')
@@ -176,8 +179,12 @@ SIM_NODE = NodeInterface(
                   f'else within its range [{PHYSICS_RATE_RANGE_HZ[0]:g}, '
                   f'{PHYSICS_RATE_RANGE_HZ[1]:g}]', 0.0, PHYSICS_RATE_RANGE_HZ[1],
                   read_only=True),
-        Parameter('publish_rate_hz', 200.0, 'sensor sample rate [Hz of sim time], at most the '
-                  'physics rate', 1.0, 2000.0),
+        Parameter('publish_rate_hz', 200.0, 'control sample rate [Hz of sim time]: '
+                  '/skate/sensor_sample, which the controller answers on /joint_trajectory; at '
+                  'most the physics rate', 1.0, 2000.0),
+        Parameter('state_publish_rate_hz', 100.0, 'rate of the standard topics [Hz of sim '
+                  'time]: /joint_states, /imu/data, /odom, the foot wrenches, /tf and the '
+                  'ground truth; at most the physics rate', 1.0, 2000.0),
         Parameter('real_time_factor', 1.0, 'sim seconds per wall second; 0: as fast as '
                   'possible', 0.0, 100.0),
         Parameter('gui', False, 'open the pybullet GUI, its camera following the skater '

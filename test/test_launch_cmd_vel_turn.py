@@ -3,7 +3,8 @@ launch_testing test of turning the skater with /cmd_vel under ROS 2 Jazzy (colco
 
 Launches the installed skate.launch.py, with gait_node and monitor_node reading the
 standard sensor topics (``sensor_sample`` false, as on another simulator or a robot)
-instead of /skate/sensor_sample, and drives it straight at linear.x 0.4 m/s until
+instead of /skate/sensor_sample, those at the control rate (``state_publish_rate_hz`` =
+``publish_rate_hz``), and drives it straight at linear.x 0.4 m/s until
 /ground_truth/odom shows 0.3 m/s; then publishes linear.x 0.4 with angular.z 0.3 rad/s (a
 left turn, REP 103). Within 10 s of sim time the torso's true heading must have turned
 left by at least 30° (0.3 rad/s would turn it 172°), without a fall; every process exits 0.
@@ -53,6 +54,10 @@ def generate_test_description():
         params = yaml.safe_load(f)
     for node in ('gait_node', 'monitor_node'):
         params[node]['ros__parameters']['sensor_sample'] = False
+    # A controller on the standard topics answers each of their samples: they go out at
+    # the control rate then, as a robot's drivers would publish them.
+    sim = params['sim_node']['ros__parameters']
+    sim['state_publish_rate_hz'] = sim['publish_rate_hz']
     with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as f:
         yaml.safe_dump(params, f)
     skate = IncludeLaunchDescription(

@@ -3,8 +3,8 @@ launch_testing integration test of launch/skate.launch.py under ROS 2 Jazzy (col
 
 Launches the installed skate.launch.py with its default parameters file, subscribes to
 every topic the nodes promise (with the publishers' QoS: /imu/data best effort, the rest
-reliable) and checks what arrives: all topics, /joint_states at publish_rate_hz within 10%,
-stamped; /odom x growing by at least 1 m in 10 s of sim time; sim_node and gait_node in
+reliable) and checks what arrives: all topics, /joint_states at state_publish_rate_hz
+within 10%, stamped; /odom x growing by at least 1 m in 10 s of sim time; sim_node and gait_node in
 lockstep; /skate/eq17's labels, with A, B and C finite and B > 0 while a skate pushes; a
 bad /joint_trajectory refused (sim_node's /diagnostics counts it) while the sim keeps
 publishing; gait_node's parameters checked when set (read-only, out of the legs' reach);
@@ -100,7 +100,9 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         """Start rclpy, subscribe to every topic, and spin in the background."""
         with open(share_path('config', 'skate_ros.yaml')) as f:
             params = yaml.safe_load(f)
-        cls.publish_rate_hz = float(params['sim_node']['ros__parameters']['publish_rate_hz'])
+        sim = params['sim_node']['ros__parameters']
+        cls.publish_rate_hz = float(sim['publish_rate_hz'])
+        cls.state_rate_hz = float(sim['state_publish_rate_hz'])
         cls.start_listening('skate_launch_test', TOPICS)
         cls.pub_traj = cls.node.create_publisher(JointTrajectory, '/joint_trajectory',
                                                  RELIABLE)
@@ -150,9 +152,9 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         step = self.latest('/skate/gait_step').data
         self.assertIn(step, range(1, 7), 'gait step must be 1..6')
 
-    def test_joint_states_arrive_at_the_publish_rate_stamped(self):
+    def test_joint_states_arrive_at_the_state_rate_stamped(self):
         """
-        /joint_states at publish_rate_hz (of sim time) within 10%; stamps set.
+        /joint_states at state_publish_rate_hz (of sim time) within 10%; stamps set.
 
         The rate is the stamps' median spacing (sim time), so a loaded machine, which slows
         the whole simulation and may make this subscriber drop messages, does not change
@@ -163,7 +165,7 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         received = self.joint_states_in(3.0)
         self.assertGreater(len(received), 10, '/joint_states stopped arriving')
         rate = stamp_rate_hz(received)
-        self.assertAlmostEqual(rate, self.publish_rate_hz, delta=0.1 * self.publish_rate_hz,
+        self.assertAlmostEqual(rate, self.state_rate_hz, delta=0.1 * self.state_rate_hz,
                                msg=f'/joint_states at {rate:.1f} Hz')
         with self.lock:
             msgs = [m for _, m in self.received['/joint_states'][-200:]]
@@ -274,7 +276,7 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
             self.wait_until(refused, 20.0, f'sim_node to report refusing a trajectory ({words})')
         self.assertGreaterEqual(int(self.sim_diagnostics['rejected_trajectories']), 2)
         # The sim runs on: /joint_states keeps coming, stamped later and later (its rate
-        # is checked by test_joint_states_arrive_at_the_publish_rate_stamped).
+        # is checked by test_joint_states_arrive_at_the_state_rate_stamped).
         stamp = self.latest('/joint_states').header.stamp
         before = stamp.sec + stamp.nanosec * 1e-9
         times = self.joint_states_in(1.0)

@@ -6,7 +6,8 @@ its contract from outside, over ROS: frames and covariances of what it publishes
 stops sim time, ~/step advances exactly step_count physics steps (physics_rate_hz 0: at
 the robot configuration's rate), ~/reset returns the robot to the origin (and says there
 was no controller to restart); parameters outside their range (or read-only) are refused
-with a reason and the old value kept, an accepted publish_rate_hz changes the rate; a good
+with a reason and the old value kept; /skate/sensor_sample at publish_rate_hz and the
+standard topics at state_publish_rate_hz, each changed when set; a good
 /joint_trajectory moves a joint there, a bad one changes nothing; the node's topics and
 services are those skate_ros.interface.SIM_NODE describes; exit code 0.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
@@ -143,6 +144,12 @@ class TestSimNode(TopicListener, unittest.TestCase):
         self.assertGreater(len(received), 2, '/joint_states stopped arriving')
         return stamp_rate_hz(received)
 
+    def sample_rate(self, seconds):
+        """Return the /skate/sensor_sample rate [Hz] of sim time (its stamp_s, the first field)."""
+        received = self.received_in('/skate/sensor_sample', seconds)
+        self.assertGreater(len(received), 2, '/skate/sensor_sample stopped arriving')
+        return 1.0 / statistics.median(np.diff(sorted({m.data[0] for m in received})))
+
     def leg_positions(self):
         """Return {joint: position} of the latest /joint_states."""
         js = self.wait_for('/joint_states')
@@ -175,14 +182,16 @@ class TestSimNode(TopicListener, unittest.TestCase):
         tf = self.wait_for('/tf').transforms[0]
         self.assertEqual((tf.header.frame_id, tf.child_frame_id), ('odom', 'base_link'))
 
-    def test_joint_states_at_the_configured_rate(self):
-        """/joint_states arrives at publish_rate_hz within 10%."""
+    def test_joint_states_and_the_sample_at_their_configured_rates(self):
+        """/joint_states at state_publish_rate_hz, the sample at publish_rate_hz, within 10%."""
         self.wait_for('/joint_states')
+        self.wait_for('/skate/sensor_sample')
         time.sleep(0.5)
-        rate = self.joint_states_rate(3.0)
-        expected = float(self.params['publish_rate_hz'])
-        self.assertAlmostEqual(rate, expected, delta=0.1 * expected,
-                               msg=f'/joint_states at {rate:.1f} Hz')
+        for rate, name in ((self.joint_states_rate(3.0), 'state_publish_rate_hz'),
+                           (self.sample_rate(3.0), 'publish_rate_hz')):
+            expected = float(self.params[name])
+            self.assertAlmostEqual(rate, expected, delta=0.1 * expected,
+                                   msg=f'{name} {expected:g}: {rate:.1f} Hz')
 
     def test_the_sensor_sample_carries_the_numbers_of_the_standard_topics(self):
         """/skate/sensor_sample: the sample's joints, wrenches and truth, labelled, as sent."""
@@ -270,28 +279,48 @@ class TestSimNode(TopicListener, unittest.TestCase):
     def test_parameters_out_of_range_or_read_only_are_refused_and_kept(self):
         """Refusals carry a reason; the value in force does not change."""
         rate = self.get_parameter('publish_rate_hz').double_value
+        state_rate = self.get_parameter('state_publish_rate_hz').double_value
         for name, value in (('publish_rate_hz', 5000.0),      # beyond the descriptor range
                             ('publish_rate_hz', 1500.0),      # above the physics rate
+                            ('state_publish_rate_hz', 1500.0),
                             ('real_time_factor', -1.0),
                             ('physics_rate_hz', 500.0)):      # read-only
             result = self.set_parameter(name, value)
             self.assertFalse(result.successful, f'{name}={value} was accepted')
             self.assertTrue(result.reason, f'{name}={value} refused without a reason')
         self.assertEqual(self.get_parameter('publish_rate_hz').double_value, rate)
+        self.assertEqual(self.get_parameter('state_publish_rate_hz').double_value, state_rate)
         self.assertEqual(self.get_parameter('physics_rate_hz').double_value,
                          float(self.params['physics_rate_hz']))
         time.sleep(0.5)
-        self.assertAlmostEqual(self.joint_states_rate(2.0), rate, delta=0.1 * rate)
+        self.assertAlmostEqual(self.joint_states_rate(2.0), state_rate, delta=0.1 * state_rate)
+        self.assertAlmostEqual(self.sample_rate(2.0), rate, delta=0.1 * rate)
 
-    def test_an_accepted_publish_rate_changes_the_rate(self):
-        """publish_rate_hz 50 gives 50 Hz within 10%; the configured rate comes back after."""
-        original = self.get_parameter('publish_rate_hz').double_value
+    def test_accepted_rates_change_the_sample_and_the_standard_topics_apart(self):
+        """
+        publish_rate_hz 50 gives samples at 50 Hz; state_publish_rate_hz 500 /joint_states at 500.
+
+        A state rate above the sample rate gets every one of its instants (2 ms apart in
+        sim time at 500 Hz with 1 kHz physics), and the sample keeps its own rate.
+        """
+        original = {name: self.get_parameter(name).double_value
+                    for name in ('publish_rate_hz', 'state_publish_rate_hz')}
         try:
             self.assertTrue(self.set_parameter('publish_rate_hz', 50.0).successful)
             time.sleep(0.5)
-            self.assertAlmostEqual(self.joint_states_rate(3.0), 50.0, delta=5.0)
+            self.assertAlmostEqual(self.sample_rate(3.0), 50.0, delta=5.0)
+            self.assertAlmostEqual(self.joint_states_rate(2.0), original['state_publish_rate_hz'],
+                                   delta=0.1 * original['state_publish_rate_hz'])
+            self.assertTrue(self.set_parameter('publish_rate_hz',
+                                               original['publish_rate_hz']).successful)
+            self.assertTrue(self.set_parameter('state_publish_rate_hz', 500.0).successful)
+            time.sleep(0.5)
+            self.assertAlmostEqual(self.joint_states_rate(2.0), 500.0, delta=50.0)
+            self.assertAlmostEqual(self.sample_rate(2.0), original['publish_rate_hz'],
+                                   delta=0.1 * original['publish_rate_hz'])
         finally:
-            self.assertTrue(self.set_parameter('publish_rate_hz', original).successful)
+            for name, value in original.items():
+                self.assertTrue(self.set_parameter(name, value).successful)
 
     # -- /joint_trajectory -----------------------------------------------------------------
     def test_a_good_trajectory_is_followed_and_a_bad_one_changes_nothing(self):

@@ -6,13 +6,15 @@ written once; covariances and frame names are set once; array fields are filled 
 from numpy. :meth:`SimMessages.read` takes one sample's readouts from the world and packs
 them into the one-message sample (/skate/sensor_sample, skate_ros.sample) the controller
 reads first; :meth:`SimMessages.fill_sensors` and :meth:`SimMessages.fill_state` then put the
-same numbers into the standard messages, which sim_node publishes while the controller
-computes. Frames: REP 103/105/145 (see skate_ros.nodes.conversions).
+same numbers into the standard messages, which sim_node publishes (at their own rate) while
+the controller computes. Between two samples :meth:`SimMessages.read_state` reads what the
+standard messages carry without touching the sample's sensors. Frames: REP 103/105/145 (see
+skate_ros.nodes.conversions).
 """
 
 from array import array
 from dataclasses import dataclass
-from typing import Dict, List, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import TransformStamped, WrenchStamped
@@ -28,6 +30,13 @@ from skate_ros.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from tf2_msgs.msg import TFMessage
+
+
+def _truth(world: SkateWorld) -> List[float]:
+    """Return the torso's true state as :class:`SampleReadouts` holds it (13 numbers)."""
+    t = world.torso_state()
+    return (t.position.tolist() + t.orientation.tolist()
+            + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
 
 
 def _fill(target: array, values: np.ndarray) -> None:
@@ -101,6 +110,11 @@ class SimMessages:
         self.truth.header.stamp, self.truth.header.frame_id = self.stamp, 'odom'
         self.truth.pose.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
         self.truth.twist.covariance = cv.diagonal(cv.TRUTH_VARIANCE)
+        self.last: Optional[SampleReadouts] = None
+
+    def set_stamp(self, now_s: float) -> None:
+        """Stamp every message (and /clock) ``now_s`` [s of sim time]."""
+        self.stamp.sec, self.stamp.nanosec = cv.stamp(now_s)
 
     def read(self, world: SkateWorld, now_s: float) -> SampleReadouts:
         """
@@ -109,15 +123,13 @@ class SimMessages:
         The sample's ``stamp_s`` is the headers' stamp as a reader computes it from sec
         and nanosec, so the controller runs on the same time from either.
         """
-        self.stamp.sec, self.stamp.nanosec = cv.stamp(now_s)
+        self.set_stamp(now_s)
         r = SampleReadouts(
             joints=world.joint_state(), imu=world.imu(),
             wrenches={side: cv.wrench_in_foot(foot)
                       for side, foot in world.foot_states().items()},
-            odom=world.odometry(), truth=[])
-        t = world.torso_state()
-        r.truth = (t.position.tolist() + t.orientation.tolist()
-                   + t.linear_velocity_body.tolist() + t.angular_velocity_body.tolist())
+            odom=world.odometry(), truth=_truth(world))
+        self.last = r
         o = r.odom
         self.layout.pack(np.frombuffer(self.sample.data, dtype=np.float64),
                          cv.seconds(self.stamp.sec, self.stamp.nanosec), r.joints, r.imu,
@@ -125,6 +137,21 @@ class SimMessages:
                          {side: m for side, (_, m) in r.wrenches.items()},
                          (o.x, o.y, o.yaw, o.speed, o.yaw_rate), r.truth)
         return r
+
+    def read_state(self, world: SkateWorld, now_s: float) -> SampleReadouts:
+        """
+        Stamp every message ``now_s`` [s]; read what the standard topics carry between samples.
+
+        The joints, the odometry and the truth are read afresh, the IMU's latest sample
+        (its own rate); the foot wrenches are the last sample's: the force sensors average
+        over a control period and are read once a sample, so that reading them here would
+        change what the controller gets (before the first sample: none, the messages stay
+        zero).
+        """
+        self.set_stamp(now_s)
+        wrenches = self.last.wrenches if self.last is not None else {}
+        return SampleReadouts(joints=world.joint_state(), imu=world.imu(), wrenches=wrenches,
+                              odom=world.odometry(), truth=_truth(world))
 
     def fill_sensors(self, r: SampleReadouts) -> None:
         """Fill /joint_states, /imu/data, both foot wrenches and /odom from ``r``."""

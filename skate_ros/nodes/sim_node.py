@@ -8,9 +8,12 @@ offers ``~/reset``, ``~/pause`` and ``~/step``. Its interface is
 skate_ros.interface.SIM_NODE. All physics lives in skate_ros.world; this file only moves
 numbers in and out.
 
-In lockstep (parameter ``lockstep``, on by default) it waits, once a controller answers
-each sample (gait_node does), for the trajectory stamped with its last sample before it
-steps on; see skate_ros.lockstep. ``~/reset`` first restarts the controller through its
+The sample goes out at ``publish_rate_hz`` (the control rate), the standard topics at
+``state_publish_rate_hz`` of their own (skate_ros.pacing): the world steps in chunks that
+end on both, paced to the wall clock at ``real_time_factor`` (a late chunk made up). In
+lockstep (parameter ``lockstep``, on by default) it waits, once a controller answers each
+sample (gait_node does), for the trajectory stamped with its last sample before it steps
+on; see skate_ros.lockstep. ``~/reset`` first restarts the controller through its
 ``std_srvs/Trigger`` service (``gait_reset_service``), then the world.
 """
 
@@ -33,6 +36,7 @@ from skate_ros.nodes.overrides import with_physics_rate
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.sim_messages import SimMessages
 from skate_ros.nodes.spin import run
+from skate_ros.pacing import Pacer, PublishPlan, steps_per
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
@@ -57,9 +61,10 @@ class SimNode(Node):
         except ConfigError as err:
             raise SystemExit(f'sim_node: {err}') from err
         physics = robot.config.world.physics_rate_hz
-        if p['publish_rate_hz'] > physics:
-            raise SystemExit(f'sim_node: publish_rate_hz {p["publish_rate_hz"]:g} exceeds the '
-                             f'physics rate {physics:g} Hz')
+        for name in ('publish_rate_hz', 'state_publish_rate_hz'):
+            if p[name] > physics:
+                raise SystemExit(f'sim_node: {name} {p[name]:g} exceeds the physics rate '
+                                 f'{physics:g} Hz')
         self.world = SkateWorld(robot, gui=p['gui'])
         # With the GUI: the camera follows, panels hidden, the trail and the torso's heading
         # drawn (sim_node has no command to draw). The timer paces the run, not the view.
@@ -102,16 +107,22 @@ class SimNode(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.timer = None
         self.wake = None
-        self._make_timer(p['publish_rate_hz'], p['real_time_factor'])
+        self.paused_ticks = 0
+        self._make_timer(p['publish_rate_hz'], p['state_publish_rate_hz'],
+                         p['real_time_factor'])
         self.create_timer(1.0, self._publish_diagnostics)
 
     # -- parameters and timer -----------------------------------------------------------
-    def _make_timer(self, publish_rate_hz: float, rtf: float) -> None:
+    def _make_timer(self, publish_rate_hz: float, state_rate_hz: float, rtf: float) -> None:
         if self.timer is not None:
             self.destroy_timer(self.timer)
-        ratio = self.world.robot.config.world.physics_rate_hz / publish_rate_hz
-        self.steps_per_tick = max(1, int(round(ratio)))
-        period = self.steps_per_tick * self.world.dt / rtf if rtf > 0 else 0.0
+        physics = self.world.robot.config.world.physics_rate_hz
+        self.plan = PublishPlan(steps_per(physics, publish_rate_hz),
+                                steps_per(physics, state_rate_hz))
+        period = self.plan.chunk_steps * self.world.dt / rtf if rtf > 0 else 0.0
+        # Paced (rtf > 0) the timer fires once a chunk, and each chunk has a deadline of
+        # the pacer's on the timer's own grid, so a late one is made up.
+        self.pacer = Pacer(period, max_lag_s=max(0.1, period)) if rtf > 0 else None
         self.timer = self.create_timer(period, self._tick)
         # As fast as possible (rtf 0) the timer fires at once, again and again: while
         # lockstep waits it is cancelled instead, and the answer (or this wake-up, after
@@ -128,14 +139,16 @@ class SimNode(Node):
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         values = {q.name: q.value for q in params}
-        rate = values.get('publish_rate_hz', self.get_parameter('publish_rate_hz').value)
-        rtf = values.get('real_time_factor', self.get_parameter('real_time_factor').value)
+        timing = {name: values.get(name, self.get_parameter(name).value)
+                  for name in ('publish_rate_hz', 'state_publish_rate_hz', 'real_time_factor')}
         physics = self.world.robot.config.world.physics_rate_hz
-        if 'publish_rate_hz' in values and rate > physics:
-            return SetParametersResult(successful=False, reason=(
-                f'publish_rate_hz {rate:g} exceeds the physics rate {physics:g} Hz'))
-        if 'publish_rate_hz' in values or 'real_time_factor' in values:
-            self._make_timer(rate, rtf)
+        for name in ('publish_rate_hz', 'state_publish_rate_hz'):
+            if name in values and timing[name] > physics:
+                return SetParametersResult(successful=False, reason=(
+                    f'{name} {timing[name]:g} exceeds the physics rate {physics:g} Hz'))
+        if any(name in values for name in timing):
+            self._make_timer(timing['publish_rate_hz'], timing['state_publish_rate_hz'],
+                             timing['real_time_factor'])
         if 'lockstep' in values:
             self.lockstep.enabled = bool(values['lockstep'])
             self.lockstep.disengage()
@@ -177,8 +190,11 @@ class SimNode(Node):
         if ls.samples and not ls.answered and abs(ls.samples[-1][0] - start) <= ls.tolerance_s:
             self.round_trips.append(time.monotonic() - ls.sample_wall)
         if ls.answer(start) and not self.paused and not self.resetting:
-            self._step_and_publish()
-            if self.wake_on_answer and not ls.may_step(time.monotonic()):
+            if self.pacer is not None:
+                self._run_due()             # paced: the chunks now due, made up
+                return
+            self._run_sample_period()
+            if not ls.may_step(time.monotonic()):
                 # As fast as possible: the answer to this sample steps on again, the timer
                 # stays cancelled (no wake-up of the executor for it), the timeout restarts.
                 self.wake.reset()
@@ -202,6 +218,9 @@ class SimNode(Node):
                 self.view.clear()
             self.follower = TrajectoryFollower(self.world.joint_targets)
             self.lockstep.disengage()
+            self.plan.restart()
+            if self.pacer is not None:
+                self.pacer.stop()
             self.resetting = False
             self.timer.reset()
         response.success = True
@@ -242,33 +261,70 @@ class SimNode(Node):
             response.success, response.message = False, 'pause first (~/pause true)'
             return response
         n = int(self.get_parameter('step_count').value)
-        self._advance(n)
-        self._publish()
+        self._set_targets()
+        self.world.step(n)
+        self._publish_all()
         response.success, response.message = True, f'stepped {n} physics steps'
         return response
 
     # -- stepping and publishing ----------------------------------------------------------
-    def _advance(self, steps: int) -> None:
+    def _set_targets(self) -> None:
+        """Hold the command's targets at now until the next sample (the control period)."""
         pos, vel = self.follower.sample(self.now())
         self.world.set_joint_targets(pos, vel)
-        self.world.step(steps)
 
     def _tick(self) -> None:
         if self.resetting:
             return
         if self.paused:
-            self._publish()
+            # The one sample again, once a sample period.
+            self.paused_ticks += 1
+            if self.paused_ticks * self.plan.chunk_steps >= self.plan.sample_steps:
+                self.paused_ticks = 0
+                self._publish_all()
+            if self.pacer is not None:
+                self.pacer.stop()
             return
-        if not self.lockstep.may_step(time.monotonic()):
-            if self.wake_on_answer:
-                self.timer.cancel()
-                self.wake.reset()
-            return
-        self._step_and_publish()
+        if self.pacer is None:
+            self._run_sample_period()
+        else:
+            self._run_due()
 
-    def _step_and_publish(self) -> None:
-        self._advance(self.steps_per_tick)
-        self._publish()
+    def _chunk(self) -> bool:
+        """
+        Step one chunk and publish what falls due at its end; False if lockstep waits.
+
+        After a sample the next chunk needs the controller's answer to it (lockstep), and
+        takes its targets from the command in force, held until the next sample.
+        """
+        plan = self.plan
+        if plan.at_sample:
+            if not self.lockstep.may_step(time.monotonic()):
+                return False
+            self._set_targets()
+        self.world.step(plan.chunk_steps)
+        self._publish(*plan.advance())
+        return True
+
+    def _run_sample_period(self) -> None:
+        """As fast as possible: step to the next sample; while lockstep waits, sleep."""
+        while self._chunk():
+            if self.plan.at_sample:
+                return
+        if self.wake_on_answer:
+            self.timer.cancel()
+            self.wake.reset()
+
+    def _run_due(self) -> None:
+        """Paced: step every chunk whose deadline has come (a late one made up) if it may."""
+        pacer, wall = self.pacer, time.monotonic()
+        if pacer.next is None:
+            # The deadline this tick of the timer was due at: the pacer on the timer's grid.
+            until = self.timer.time_until_next_call()
+            pacer.start(wall if until is None else wall + 1e-9 * until - pacer.period_s)
+        while pacer.due(wall) and self._chunk():
+            pacer.done()
+            wall = time.monotonic()
 
     def _on_wake(self) -> None:
         self._restart_timer()
@@ -278,28 +334,40 @@ class SimNode(Node):
         if self.timer.is_canceled():
             self.timer.reset()
 
-    def _publish(self) -> None:
+    def _publish_all(self) -> None:
+        """Publish the sample and the standard topics now; the plan starts from here."""
+        self._publish(True, True)
+        self.plan.restart()
+
+    def _publish(self, sample: bool, state: bool) -> None:
         """
-        Publish one sample: first what the controller computes from, then the rest.
+        Publish what is due: first what the controller computes from, then the rest.
 
         The sample goes out in one message first (gait_node and monitor_node read it);
-        the standard topics, filled with the same numbers, after it while the controller
-        computes, then /tf, the ground truth and /clock. All share one stamp.
+        the standard topics, filled with the same numbers (between samples, read afresh),
+        after it while the controller computes, then /tf, the ground truth and /clock. All
+        share one stamp.
         """
         out, now = self.out, self.now()
-        readouts = out.read(self.world, now)
-        self.pub_sample.publish(out.sample)
-        self.lockstep.published(now, time.monotonic())
-        out.fill_sensors(readouts)
-        self.pub_joints.publish(out.joints)
-        self.pub_imu.publish(out.imu)
-        for side, pub in self.pub_wrench.items():
-            pub.publish(out.wrench[side])
-        self.pub_odom.publish(out.odom)
-        out.fill_state(readouts)
-        self.pub_tf.publish(out.tf)
-        self.pub_truth.publish(out.truth)
-        if self.view is not None:
+        if sample:
+            readouts = out.read(self.world, now)
+            self.pub_sample.publish(out.sample)
+            self.lockstep.published(now, time.monotonic())
+        elif state:
+            readouts = out.read_state(self.world, now)
+        else:
+            out.set_stamp(now)
+        if state:
+            out.fill_sensors(readouts)
+            self.pub_joints.publish(out.joints)
+            self.pub_imu.publish(out.imu)
+            for side, pub in self.pub_wrench.items():
+                pub.publish(out.wrench[side])
+            self.pub_odom.publish(out.odom)
+            out.fill_state(readouts)
+            self.pub_tf.publish(out.tf)
+            self.pub_truth.publish(out.truth)
+        if self.view is not None and sample:
             t = self.world.torso_state()
             self.view.update(now, t.position, t.yaw_rad)
         last = self.clock_sent
@@ -323,7 +391,9 @@ class SimNode(Node):
                          KeyValue(key='lockstep_engaged', value=str(self.lockstep.engaged)),
                          KeyValue(key='lockstep_timeouts', value=str(self.lockstep.timeouts)),
                          KeyValue(key='lockstep_round_trip_median_ms', value=median),
-                         KeyValue(key='lockstep_round_trip_p90_ms', value=p90)]
+                         KeyValue(key='lockstep_round_trip_p90_ms', value=p90),
+                         KeyValue(key='real_time_given_up_s', value=(
+                             f'{self.pacer.given_up_s:.3f}' if self.pacer else '0.000'))]
         arr = DiagnosticArray(status=[status])
         arr.header.stamp.sec, arr.header.stamp.nanosec = cv.stamp(self.now())
         self.pub_diag.publish(arr)
