@@ -109,6 +109,7 @@ setup(
             'sim_node = skate_ros.nodes.sim_node:main',
             'gait_node = skate_ros.nodes.gait_node:main',
             'monitor_node = skate_ros.nodes.monitor_node:main',
+            'all_nodes = skate_ros.nodes.all_nodes:main',
         ],
     },
 )

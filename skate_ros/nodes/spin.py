@@ -6,7 +6,8 @@ import traceback
 from typing import Callable, List, Optional, Sequence
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import (Executor, ExternalShutdownException, MultiThreadedExecutor,
+                             SingleThreadedExecutor)
 from rclpy.node import Node
 from rclpy.signals import uninstall_signal_handlers
 
@@ -25,9 +26,13 @@ def run(make_node: Callable[[], Node], args: Optional[List[str]] = None) -> None
     run_all([make_node], args)
 
 
-def run_all(makers: Sequence[Callable[[], Node]], args: Optional[List[str]] = None) -> None:
+def run_all(makers: Sequence[Callable[[], Node]], args: Optional[List[str]] = None,
+            threads: int = 1) -> None:
     """
     Create one node per maker, spin them in one executor until shutdown, and clean up.
+
+    ``threads`` 1: a SingleThreadedExecutor; more: a MultiThreadedExecutor of that many
+    threads (each node's callbacks stay in its default, mutually exclusive, group).
 
     ``ros2 launch`` forwards Ctrl-C to each node, and a terminal sends it to the whole
     process group too, so a node may get two: once shutting down, further SIGINTs are
@@ -42,7 +47,7 @@ def run_all(makers: Sequence[Callable[[], Node]], args: Optional[List[str]] = No
     """
     signal.signal(signal.SIGINT, _on_sigint)
     try:
-        code = _spin(makers, args)
+        code = _spin(makers, args, threads)
     except KeyboardInterrupt:
         code = 0
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -51,10 +56,12 @@ def run_all(makers: Sequence[Callable[[], Node]], args: Optional[List[str]] = No
         sys.exit(code)
 
 
-def _spin(makers: Sequence[Callable[[], Node]], args: Optional[List[str]]) -> int:
+def _spin(makers: Sequence[Callable[[], Node]], args: Optional[List[str]],
+          threads: int = 1) -> int:
     rclpy.init(args=args)
     nodes: List[Node] = []
-    executor = SingleThreadedExecutor()
+    executor: Executor = (SingleThreadedExecutor() if threads <= 1
+                          else MultiThreadedExecutor(num_threads=threads))
     code = 0
     try:
         for make in makers:
