@@ -30,9 +30,10 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument('params_file',
                               default_value=os.path.join(share, 'config', 'skate_ros.yaml'),
                               description='parameters of the three nodes'),
-        DeclareLaunchArgument('single_process', default_value='false',
+        DeclareLaunchArgument('single_process', default_value='true',
                               description='sim_node, gait_node and monitor_node in one '
-                                          'process, one executor (all_nodes)'),
+                                          'process, one executor (all_nodes; false: one '
+                                          'process each)'),
         # The simulator makes /clock, so it runs on the wall clock itself.
         Node(package='skate_ros', executable='sim_node', name='sim_node', output='screen',
              parameters=[params_file, gui], condition=UnlessCondition(single)),

@@ -4,13 +4,14 @@ launch_testing integration test of launch/skate.launch.py under ROS 2 Jazzy (col
 Launches the installed skate.launch.py with its default parameters file, subscribes to
 every topic the nodes promise (with the publishers' QoS: /imu/data best effort, the rest
 reliable) and checks what arrives: all topics, /joint_states at state_publish_rate_hz
-within 10%, stamped; /odom x growing by at least 1 m in 10 s of sim time; sim_node and gait_node in
-lockstep; /skate/eq17's labels, with A, B and C finite and B > 0 while a skate pushes; a
+within 10%, stamped; /odom x growing by at least 1 m in 10 s of sim time; sim_node and
+gait_node in lockstep; /skate/eq17's labels, with A, B and C finite and B > 0 while a skate pushes; a
 bad /joint_trajectory refused (sim_node's /diagnostics counts it) while the sim keeps
 publishing; gait_node's parameters checked when set (read-only, out of the legs' reach);
 sim_node's ~/reset restarting gait_node too (its first commands are the standing pose
 again, and it does not fall); each node's topics and services as skate_ros.interface
-describes them; and exit code 0 for every process after launch shuts them down.
+describes them; and exit code 0 for each of the two processes (the three nodes in one, the
+launch's default, and robot_state_publisher) after launch shuts them down.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
 """
 
@@ -385,5 +386,6 @@ class TestSkateShutdown(unittest.TestCase):
     """After launch stops them, every process has exited cleanly."""
 
     def test_exit_codes(self, proc_info):
-        """Exit code 0 for sim_node, gait_node, monitor_node and robot_state_publisher."""
+        """Exit code 0 for the nodes' one process (the default) and robot_state_publisher."""
         launch_testing.asserts.assertExitCodes(proc_info, allowable_exit_codes=[0])
+        self.assertEqual(len(proc_info.process_names()), 2, proc_info.process_names())

@@ -46,6 +46,10 @@ from std_srvs.srv import SetBool, Trigger
 CONTROLLER_RESET_TIMEOUT_S = 2.0
 #: Lockstep round trips kept for /diagnostics (sample published → its answer in).
 ROUND_TRIPS_KEPT = 1000
+#: Paced, a lag of the steps behind the wall clock up to this [s wall] is made up, so that
+#: sim time keeps real_time_factor over a minute on a machine that is busy now and then;
+#: beyond it (a stall, a debugger) it is given up (real_time_given_up_s on /diagnostics).
+MAX_LAG_S = 1.0
 
 
 class SimNode(Node):
@@ -122,7 +126,7 @@ class SimNode(Node):
         period = self.plan.chunk_steps * self.world.dt / rtf if rtf > 0 else 0.0
         # Paced (rtf > 0) the timer fires once a chunk, and each chunk has a deadline of
         # the pacer's on the timer's own grid, so a late one is made up.
-        self.pacer = Pacer(period, max_lag_s=max(0.1, period)) if rtf > 0 else None
+        self.pacer = Pacer(period, max_lag_s=max(MAX_LAG_S, period)) if rtf > 0 else None
         self.timer = self.create_timer(period, self._tick)
         # As fast as possible (rtf 0) the timer fires at once, again and again: while
         # lockstep waits it is cancelled instead, and the answer (or this wake-up, after
@@ -316,13 +320,19 @@ class SimNode(Node):
             self.wake.reset()
 
     def _run_due(self) -> None:
-        """Paced: step every chunk whose deadline has come (a late one made up) if it may."""
+        """
+        Paced: step every chunk whose deadline has come (a late one made up) if it may.
+
+        For two chunk periods of wall time at most: then the executor runs what else is
+        waiting (a service, a parameter) before the timer or the answer resumes it.
+        """
         pacer, wall = self.pacer, time.monotonic()
         if pacer.next is None:
             # The deadline this tick of the timer was due at: the pacer on the timer's grid.
             until = self.timer.time_until_next_call()
             pacer.start(wall if until is None else wall + 1e-9 * until - pacer.period_s)
-        while pacer.due(wall) and self._chunk():
+        stop = wall + 2.0 * pacer.period_s
+        while wall < stop and pacer.due(wall) and self._chunk():
             pacer.done()
             wall = time.monotonic()
 

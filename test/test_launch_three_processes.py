@@ -1,11 +1,12 @@
 """
-launch_testing test of ``skate.launch.py single_process:=true`` under ROS 2 Jazzy (colcon test).
+launch_testing test of ``skate.launch.py single_process:=false`` under ROS 2 Jazzy (colcon test).
 
-Launches the installed skate.launch.py with the three nodes in one process (all_nodes) and
-checks what a user would: that one process runs sim_node, gait_node and monitor_node, each
-with the topics and services skate_ros.interface describes; that gait_node and monitor_node
-run on sim time and sim_node on the wall clock (their parameters); that the two are in
-lockstep and the skater goes 1 m in 10 s of sim time; and exit code 0 for every process.
+The launch file runs the three nodes in one process by default (test_launch_skate.py tests
+that); this launches the installed skate.launch.py with one process per node and checks
+what a user would: sim_node, gait_node and monitor_node each with the topics and services
+skate_ros.interface describes; gait_node and monitor_node on sim time and sim_node on the
+wall clock (their parameters); the two in lockstep and the skater 1 m further on in 10 s of
+sim time; and four processes (robot_state_publisher too), each exiting with code 0.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
 """
 
@@ -41,21 +42,21 @@ TOPICS = {'/ground_truth/odom': (Odometry, RELIABLE), '/clock': (Clock, RELIABLE
 
 @pytest.mark.launch_test
 def generate_test_description():
-    """Launch skate.launch.py as installed, the three nodes in one process."""
+    """Launch skate.launch.py as installed, one process per node."""
     skate = IncludeLaunchDescription(
         PythonLaunchDescriptionSource(os.path.join(
             get_package_share_directory('skate_ros'), 'launch', 'skate.launch.py')),
-        launch_arguments={'single_process': 'true'}.items())
+        launch_arguments={'single_process': 'false'}.items())
     return launch.LaunchDescription([skate, launch_testing.actions.ReadyToTest()]), {}
 
 
-class TestSingleProcess(TopicListener, unittest.TestCase):
-    """Looks at the one-process launch from outside, as any ROS user would."""
+class TestThreeProcesses(TopicListener, unittest.TestCase):
+    """Looks at the launch of one process per node from outside, as any ROS user would."""
 
     @classmethod
     def setUpClass(cls):
         """Listen to the ground truth, the clock and the diagnostics."""
-        cls.start_listening('single_process_test', TOPICS)
+        cls.start_listening('three_processes_test', TOPICS)
 
     @classmethod
     def tearDownClass(cls):
@@ -72,7 +73,7 @@ class TestSingleProcess(TopicListener, unittest.TestCase):
             self.node.destroy_client(client)
         return response.values[0].bool_value
 
-    def test_one_process_runs_the_three_nodes_each_with_its_interface(self):
+    def test_the_three_nodes_run_each_with_its_interface(self):
         """sim_node, gait_node and monitor_node answer; gait and monitor on sim time."""
         self.wait_for('/clock')
         for interface in (SIM_NODE, gait_node_interface(), MONITOR_NODE):
@@ -95,10 +96,10 @@ class TestSingleProcess(TopicListener, unittest.TestCase):
 
 
 @launch_testing.post_shutdown_test()
-class TestSingleProcessShutdown(unittest.TestCase):
+class TestThreeProcessesShutdown(unittest.TestCase):
     """After launch stops them, every process has exited cleanly."""
 
     def test_exit_codes(self, proc_info):
-        """Exit code 0 for all_nodes and robot_state_publisher."""
+        """Exit code 0 for each node's process and robot_state_publisher's."""
         launch_testing.asserts.assertExitCodes(proc_info, allowable_exit_codes=[0])
-        self.assertEqual(len(proc_info.process_names()), 2, proc_info.process_names())
+        self.assertEqual(len(proc_info.process_names()), 4, proc_info.process_names())
