@@ -1,31 +1,47 @@
 """
-Benchmark the ROS 2 nodes (needs ROS 2 Jazzy sourced); wall-clock figures, not tests.
+Benchmark the ROS 2 nodes as launched (needs ROS 2 Jazzy and this checkout built, sourced).
 
-1. sim_node alone, ``publish_rate_hz`` 500 with 1 kHz physics, paced (real_time_factor 1):
-   the mean rate of /joint_states and the standard deviation of its period (wall time).
-2. sim_node + gait_node + monitor_node in lockstep, each in its process, at
-   ``real_time_factor`` 1 and 0: /clock sim seconds per wall second over the window, the
-   lockstep round trip (sim_node's /diagnostics: a sample published to its answer in),
-   and how far the true torso went in sim time, against ``skate run`` over the same sim
-   time.
-3. The same three nodes in one process, one executor (skate_ros.nodes.all_nodes).
+Every figure is the **minimum over ``--windows`` windows of ``--seconds``** (5 of 20 s) of
+one launch of ``skate.launch.py`` as shipped (robot_state_publisher included), its
+parameters file the package's with the row's changes, measured twice: with one watcher
+process subscribed to /joint_states, /imu/data and /ground_truth/odom the whole time
+(bench/ros_watcher.py, what ``ros2 topic echo`` or PlotJuggler adds), and without.
 
-Run from the repository, ROS 2 sourced: ``python3 bench/bench_ros.py [--seconds 30]``.
-It prints the figures and writes them to the ``ros`` section of bench/RESULTS.md.
+1. Real time: ``real_time_factor`` 1, /clock sim seconds per wall second in each window.
+2. As fast as it can: ``real_time_factor`` 0, the same figure, over ``skate run``'s own
+   real-time factor measured in the same bench run; and the true torso's distance at the
+   end of the launch against ``skate run``'s at the same sim time.
+3. /joint_states at ``state_publish_rate_hz`` 500 with 1 kHz physics, paced
+   (``real_time_factor`` 1): its mean rate and the standard deviation of its period (wall
+   time) in each window.
+
+Goals 1 and 2 are measured with the three nodes in three processes and in one
+(``single_process:=true``); the launch's default is marked. The lockstep round trip (a
+sample published to its answer in) and the lag sim_node gave up are sim_node's
+/diagnostics at the end of each launch.
+
+Run from the repository, this checkout built with colcon and its workspace sourced:
+``python3 bench/bench_ros.py``. It prints the figures and writes them to the ``ros``
+section of bench/RESULTS.md.
 """
 
 import argparse
+import filecmp
 import os
 from pathlib import Path
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
+import yaml
 
 try:
+    from ament_index_python.packages import get_package_share_directory, PackageNotFoundError
     from diagnostic_msgs.msg import DiagnosticArray
     from nav_msgs.msg import Odometry
     import rclpy
@@ -44,43 +60,100 @@ sys.path.insert(0, str(ROOT / 'bench'))
 import results  # noqa: E402, I100
 from skate_ros.runner import run_skating, RunOptions  # noqa: E402
 
-SETTLE_S = 3.0      # wall seconds after the first /clock before a window opens
+SETTLE_S = 5.0      # wall seconds after the first /clock before the first window opens
+WINDOWS = 5
+SECONDS = 20.0
+#: What the launch file is, and the nodes, installed: compared with this checkout's.
+SHIPPED = ('launch/skate.launch.py', 'config/skate_ros.yaml')
 
 
-def _start(module: str, *params: str) -> subprocess.Popen:
-    """Start ``skate_ros.nodes.<module>`` with ``-p`` parameters, from this checkout."""
-    env = dict(os.environ)
-    env['PYTHONPATH'] = os.pathsep.join([str(ROOT), env.get('PYTHONPATH', '')])
-    args = [sys.executable, '-m', f'skate_ros.nodes.{module}', '--ros-args']
-    for p in params:
-        args += ['-p', p]
-    return subprocess.Popen(args, env=env, stdin=subprocess.DEVNULL,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+def _installed_share() -> Path:
+    """Return the installed skate_ros share folder; exit if it is not this checkout's."""
+    try:
+        share = Path(get_package_share_directory('skate_ros'))
+    except PackageNotFoundError:
+        sys.exit('bench_ros: skate_ros is not installed here: build this checkout with colcon '
+                 'and source its install/setup.bash')
+    found = sorted(share.parent.parent.glob('lib/python3*/site-packages/skate_ros'))
+    if not found:
+        sys.exit(f'bench_ros: no skate_ros Python package beside {share}')
+    installed = found[0]
+    differ = [f for f in SHIPPED if not filecmp.cmp(share / f, ROOT / f, shallow=False)]
+    for path in sorted((ROOT / 'skate_ros').rglob('*.py')):
+        other = installed / path.relative_to(ROOT / 'skate_ros')
+        if not other.is_file() or not filecmp.cmp(path, other, shallow=False):
+            differ.append(str(path.relative_to(ROOT)))
+    if differ:
+        sys.exit(f'bench_ros: the installed skate_ros ({share}) is not this checkout '
+                 f'({len(differ)} files differ, e.g. {differ[0]}): build it again')
+    return share
 
 
-def _stop(procs) -> list:
-    """SIGINT each process, wait; return the exit codes."""
-    for p in procs:
-        p.send_signal(signal.SIGINT)
-    codes = []
-    for p in procs:
-        try:
-            codes.append(p.wait(timeout=30))
-        except subprocess.TimeoutExpired:
-            p.kill()
-            codes.append('killed')
-    return codes
+def _stop(proc: subprocess.Popen, timeout_s: float = 30.0):
+    """SIGINT ``proc`` (its own PID, not its group) and wait; return its exit code."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        return proc.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        return 'killed'
+
+
+class Launch:
+    """``ros2 launch skate_ros skate.launch.py`` with sim_node's parameters changed."""
+
+    def __init__(self, share: Path, sim: Dict[str, object], single_process: bool) -> None:
+        """Write the parameters file (the package's, ``sim`` changed) and launch."""
+        params = yaml.safe_load((share / 'config' / 'skate_ros.yaml').read_text())
+        params['sim_node']['ros__parameters'].update(sim)
+        with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as f:
+            yaml.safe_dump(params, f)
+        self.params_file = f.name
+        self.log = tempfile.TemporaryFile('w+')
+        self.proc = subprocess.Popen(
+            ['ros2', 'launch', 'skate_ros', 'skate.launch.py', f'params_file:={f.name}',
+             f'single_process:={str(single_process).lower()}'],
+            stdin=subprocess.DEVNULL, stdout=self.log, stderr=subprocess.STDOUT)
+
+    def stop(self, failed: bool = False) -> str:
+        """
+        Stop the launch; return its exit code and any line of its log that says error.
+
+        ``failed``: the measurement failed; print the end of the launch's log.
+        """
+        code = _stop(self.proc)
+        self.log.seek(0)
+        lines = self.log.readlines()
+        if failed:
+            print(''.join(lines[-40:]), file=sys.stderr, flush=True)
+        errors = [line.strip() for line in lines if 'rror' in line or 'Traceback' in line]
+        os.unlink(self.params_file)
+        return f'exit {code}' + (f'; {errors[0]}' if errors else '')
+
+
+class Watcher:
+    """bench/ros_watcher.py in a process of its own."""
+
+    def __init__(self) -> None:
+        """Start it."""
+        self.proc = subprocess.Popen([sys.executable, str(ROOT / 'bench' / 'ros_watcher.py')],
+                                     stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                     stderr=subprocess.DEVNULL, text=True)
+
+    def stop(self) -> str:
+        """Stop it; return what it counted."""
+        _stop(self.proc)
+        return self.proc.stdout.read().strip()
 
 
 class Probe(Node):
     """
     Listens on /diagnostics, and on /clock, /joint_states or /ground_truth/odom when asked.
 
-    The probe is a Python process too: subscribed to /clock, /joint_states and the ground
-    truth all the time it woke up three times a sample and took CPU from the loop it
-    measured. So it listens to /clock and the ground truth only at a window's ends (the
-    first message after subscribing, with its wall time of arrival), and to /joint_states
-    only while it measures their rate.
+    The probe is a Python process too, so it listens to /clock and the ground truth only
+    at a window's ends (the first message after subscribing, with its wall time of
+    arrival), and to /joint_states only while it measures their rate.
     """
 
     def __init__(self) -> None:
@@ -138,7 +211,7 @@ class Probe(Node):
             if time.perf_counter() > end:
                 self.quiet()
                 raise RuntimeError('no /clock or ground truth: did the nodes start?')
-            time.sleep(0.01)
+            time.sleep(0.005)
         self.quiet()
         return got_clock, got_truth
 
@@ -173,144 +246,198 @@ class Probe(Node):
                     self.diag = {kv.key: kv.value for kv in s.values}
 
 
-def joint_state_rate(probe: Probe, seconds: float) -> tuple:
-    """Return (mean rate [Hz], period std [ms], messages) of /joint_states over ``seconds``."""
-    probe.first()
-    time.sleep(SETTLE_S)
-    probe.listen(joints=True)
-    time.sleep(seconds)
-    probe.quiet()
-    with probe.lock:
-        stamps = list(probe.joints)
-    periods = np.diff(stamps)
-    return 1.0 / periods.mean(), periods.std() * 1e3, len(stamps)
+def rtf_windows(probe: Probe, windows: int, seconds: float) -> List[float]:
+    """Return /clock sim seconds per wall second in each of ``windows`` back-to-back windows."""
+    marks = [probe.first()[0]]
+    for _ in range(windows):
+        time.sleep(seconds)
+        marks.append(probe.first()[0])
+    return [(s1 - s0) / (w1 - w0) for (w0, s0), (w1, s1) in zip(marks, marks[1:])]
 
 
-def loop_figures(probe: Probe, seconds: float) -> dict:
-    """
-    Return the real-time factor, round trip and distance over a ``seconds`` window.
-
-    The real-time factor is the /clock advance between the window's ends over the wall
-    time between their arrivals; the distance is the true torso's from its first sample
-    after the start to the window's end, in that much sim time.
-    """
-    _, start = probe.first(truth=True)
-    time.sleep(SETTLE_S)
-    (w0, s0), _ = probe.first()
-    time.sleep(seconds)
-    (w1, s1), end = probe.first(truth=True)
-    time.sleep(1.5)     # the next /diagnostics, of the window's end
-    with probe.lock:
-        diag = dict(probe.diag)
-    return {
-        'rtf': (s1 - s0) / (w1 - w0),
-        'sim_s': end[0] - start[0],
-        'distance_m': end[1] - start[1],
-        'torso_end_m': end[2],
-        'round_trip_ms': (diag.get('lockstep_round_trip_median_ms', 'nan'),
-                          diag.get('lockstep_round_trip_p90_ms', 'nan')),
-        'timeouts': diag.get('lockstep_timeouts', '?'),
-        'engaged': diag.get('lockstep_engaged', '?'),
-    }
+def rate_windows(probe: Probe, windows: int, seconds: float) -> List[Tuple[float, float]]:
+    """Return (mean rate [Hz], period sigma [ms]) of /joint_states's arrivals per window."""
+    out = []
+    for _ in range(windows):
+        with probe.lock:
+            probe.joints = []
+        probe.listen(joints=True)
+        time.sleep(seconds)
+        probe.quiet()
+        with probe.lock:
+            periods = np.diff(probe.joints)
+        out.append((1.0 / periods.mean(), periods.std() * 1e3))
+    return out
 
 
-def run_loop(probe: Probe, seconds: float, rtf: float, one_process: bool) -> dict:
-    """Start the three nodes (rtf, lockstep), measure a window, stop them."""
+def measure(probe: Probe, share: Path, sim: Dict[str, object], single_process: bool,
+            watched: bool, a: argparse.Namespace, rates: bool = False) -> dict:
+    """Launch, wait for /clock and settle, measure the windows, stop; return the figures."""
     probe.clear()
-    rtf_p = f'real_time_factor:={rtf:.1f}'
-    if one_process:
-        procs = [_start('all_nodes', 'use_sim_time:=true', 'sim_node:use_sim_time:=false',
-                        f'sim_node:{rtf_p}')]
-    else:
-        procs = [_start('sim_node', rtf_p),
-                 _start('gait_node', 'use_sim_time:=true'),
-                 _start('monitor_node', 'use_sim_time:=true')]
+    watcher = Watcher() if watched else None
+    launch = Launch(share, sim, single_process)
+    f, failed = {}, True
     try:
-        figures = loop_figures(probe, seconds)
+        probe.first(timeout_s=120.0)
+        time.sleep(SETTLE_S)
+        if rates:
+            f['rates'] = rate_windows(probe, a.windows, a.seconds)
+        else:
+            f['rtf'] = rtf_windows(probe, a.windows, a.seconds)
+        _, end = probe.first(clock=False, truth=True)
+        f['end_sim_s'], f['end_x_m'], f['end_z_m'] = end
+        time.sleep(1.5)     # the next /diagnostics
+        with probe.lock:
+            f['diag'] = dict(probe.diag)
+        failed = False
     finally:
-        figures['exit'] = _stop(procs)
-    return figures
+        f['exit'] = launch.stop(failed)
+        f['watcher'] = watcher.stop() if watcher else ''
+    return f
+
+
+def _where(single: bool) -> str:
+    return 'one process' if single else 'three processes'
+
+
+def _diag_text(f: dict) -> str:
+    d = f['diag']
+    return (f"round trip median {d.get('lockstep_round_trip_median_ms', '?')} ms, p90 "
+            f"{d.get('lockstep_round_trip_p90_ms', '?')} ms, "
+            f"{d.get('lockstep_timeouts', '?')} timeouts, "
+            f"{d.get('real_time_given_up_s', '?')} s given up")
 
 
 def scheduling() -> str:
-    """
-    Say how loaded the machine was and what share this process's autogroup gets.
+    """Say how loaded the machine was (load averages, as uptime gives them)."""
+    one, five, fifteen = os.getloadavg()
+    return f'load average {one:.2f}, {five:.2f}, {fifteen:.2f}'
 
-    On Linux with autogroups, nice only orders the processes of one session: the jobs of
-    other sessions, niced or not, take an equal share per session.
-    """
-    said = f'load average {os.getloadavg()[0]:.1f} at the start'
-    try:
-        with open('/proc/self/autogroup', encoding='ascii') as f:
-            group = f.read().split()
-        said += f'; the autogroup of this session at nice {group[-1]}'
-    except (OSError, IndexError):
-        pass
-    return said
+
+def launch_default() -> bool:
+    """Return the launch file's default for single_process (read from the checkout's file)."""
+    text = (ROOT / 'launch' / 'skate.launch.py').read_text()
+    head = text.split("DeclareLaunchArgument('single_process', default_value='", 1)[1]
+    return head.startswith('true')
 
 
 def main() -> None:
     """Run the measurements, print them and record them in bench/RESULTS.md."""
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('--seconds', type=float, default=30.0, help='window [s wall] (30)')
+    ap.add_argument('--seconds', type=float, default=SECONDS, help='window [s wall] (20)')
+    ap.add_argument('--windows', type=int, default=WINDOWS, help='windows per figure (5)')
+    ap.add_argument('--only', choices=('rtf1', 'rtf0', 'hz500'), action='append',
+                    help='measure only these figures (repeatable; then nothing is recorded)')
+    ap.add_argument('--processes', choices=('both', 'default'), default='both',
+                    help='goals 1-2 in three and one process(es), or the default only')
     ap.add_argument('--no-record', action='store_true', help='do not write RESULTS.md')
     a = ap.parse_args()
-    load = scheduling()
+    share = _installed_share()
+    default_single = launch_default()
+    load = [scheduling()]
+    print(f'bench_ros: {load[0]}; {a.windows} windows of {a.seconds:g} s; the launch default: '
+          f'{_where(default_single)}', flush=True)
+    only = set(a.only or ('rtf1', 'rtf0', 'hz500'))
+    layouts = [default_single] + ([not default_single] if a.processes == 'both' else [])
     rclpy.init()
     probe = Probe()
-    rows = []
+    rows, fast = [], {}
     try:
-        sim = _start('sim_node', 'publish_rate_hz:=500.0', 'physics_rate_hz:=1000.0',
-                     'real_time_factor:=1.0', 'lockstep:=false')
-        try:
-            rate, std_ms, n = joint_state_rate(probe, a.seconds)
-        finally:
-            codes = _stop([sim])
-        print(f'/joint_states at publish_rate_hz 500, 1 kHz physics, paced: {rate:.1f} Hz, '
-              f'period sigma {std_ms:.3f} ms over {n} messages (exit {codes})', flush=True)
-        rows.append({'what': '/joint_states at 500 Hz, 1 kHz physics, paced (sim_node alone)',
-                     'measured': f'{rate:.1f} Hz, period sigma {std_ms:.2f} ms',
-                     'goal': '500 Hz +- 2 %, sigma < 0.5 ms'})
-        loops = {}
-        for one in (False, True):
-            for rtf in (1.0, 0.0):
-                f = run_loop(probe, a.seconds, rtf, one)
-                where = 'one process, one executor' if one else 'three processes'
-                loops[(one, rtf)] = f
-                rt = f['round_trip_ms']
-                print(f'{where}, real_time_factor {rtf:g}: {f["rtf"]:.3f} sim s per wall s; '
-                      f'lockstep round trip median {rt[0]} ms, p90 {rt[1]} ms, '
-                      f'{f["timeouts"]} timeouts; {f["distance_m"]:.2f} m in '
-                      f'{f["sim_s"]:.1f} s of sim time, torso height at the end '
-                      f'{f["torso_end_m"]:.3f} m '
-                      f'(exit {f["exit"]})', flush=True)
-                goal = '>= 0.95' if rtf else '>= 1.5'
-                rows.append({'what': f'{where}, real_time_factor {rtf:g}, lockstep: /clock '
-                                     f'sim s per wall s over {a.seconds:g} s',
-                             'measured': f'{f["rtf"]:.3f} (round trip median {rt[0]} ms, '
-                                         f'p90 {rt[1]} ms; {f["timeouts"]} timeouts)',
-                             'goal': goal})
-        fast = loops[(False, 0.0)]
-        summary, _ = run_skating(RunOptions(duration_s=fast['sim_s']))
-        print(f'skate run in-process over {fast["sim_s"]:.1f} s: {summary["distance_m"]:.2f} m, '
-              f'real-time factor {summary["real_time_factor"]:.2f}', flush=True)
-        rows.append({'what': f'distance in the first {fast["sim_s"]:.1f} s of sim time: three '
-                             'processes at real_time_factor 0 vs skate run',
-                     'measured': f'{fast["distance_m"]:.2f} m vs {summary["distance_m"]:.2f} m',
-                     'goal': 'as far'})
-        rows.append({'what': 'skate run in-process: real-time factor',
-                     'measured': f'{summary["real_time_factor"]:.2f}', 'goal': '-'})
+        for rtf, key in ((1.0, 'rtf1'), (0.0, 'rtf0')):
+            if key not in only:
+                continue
+            for single in layouts:
+                for watched in (True, False):
+                    f = measure(probe, share, {'real_time_factor': rtf}, single, watched, a)
+                    worst = min(f['rtf'])
+                    who = 'with the watcher' if watched else 'no watcher'
+                    mark = ' (the default)' if single == default_single else ''
+                    print(f'{_where(single)}{mark}, real_time_factor {rtf:g}, {who}: minimum '
+                          f'{worst:.3f} sim s per wall s, windows '
+                          f'{", ".join(f"{v:.3f}" for v in f["rtf"])}; {_diag_text(f)}; '
+                          f'x {f["end_x_m"]:.2f} m at {f["end_sim_s"]:.1f} s of sim time; '
+                          f'{f["exit"]}{"; watcher " + f["watcher"] if watched else ""}',
+                          flush=True)
+                    if rtf == 0.0:
+                        fast[(single, watched)] = f
+                    rows.append({'what': f'{_where(single)}{mark}, real_time_factor {rtf:g}, '
+                                         f'{who}: /clock sim s per wall s, minimum of '
+                                         f'{a.windows} windows of {a.seconds:g} s',
+                                 'measured': f'{worst:.3f} (windows '
+                                             f'{", ".join(f"{v:.3f}" for v in f["rtf"])}; '
+                                             f'{_diag_text(f)})',
+                                 'goal': '>= 1.0' if rtf else '-', 'f': f, 'rtf': rtf,
+                                 'single': single, 'watched': watched})
+        load.append(scheduling())
+        if fast:
+            until = max(f['end_sim_s'] for f in fast.values())
+            summary, record = run_skating(RunOptions(duration_s=until + 0.1))
+            own = summary['real_time_factor']
+            t, x = record.array('time_s'), record.array('x_m')
+            print(f'skate run in-process over {until:.1f} s of sim time: real-time factor '
+                  f'{own:.2f}', flush=True)
+            rows.append({'what': 'skate run in-process (the same bench run): real-time factor',
+                         'measured': f'{own:.2f}', 'goal': '-'})
+            for (single, watched), f in fast.items():
+                worst = min(f['rtf'])
+                theirs = float(np.interp(f['end_sim_s'], t, x))
+                off = (f['end_x_m'] - theirs) / theirs
+                who = 'with the watcher' if watched else 'no watcher'
+                mark = ' (the default)' if single == default_single else ''
+                print(f'{_where(single)}{mark}, {who}: {worst:.3f} / {own:.2f} = '
+                      f'{worst / own:.3f} of the in-process speed; {f["end_x_m"]:.2f} m in '
+                      f'{f["end_sim_s"]:.1f} s of sim time against skate run\'s {theirs:.2f} m '
+                      f'({100 * off:+.2f} %)', flush=True)
+                rows.append({'what': f'{_where(single)}{mark}, real_time_factor 0, {who}: '
+                                     'its minimum over skate run\'s real-time factor',
+                             'measured': f'{worst / own:.3f} ({worst:.3f} / {own:.2f})',
+                             'goal': '>= 0.5'})
+                rows.append({'what': f'{_where(single)}{mark}, {who}: the true torso\'s x at '
+                                     f'{f["end_sim_s"]:.1f} s of sim time against skate run\'s',
+                             'measured': f'{f["end_x_m"]:.2f} m vs {theirs:.2f} m '
+                                         f'({100 * off:+.2f} %)',
+                             'goal': 'within 1 %'})
+        if 'hz500' in only:
+            for watched in (True, False):
+                f = measure(probe, share, {'real_time_factor': 1.0,
+                                           'state_publish_rate_hz': 500.0,
+                                           'physics_rate_hz': 1000.0},
+                            default_single, watched, a, rates=True)
+                low = min(r for r, _ in f['rates'])
+                sigma = max(s for _, s in f['rates'])
+                who = 'with the watcher' if watched else 'no watcher'
+                text = ', '.join(f'{r:.1f} Hz {s:.2f} ms' for r, s in f['rates'])
+                print(f'/joint_states at state_publish_rate_hz 500, 1 kHz physics, paced, '
+                      f'{_where(default_single)}, {who}: lowest {low:.1f} Hz, largest sigma '
+                      f'{sigma:.3f} ms (windows {text}); {_diag_text(f)}; {f["exit"]}',
+                      flush=True)
+                rows.append({'what': f'/joint_states at state_publish_rate_hz 500, 1 kHz '
+                                     f'physics, paced, the launch ({_where(default_single)}), '
+                                     f'{who}: the lowest rate and the largest period sigma of '
+                                     f'{a.windows} windows of {a.seconds:g} s',
+                             'measured': f'{low:.1f} Hz, sigma {sigma:.2f} ms (windows {text})',
+                             'goal': '500 Hz +- 2 %, sigma < 0.5 ms'})
+        load.append(scheduling())
     finally:
         probe.close()
         rclpy.try_shutdown()
-    if not a.no_record:
+    print(f'bench_ros: {"; ".join(load)} (start; after goals 1-2; end)', flush=True)
+    if not a.no_record and not a.only:
         command = 'python3 bench/bench_ros.py' + (
-            f' --seconds {a.seconds:g}' if a.seconds != 30.0 else '')
-        path = results.record('ros', rows, command, note=(
-            'Needs ROS 2 Jazzy sourced (Cyclone DDS on loopback). Round trip: sim_node '
-            'publishing a sample to its answer arriving (its /diagnostics). One run per '
-            f'row, on a machine shared with other jobs ({load}).'))
+            f' --seconds {a.seconds:g}' if a.seconds != SECONDS else '') + (
+            f' --windows {a.windows}' if a.windows != WINDOWS else '') + (
+            f' --processes {a.processes}' if a.processes != 'both' else '')
+        table = [{k: r[k] for k in ('what', 'measured', 'goal')} for r in rows]
+        path = results.record('ros', table, command, note=(
+            'Needs ROS 2 Jazzy sourced (Cyclone DDS on loopback) and this checkout built with '
+            'colcon. Each launch is skate.launch.py as shipped (robot_state_publisher '
+            'included), its parameters file the package\'s with the row\'s changes; the '
+            'watcher is bench/ros_watcher.py (/joint_states, /imu/data, /ground_truth/odom). '
+            'Round trip: sim_node publishing a sample to its answer arriving; given up: the '
+            'wall time sim_node could not make up (both its /diagnostics at the end). On a '
+            f'machine shared with other jobs: {"; ".join(load)} (start; after goals 1-2; '
+            'end).'))
         print(f'recorded in {path}')
 
 
