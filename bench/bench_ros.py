@@ -103,18 +103,26 @@ def _stop(proc: subprocess.Popen, timeout_s: float = 30.0):
 class Launch:
     """``ros2 launch skate_ros skate.launch.py`` with sim_node's parameters changed."""
 
-    def __init__(self, share: Path, sim: Dict[str, object], single_process: bool) -> None:
-        """Write the parameters file (the package's, ``sim`` changed) and launch."""
+    def __init__(self, share: Path, sim: Dict[str, object],
+                 single_process: Optional[bool]) -> None:
+        """
+        Write the parameters file (the package's, ``sim`` changed) and launch.
+
+        ``single_process`` None: sim_node alone (its installed executable), no controller.
+        """
         params = yaml.safe_load((share / 'config' / 'skate_ros.yaml').read_text())
         params['sim_node']['ros__parameters'].update(sim)
         with tempfile.NamedTemporaryFile('w', suffix='.yaml', delete=False) as f:
             yaml.safe_dump(params, f)
         self.params_file = f.name
         self.log = tempfile.TemporaryFile('w+')
-        self.proc = subprocess.Popen(
-            ['ros2', 'launch', 'skate_ros', 'skate.launch.py', f'params_file:={f.name}',
-             f'single_process:={str(single_process).lower()}'],
-            stdin=subprocess.DEVNULL, stdout=self.log, stderr=subprocess.STDOUT)
+        sim_node = share.parent.parent / 'lib' / 'skate_ros' / 'sim_node'
+        command = ([str(sim_node), '--ros-args', '--params-file', f.name]
+                   if single_process is None else
+                   ['ros2', 'launch', 'skate_ros', 'skate.launch.py', f'params_file:={f.name}',
+                    f'single_process:={str(single_process).lower()}'])
+        self.proc = subprocess.Popen(command, stdin=subprocess.DEVNULL, stdout=self.log,
+                                     stderr=subprocess.STDOUT)
 
     def stop(self, failed: bool = False) -> str:
         """
@@ -232,7 +240,8 @@ class Probe(Node):
 
     def _on_joints(self, m) -> None:
         with self.lock:
-            self.joints.append(time.perf_counter())
+            self.joints.append((time.perf_counter(),
+                                m.header.stamp.sec + m.header.stamp.nanosec * 1e-9))
 
     def _on_truth(self, m) -> None:
         p = m.pose.pose.position
@@ -255,8 +264,14 @@ def rtf_windows(probe: Probe, windows: int, seconds: float) -> List[float]:
     return [(s1 - s0) / (w1 - w0) for (w0, s0), (w1, s1) in zip(marks, marks[1:])]
 
 
-def rate_windows(probe: Probe, windows: int, seconds: float) -> List[Tuple[float, float]]:
-    """Return (mean rate [Hz], period sigma [ms]) of /joint_states's arrivals per window."""
+def rate_windows(probe: Probe, windows: int,
+                 seconds: float) -> List[Tuple[float, float, int]]:
+    """
+    Return (mean rate [Hz], period sigma [ms], messages missed) of /joint_states per window.
+
+    The rate and sigma are of the arrivals' wall times at the probe; missed counts the
+    sample instants (stamps 2 ms apart) of which no message arrived.
+    """
     out = []
     for _ in range(windows):
         with probe.lock:
@@ -265,8 +280,11 @@ def rate_windows(probe: Probe, windows: int, seconds: float) -> List[Tuple[float
         time.sleep(seconds)
         probe.quiet()
         with probe.lock:
-            periods = np.diff(probe.joints)
-        out.append((1.0 / periods.mean(), periods.std() * 1e3))
+            arrivals = np.array(probe.joints)
+        periods = np.diff(arrivals[:, 0])
+        stamps = np.diff(arrivals[:, 1])
+        missed = int(np.sum(np.round(stamps / np.median(stamps)) - 1))
+        out.append((1.0 / periods.mean(), periods.std() * 1e3, missed))
     return out
 
 
@@ -390,32 +408,35 @@ def main() -> None:
                       f'{f["end_sim_s"]:.1f} s of sim time against skate run\'s {theirs:.2f} m '
                       f'({100 * off:+.2f} %)', flush=True)
                 rows.append({'what': f'{_where(single)}{mark}, real_time_factor 0, {who}: '
-                                     'its minimum over skate run\'s real-time factor',
+                                     "its minimum over skate run's real-time factor",
                              'measured': f'{worst / own:.3f} ({worst:.3f} / {own:.2f})',
                              'goal': '>= 0.5'})
-                rows.append({'what': f'{_where(single)}{mark}, {who}: the true torso\'s x at '
-                                     f'{f["end_sim_s"]:.1f} s of sim time against skate run\'s',
+                rows.append({'what': f"{_where(single)}{mark}, {who}: the true torso's x at "
+                                     f'{f["end_sim_s"]:.1f} s of sim time against '
+                                     "skate run's",
                              'measured': f'{f["end_x_m"]:.2f} m vs {theirs:.2f} m '
                                          f'({100 * off:+.2f} %)',
                              'goal': 'within 1 %'})
         if 'hz500' in only:
-            for watched in (True, False):
+            for layout, watched in ((None, True), (None, False), (default_single, True),
+                                    (default_single, False)):
                 f = measure(probe, share, {'real_time_factor': 1.0,
                                            'state_publish_rate_hz': 500.0,
                                            'physics_rate_hz': 1000.0},
-                            default_single, watched, a, rates=True)
-                low = min(r for r, _ in f['rates'])
-                sigma = max(s for _, s in f['rates'])
+                            layout, watched, a, rates=True)
+                low = min(r for r, _, _ in f['rates'])
+                sigma = max(s for _, s, _ in f['rates'])
                 who = 'with the watcher' if watched else 'no watcher'
-                text = ', '.join(f'{r:.1f} Hz {s:.2f} ms' for r, s in f['rates'])
+                what = ('sim_node alone' if layout is None else
+                        f'the launch ({_where(layout)}, in lockstep)')
+                text = ', '.join(f'{r:.1f} Hz {s:.2f} ms {m} missed' for r, s, m in f['rates'])
                 print(f'/joint_states at state_publish_rate_hz 500, 1 kHz physics, paced, '
-                      f'{_where(default_single)}, {who}: lowest {low:.1f} Hz, largest sigma '
-                      f'{sigma:.3f} ms (windows {text}); {_diag_text(f)}; {f["exit"]}',
-                      flush=True)
+                      f'{what}, {who}: lowest {low:.1f} Hz, largest sigma {sigma:.3f} ms '
+                      f'(windows {text}); {_diag_text(f)}; {f["exit"]}', flush=True)
                 rows.append({'what': f'/joint_states at state_publish_rate_hz 500, 1 kHz '
-                                     f'physics, paced, the launch ({_where(default_single)}), '
-                                     f'{who}: the lowest rate and the largest period sigma of '
-                                     f'{a.windows} windows of {a.seconds:g} s',
+                                     f'physics, paced, {what}, {who}: the lowest rate and the '
+                                     f'largest period sigma of {a.windows} windows of '
+                                     f'{a.seconds:g} s',
                              'measured': f'{low:.1f} Hz, sigma {sigma:.2f} ms (windows {text})',
                              'goal': '500 Hz +- 2 %, sigma < 0.5 ms'})
         load.append(scheduling())
@@ -432,7 +453,7 @@ def main() -> None:
         path = results.record('ros', table, command, note=(
             'Needs ROS 2 Jazzy sourced (Cyclone DDS on loopback) and this checkout built with '
             'colcon. Each launch is skate.launch.py as shipped (robot_state_publisher '
-            'included), its parameters file the package\'s with the row\'s changes; the '
+            "included), its parameters file the package's with the row's changes; the "
             'watcher is bench/ros_watcher.py (/joint_states, /imu/data, /ground_truth/odom). '
             'Round trip: sim_node publishing a sample to its answer arriving; given up: the '
             'wall time sim_node could not make up (both its /diagnostics at the end). On a '

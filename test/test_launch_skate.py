@@ -5,8 +5,8 @@ Launches the installed skate.launch.py with its default parameters file, subscri
 every topic the nodes promise (with the publishers' QoS: /imu/data best effort, the rest
 reliable) and checks what arrives: all topics, /joint_states at state_publish_rate_hz
 within 10%, stamped; /odom x growing by at least 1 m in 10 s of sim time; sim_node and
-gait_node in lockstep; /skate/eq17's labels, with A, B and C finite and B > 0 while a skate pushes; a
-bad /joint_trajectory refused (sim_node's /diagnostics counts it) while the sim keeps
+gait_node in lockstep; /skate/eq17's labels, with A, B and C finite and B > 0 while a skate
+pushes; a bad /joint_trajectory refused (sim_node's /diagnostics counts it) while the sim keeps
 publishing; gait_node's parameters checked when set (read-only, out of the legs' reach);
 sim_node's ~/reset restarting gait_node too (its first commands are the standing pose
 again, and it does not fall); each node's topics and services as skate_ros.interface
