@@ -215,9 +215,11 @@ def test_the_integral_does_not_wind_up_while_the_effort_is_full():
 
 def test_too_fast_the_integral_goes_below_0_and_a_stroke_waits_for_a_slower_speed():
     """
-    Gliding too fast winds the integral below 0 (to -1 at most): the next stroke starts
-    only once the speed is below the target by -integral / gain, so that a sawtooth of
-    glides and least-D strokes averages the target, not above it.
+    Gliding too fast winds the integral below 0, to -1 at most.
+
+    The next stroke then starts only once the speed is below the target by
+    -integral / gain, so that a sawtooth of glides and least-D strokes averages the
+    target, not above it.
     """
     loop = _loop()
     for _ in range(400):                    # 2 s at 0.05 m/s too fast

@@ -538,8 +538,10 @@ class DShapeGait:
         # LANDING_BLEND of the push. Steered at once as well, the loaded skate swung to the
         # steering limit and back within 50 ms of its landing. An inline skate turns only by
         # scrubbing its wheels sideways, at a cost in proportion to the grip: mu_f 0.7 gave
-        # 0.755 m/s where 0.5 gave 1.0 (now 0.991 and 1.000; seeds 1000-1001, 40 s).
-        if not ph.in_air:
+        # 0.755 m/s where 0.5 gave 1.0 (now 0.991 and 1.000; seeds 1000-1001, 40 s). Not while
+        # turning: there the steering carries the turn from the landing on (faded in, a
+        # 0.3 rad/s turn at 1.0 m/s made 22-91 deg in 14 s where it had made 51-91).
+        if not ph.in_air and not self._turning:
             steer *= smoothstep(ph.ground_phase / LANDING_BLEND)
         world_yaw = {stat: steer * scale, push: SIGN[push] * yaw_push}
         # The stationary skate's share of the load, for the push's hold (_advance_clock).
