@@ -8,10 +8,11 @@ round-trip as well. Reading gives float arrays, one per column. Units are in the
 names (``_m``, ``_mps``, ``_n``, ...; see skate_ros.runner).
 """
 
+import collections.abc
 import csv
 from numbers import Integral
 from pathlib import Path
-from typing import Dict, List, Mapping, Sequence, TYPE_CHECKING, Union
+from typing import Dict, Iterable, Iterator, List, Mapping, Sequence, TYPE_CHECKING, Union
 
 import numpy as np
 
@@ -22,8 +23,37 @@ if TYPE_CHECKING:  # pragma: no cover - typing only; runner imports pybullet
 Columns = Union['RunRecord', Mapping[str, Sequence[float]]]
 
 
-def as_arrays(record: Columns) -> Dict[str, np.ndarray]:
-    """Return a record's columns (a RunRecord's, or a mapping's) as float arrays, in order."""
+class _RecordColumns(collections.abc.Mapping):
+    """A RunRecord's columns by name, each made (as floats) only when first asked for."""
+
+    def __init__(self, record: 'RunRecord') -> None:
+        self._record = record
+        self._names = record.column_names
+        self._made: Dict[str, np.ndarray] = {}
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name not in self._made:
+            if name not in self._names:
+                raise KeyError(name)
+            self._made[name] = self._record.array(name)
+        return self._made[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+
+def as_arrays(record: Columns) -> Mapping[str, np.ndarray]:
+    """
+    Return a record's columns (a RunRecord's, or a mapping's) as float arrays, in order.
+
+    A RunRecord's are made as they are read: a figure of a long run copies the columns it
+    draws, not the record.
+    """
+    if hasattr(record, 'column_names') and hasattr(record, 'array'):
+        return _RecordColumns(record)
     columns = getattr(record, 'columns', record)
     return {str(k): np.asarray(v, dtype=float) for k, v in columns.items()}
 
@@ -39,22 +69,29 @@ def write_run_csv(record: 'RunRecord', path: Union[str, Path]) -> Path:
     """
     Write every column of ``record.columns`` to a CSV file at ``path`` and return it.
 
-    The header is the column names in order; a row per sample. Parent folders are
-    created. Raises ValueError when the columns differ in length.
+    The header is the column names in order; a row per sample. A RunRecord is written
+    block by block (:meth:`~skate_ros.runner.RunRecord.blocks`), without a copy of it.
+    Parent folders are created. Raises ValueError when the columns differ in length.
     """
     path = Path(path)
-    columns = getattr(record, 'columns', record)
-    names: List[str] = list(columns)
-    lengths = {len(columns[n]) for n in names}
-    if len(lengths) > 1:
-        sizes = ', '.join(f'{n}={len(columns[n])}' for n in names)
-        raise ValueError(f'record columns differ in length: {sizes}')
+    if hasattr(record, 'blocks') and hasattr(record, 'column_names'):
+        names: List[str] = list(record.column_names)
+        blocks: Iterable[Mapping[str, Sequence]] = record.blocks()
+    else:
+        columns = getattr(record, 'columns', record)
+        names = list(columns)
+        lengths = {len(columns[n]) for n in names}
+        if len(lengths) > 1:
+            sizes = ', '.join(f'{n}={len(columns[n])}' for n in names)
+            raise ValueError(f'record columns differ in length: {sizes}')
+        blocks = [columns]
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open('w', newline='') as f:
         writer = csv.writer(f)
         writer.writerow(names)
-        for row in zip(*(columns[n] for n in names)):
-            writer.writerow([_text(v) for v in row])
+        for block in blocks:
+            for row in zip(*(block[n] for n in names)):
+                writer.writerow([_text(v) for v in row])
     return path
 
 

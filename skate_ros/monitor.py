@@ -29,6 +29,7 @@ physically consistent model's ÿ (skate_ros.model.consistent_y_ddot);
 skate_ros.eq17_compare compares them with the measured, per tick, over 0.1 s and per stroke.
 """
 
+from array import array
 import math
 from typing import Dict, List, Mapping, Optional, Sequence
 
@@ -114,8 +115,9 @@ class Eq17Monitor:
         self._com_prev: Optional[tuple] = None
         self._torso_prev: Optional[tuple] = None
         self._theta_filter = LowPass(THETA_DDOT_CUTOFF_HZ, self.dt)
-        self._inputs: Dict[str, list] = {k: [] for k in INPUTS}
-        self._steps: List[int] = []
+        # Each sample's inputs and step, packed (8 bytes a value, not a Python float's 32).
+        self._inputs: Dict[str, array] = {k: array('d') for k in INPUTS}
+        self._steps = array('q')
         self._terms_cache: Optional[Dict[str, np.ndarray]] = None
         self._kept: List[tuple] = []     # the samples (RAW), not yet evaluated
 
@@ -290,15 +292,15 @@ class Eq17Monitor:
         inputs = (f_p, alpha, beta, self._theta_filter.series(raw), f_travel, n_s,
                   f_stationary, com_acc, torso_acc, contact, sensed)
         for k, v in zip(INPUTS, inputs):
-            self._inputs[k].extend(v.tolist())
-        self._steps.extend(step.astype(int).tolist())
+            self._inputs[k].frombytes(np.ascontiguousarray(v, dtype=float).tobytes())
+        self._steps.frombytes(step.astype(np.int64).tobytes())
 
     @property
     def history(self) -> Dict[str, np.ndarray]:
         """Return every sample's inputs and terms so far as arrays, by label."""
         self._evaluate_kept()
         if self._terms_cache is None:
-            inputs = {k: np.asarray(v, dtype=float) for k, v in self._inputs.items()}
+            inputs = {k: np.array(v, dtype=float) for k, v in self._inputs.items()}
             self._terms_cache = _model_terms(self.consts, inputs)
         return self._terms_cache
 
@@ -306,7 +308,7 @@ class Eq17Monitor:
     def steps(self) -> np.ndarray:
         """Return every sample's gait step (1-6), as observed."""
         self._evaluate_kept()
-        return np.asarray(self._steps, dtype=int)
+        return np.array(self._steps, dtype=int)
 
     def summary(self) -> dict:
         """
@@ -320,6 +322,8 @@ class Eq17Monitor:
 
 INPUTS = ('F_p', 'alpha', 'beta', 'theta_ddot', 'F_p_travel', 'N_s', 'F_stationary_travel',
           'y_ddot_measured', 'y_ddot_torso', 'y_ddot_contact', 'y_ddot_sensed')
+#: The models' terms :attr:`Eq17Monitor.history` gives beside the INPUTS, per sample.
+TERMS = ('A', 'B_theta_ddot', 'C', 'y_ddot_model', 'y_ddot_consistent')
 
 
 def _along(vx: np.ndarray, vy: np.ndarray, tx: np.ndarray, ty: np.ndarray,

@@ -7,18 +7,20 @@ control_rate_hz`` physics steps per gait tick. The gait sees only what a real ro
 for the summary, the CSV and the plots.
 """
 
+from array import array
 from collections import deque
 from dataclasses import dataclass, replace
 import math
 import time
-from typing import Callable, Dict, List, Optional, Sequence
+from typing import Callable, Dict, Iterator, List, Optional, Sequence
 
 import numpy as np
 
 from skate_ros.course import COURSE, COURSE_DURATION_S
-from skate_ros.gait.params import fall_params, with_changes
+from skate_ros.gait.params import fall_params, gait_params, with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
-from skate_ros.monitor import Eq17Monitor
+from skate_ros.memory import available_bytes, format_bytes
+from skate_ros.monitor import Eq17Monitor, INPUTS, TERMS
 from skate_ros.randomize import draw, world_robot, world_sensors
 from skate_ros.robot import load_robot, Robot
 from skate_ros.schedule import DriveSchedule, TIME_TOLERANCE_S
@@ -30,6 +32,8 @@ from skate_ros.world import SkateWorld
 SCENARIOS = ('default', 'paper', 'course')
 #: Each scenario's duration [s] when none is asked for ('course': the course and 6 s to stop).
 DEFAULT_DURATION_S = {'default': 20.0, 'paper': 5.0, 'course': COURSE_DURATION_S}
+#: The frames the paper's scenario records (RunOptions.frames).
+PAPER_FRAMES = 100
 
 
 @dataclass
@@ -66,20 +70,28 @@ SATURATED_EFFORT = 0.999
 SATURATED_SHARE = 0.9
 
 
+#: Rows per block of a RunRecord's storage: 4096 rows of the 59 sampled columns are 1.9 MB.
+CHUNK_ROWS = 4096
+
+
 class RunRecord:
     """
     Per-tick samples of a run: one row per sample, one column per quantity.
 
-    Rows go into a preallocated array (no per-tick dicts or lists); ``columns`` gives the
-    filled part by name, integer columns (the gait step, flags) as integers.
+    Rows go into blocks of ``chunk_rows`` rows, each a numpy array made when the last is
+    full (no per-tick dicts or lists), so the memory follows the rows recorded rather than
+    the duration asked for. ``columns`` gives the filled part by name, integer columns
+    (the gait step, flags) as integers; :meth:`blocks` gives it block by block.
     """
 
-    def __init__(self, names: Sequence[str] = (), capacity: int = 0,
+    def __init__(self, names: Sequence[str] = (), chunk_rows: int = CHUNK_ROWS,
                  integer: Sequence[str] = ()) -> None:
-        """Make room for ``capacity`` rows of the columns ``names``."""
+        """Record the columns ``names`` in blocks of ``chunk_rows`` rows (at least 1)."""
         self.names = list(names)
         self.integer = frozenset(integer)
-        self._data = np.empty((max(int(capacity), 0), len(self.names)))
+        self.chunk_rows = max(1, int(chunk_rows))
+        self._chunks: List[np.ndarray] = []
+        self._fill = self.chunk_rows      # rows used in the last block (none yet: "full")
         self._rows = 0
         self._extra: Dict[str, np.ndarray] = {}
 
@@ -87,12 +99,24 @@ class RunRecord:
         """Return the number of rows recorded."""
         return self._rows
 
+    @property
+    def column_names(self) -> List[str]:
+        """Return the names of the columns: the sampled ones, then those set after the run."""
+        return self.names + [k for k in self._extra if k not in self.names]
+
+    @property
+    def nbytes(self) -> int:
+        """Return the bytes the record's blocks and added columns take."""
+        return (sum(c.nbytes for c in self._chunks)
+                + sum(v.nbytes for v in self._extra.values()))
+
     def row(self) -> np.ndarray:
-        """Return the next row to fill (grows the array when full) and count it."""
-        if self._rows == len(self._data):
-            self._data = np.concatenate((self._data, np.empty_like(self._data)
-                                         if len(self._data) else np.empty((64, len(self.names)))))
-        r = self._data[self._rows]
+        """Return the next row to fill (a new block when the last is full) and count it."""
+        if self._fill == self.chunk_rows:
+            self._chunks.append(np.empty((self.chunk_rows, len(self.names))))
+            self._fill = 0
+        r = self._chunks[-1][self._fill]
+        self._fill += 1
         self._rows += 1
         return r
 
@@ -104,22 +128,51 @@ class RunRecord:
                              f'got shape {values.shape}')
         self._extra[name] = values
 
+    def _filled(self) -> List[np.ndarray]:
+        """Return the blocks cut to their filled rows."""
+        if not self._chunks:
+            return []
+        return self._chunks[:-1] + [self._chunks[-1][:self._fill]]
+
+    def _sampled(self, k: int) -> np.ndarray:
+        """Return the sampled column ``k`` as one new float array."""
+        parts = [c[:, k] for c in self._filled()]
+        return np.concatenate(parts) if parts else np.zeros(0)
+
     @property
     def columns(self) -> Dict[str, np.ndarray]:
         """Return the columns by name, in order (integer columns as integers)."""
         out = {}
         for k, name in enumerate(self.names):
-            col = self._data[:self._rows, k]
-            out[name] = col.astype(np.int64) if name in self.integer else col.copy()
+            col = self._sampled(k)
+            out[name] = col.astype(np.int64) if name in self.integer else col
         out.update(self._extra)
         return out
+
+    def blocks(self) -> Iterator[Dict[str, np.ndarray]]:
+        """
+        Yield the columns block by block: consecutive rows, at most ``chunk_rows`` each.
+
+        Each block maps every name of :attr:`column_names` to its rows (views, integer
+        columns as integers): a writer goes through a long record without a copy of it.
+        """
+        start = 0
+        for chunk in self._filled():
+            stop = start + len(chunk)
+            out = {}
+            for k, name in enumerate(self.names):
+                out[name] = chunk[:, k].astype(np.int64) if name in self.integer else chunk[:, k]
+            for name, values in self._extra.items():
+                out[name] = values[start:stop]
+            yield out
+            start = stop
 
     def array(self, key: str) -> np.ndarray:
         """Return the column ``key`` as floats (empty for an unknown column)."""
         if key in self._extra:
             return self._extra[key]
         if key in self.names:
-            return self._data[:self._rows, self.names.index(key)].copy()
+            return self._sampled(self.names.index(key))
         return np.zeros(0)
 
 
@@ -138,6 +191,41 @@ BASE_COLUMNS = (
     'push_ankle_x_m', 'push_ankle_y_m', 'push_ankle_z_m', 'splay_rad', 'capture_inside_m',
     'holding', 'roll_deg', 'left_fz_n', 'right_fz_n', 'foot_in_air')
 INTEGER_COLUMNS = ('step', 'pushing_right', 'holding', 'foot_in_air')
+
+
+def memory_estimate_bytes(options: RunOptions, robot: Robot) -> float:
+    """
+    Return about the most memory [bytes] a run of ``options`` takes for what it keeps.
+
+    Its record (the sampled columns and those added at the end, 8 bytes a value, one row
+    a control tick unless ``frames``) and the monitor's samples (its inputs and step, once
+    packed and once as arrays at the end, and its terms); not the process's fixed cost
+    (pybullet, numpy, matplotlib: some 150-250 MB), nor the plots'.
+    """
+    ticks = options.duration_s * gait_params(robot.config.raw).control_rate_hz
+    frames = options.frames or (PAPER_FRAMES if options.scenario == 'paper' else None)
+    rows = ticks / max(1, ticks // frames) + 1 if frames else ticks + 1
+    joints = len(robot.leg_joint_names) + len(robot.wheel_joint_names)
+    per_row = len(BASE_COLUMNS) + 2 * joints + len(INPUTS) + len(TERMS) + 2
+    per_tick = 2 * (len(INPUTS) + 1) + len(TERMS) + 1
+    return 8.0 * (rows * per_row + ticks * per_tick)
+
+
+def memory_problem(options: RunOptions, robot: Robot,
+                   available: Optional[float] = None) -> Optional[str]:
+    """
+    Return why the machine cannot hold a run of ``options``, or None when it can.
+
+    :param available: the memory free for it [bytes]; default: what the kernel reports
+        (skate_ros.memory.available_bytes); when that is unknown, no limit.
+    """
+    have = available_bytes() if available is None else available
+    need = memory_estimate_bytes(options, robot)
+    if have is None or need <= have:
+        return None
+    return (f'a run of {options.duration_s:g} s keeps about {format_bytes(need)} (its record '
+            f"and the monitor's samples), more than the {format_bytes(have)} of memory "
+            'available')
 
 
 KEEP_TICKS = 1024    # ticks of readouts kept for one batch (the servos' work)
@@ -166,6 +254,9 @@ class SkateRun:
                              'or target_yaw_rate_radps with it')
         self.options = options
         self.robot = robot or load_robot()
+        problem = memory_problem(options, self.robot)
+        if problem is not None:
+            raise ValueError(problem)
         self.gait = DShapeGait(self.robot)
         # The fall rule the run is judged by (config section fall), not the controller's.
         self.fall = fall_params(self.robot.config.raw, self.robot.config.path.name)
@@ -181,7 +272,7 @@ class SkateRun:
             self.gait = DShapeGait(self.robot, with_changes(
                 p, 'scenario paper', stroke_period_s=stroke,
                 ground_fraction=max(0.05, 1.0 - air / stroke)))
-            options.frames = options.frames or 100
+            options.frames = options.frames or PAPER_FRAMES
         # The targets over time: the course's, or the options' held for the whole run.
         self.schedule = COURSE if options.scenario == 'course' else DriveSchedule.constant(
             self.gait.params.target_speed_mps, yaw_rate or 0.0)
@@ -238,10 +329,11 @@ class SkateRun:
         names = list(BASE_COLUMNS)
         for n in self.joint_names:
             names += [f'{n}_pos', f'{n}_vel']
-        self.record = RunRecord(names, self.n_ticks // self._every + 1, INTEGER_COLUMNS)
+        self.record = RunRecord(names, min(CHUNK_ROWS, self.n_ticks // self._every + 1),
+                                INTEGER_COLUMNS)
         self._n_joints = len(self.joint_names)
         self._joint_col = len(BASE_COLUMNS)
-        self._tick_rows: List[int] = []       # the tick of each record row
+        self._tick_rows = array('q')          # the tick of each record row
         self.tick_index = 0
         self._air_ticks = 0
         self._max_tilt = 0.0
@@ -329,8 +421,11 @@ class SkateRun:
         """Complete the record (the monitor's terms, the targets); return the summary."""
         terms = self.monitor.history
         rows = np.asarray(self._tick_rows, dtype=int)
+        # One row a tick: the terms as they are, else those of the rows' ticks.
+        every_tick = len(rows) == len(terms['F_p']) and self._every == 1
         for k, v in terms.items():
-            self.record.set_column(f'eq17_{k}', np.asarray(v, dtype=float)[rows])
+            v = np.asarray(v, dtype=float)
+            self.record.set_column(f'eq17_{k}', v if every_tick else v[rows])
         speed, yaw_rate = self.schedule.targets(self.record.array('time_s'))
         self.record.set_column('target_speed_mps', speed)
         self.record.set_column('target_yaw_rate_radps', yaw_rate)
