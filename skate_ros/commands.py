@@ -7,6 +7,7 @@ from pathlib import Path
 import sys
 from typing import List, Optional, Tuple
 
+from skate_ros.arguments import check_duration, check_seed, prepare_out_dir
 from skate_ros.config import ConfigError
 from skate_ros.course import COURSE_DURATION_S, STOP_TIME_S
 from skate_ros.drive import DEFAULT_LIMITS
@@ -68,16 +69,17 @@ def check_run_arguments(args: argparse.Namespace) -> float:
     Check ``skate run``'s scenario, duration and targets; return the duration [s].
 
     :raises ConfigError: naming the flag: an unknown ``--scenario``, a ``--duration`` not
-        > 0, a ``--yaw-rate`` that is not finite or beyond gait_node's declared
-        max_yaw_rate_radps, or targets given with the course (it drives its own).
+        finite and > 0, a ``--seed`` outside numpy's 0 to 2**32 - 1, a ``--yaw-rate`` that
+        is not finite or beyond gait_node's declared max_yaw_rate_radps, or targets given
+        with the course (it drives its own).
     """
     from skate_ros.runner import DEFAULT_DURATION_S, SCENARIOS
     if args.scenario not in SCENARIOS:
         raise ConfigError(f'--scenario must be one of {", ".join(SCENARIOS)}, got '
                           f'{args.scenario!r}')
-    duration = DEFAULT_DURATION_S[args.scenario] if args.duration is None else args.duration
-    if not (math.isfinite(duration) and duration > 0):
-        raise ConfigError(f'--duration must be > 0 s, got {duration:g}')
+    duration = check_duration(DEFAULT_DURATION_S[args.scenario] if args.duration is None
+                              else args.duration)
+    check_seed(args.seed)
     w = args.yaw_rate
     if w is not None and not (math.isfinite(w) and abs(w) <= MAX_YAW_RATE_RADPS):
         raise ConfigError(f'--yaw-rate must be finite and within ±{MAX_YAW_RATE_RADPS:g} '
@@ -89,24 +91,33 @@ def check_run_arguments(args: argparse.Namespace) -> float:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    """Run ``skate run``."""
-    from skate_ros.runner import run_skating, RunOptions
+    """
+    Run ``skate run``.
+
+    Every argument is checked, and the ``--out`` folder made and written to, before the
+    run starts.
+    """
+    from skate_ros.gait.params import gait_params, with_changes
+    from skate_ros.runner import memory_problem, run_skating, RunOptions
     duration = check_run_arguments(args)
     robot = load_robot(args.config)
+    if args.speed is not None:
+        with_changes(gait_params(robot.config.raw), '--speed', target_speed_mps=args.speed)
+    options = RunOptions(duration_s=duration, seed=args.seed, scenario=args.scenario,
+                         gui=args.gui, stop_on_fall=args.scenario != 'paper',
+                         target_speed_mps=args.speed, target_yaw_rate_radps=args.yaw_rate,
+                         sensors='ideal' if args.ideal_sensors else 'realistic',
+                         randomize=args.randomize)
+    problem = memory_problem(options, robot)
+    if problem is not None:
+        raise ConfigError(f'--duration: {problem}')
+    out = prepare_out_dir(args.out) if args.out else None
     progress = _progress_bar if (sys.stderr.isatty() and not args.json) else None
-    summary, record = run_skating(RunOptions(duration_s=duration, seed=args.seed,
-                                             scenario=args.scenario, gui=args.gui,
-                                             stop_on_fall=args.scenario != 'paper',
-                                             target_speed_mps=args.speed,
-                                             target_yaw_rate_radps=args.yaw_rate,
-                                             sensors='ideal' if args.ideal_sensors
-                                             else 'realistic',
-                                             randomize=args.randomize),
-                                  robot, progress)
-    if args.out:
+    summary, record = run_skating(options, robot, progress)
+    if out is not None:
         bal, gait = robot.config.raw.get('balance', {}), robot.config.raw.get('gait', {})
         band = (bal.get('capture_min_m'), gait.get('stance_width_m'))
-        files = write_outputs(summary, record, Path(args.out), plots=not args.no_plots,
+        files = write_outputs(summary, record, out, plots=not args.no_plots,
                               band=band if None not in band else None)
         summary['files'] = [str(f) for f in files]
     if args.json:
@@ -263,8 +274,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
     from skate_ros.runner import run_skating, RunOptions
     robot = load_robot(args.config)
     consts = model_constants(robot)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = prepare_out_dir(args.out)
     files = [fig4_a_over_alpha(consts, out / 'fig4_a_over_alpha.png'),
              fig5_y_ddot_over_theta_ddot(consts, out / 'fig5_y_ddot_over_theta_ddot.png')]
     _, record = run_skating(RunOptions(duration_s=5.0, scenario='paper', stop_on_fall=False),

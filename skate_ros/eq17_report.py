@@ -181,10 +181,20 @@ def add_eq17_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_eq17(args: argparse.Namespace) -> int:
-    out = Path(args.out) if args.out else None
+    from skate_ros.arguments import check_duration, check_seed, prepare_out_dir
+    from skate_ros.config import ConfigError
+    check_duration(args.duration)
+    check_seed(args.seed)
+    if args.update:     # the page and its block, before the run
+        path = Path(args.update)
+        try:
+            block(path.read_text(encoding='utf-8'))
+        except (OSError, UnicodeDecodeError, ValueError) as err:
+            raise ConfigError(f'--update {path}: {getattr(err, "strerror", None) or err}'
+                              ) from None
+    out = prepare_out_dir(args.out) if args.out else None
     text = markdown(run_eq17(args.duration, args.seed, out), args.duration, args.seed)
     if args.update:
-        path = Path(args.update)
         page = path.read_text(encoding='utf-8')
         path.write_text(page.replace(block(page), text, 1), encoding='utf-8')
     else:

@@ -35,6 +35,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from skate_ros.arguments import check_seed, prepare_out_dir
 from skate_ros.config import ConfigError
 from skate_ros.tune.evaluate import METRIC_KEYS, portable_urdf, RunTask
 from skate_ros.tune.space import build_space, SearchSpace
@@ -91,6 +92,7 @@ class StudySettings:
         q = self.quantile
         if q is not None and not (math.isfinite(q) and 0.0 <= q <= 1.0):
             raise ConfigError(f'--quantile must be in [0, 1], got {q:g}')
+        check_seed(self.seed)
 
 
 def default_population(dimensions: int) -> int:
@@ -254,7 +256,7 @@ class Study:
                 f'--out {self.out}: it holds a study already; continue it with --resume, '
                 'or choose another folder' if not resume else
                 f'--resume: {self.out} has {EVALUATIONS_CSV} but no {STUDY_JSON}')
-        self.out.mkdir(parents=True, exist_ok=True)
+        prepare_out_dir(self.out)
         study = {'settings': asdict(self.settings), 'config_sha256': config_sha,
                  'space': self.space.describe(), 'run_seeds': self.run_seeds}
         study['settings']['params'] = list(self.settings.params)
