@@ -5,7 +5,9 @@ Each subcommand is a pair of functions: ``_add_<name>_parser(sub)`` registers it
 parser (and its ``_cmd_<name>`` as ``func``), and ``_cmd_<name>(args) -> int`` runs it.
 To add one, write the pair and list its ``_add_<name>_parser`` in :data:`SUBCOMMANDS`.
 A :class:`~skate_ros.config.ConfigError` raised by a subcommand is printed as
-``skate: error: <message>`` and exits with code 2, like argparse's own usage errors.
+``skate: error: <message>`` and exits with code 2, like argparse's own usage errors; a
+Ctrl-C that reaches ``main`` (outside a run, which handles its own: skate_ros.interrupt)
+prints ``skate: interrupted`` and exits with code 130.
 """
 
 import argparse
@@ -21,6 +23,7 @@ from skate_ros.commands import add_figures_parser, add_model_parser, add_run_par
 from skate_ros.config import ConfigError
 from skate_ros.eq17_report import add_eq17_parser
 from skate_ros.interface import add_ros_interface_parser
+from skate_ros.interrupt import EXIT_INTERRUPTED
 from skate_ros.resources import PACKAGE, share_dir
 from skate_ros.robot import load_robot, Robot
 from skate_ros.tune.command import add_tune_parser
@@ -141,6 +144,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except ConfigError as err:
         print(f'{PROG}: error: {err}', file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print(f'{PROG}: interrupted', file=sys.stderr)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:  # `skate info | head`: the reader left; say nothing more
         try:
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -92,12 +92,15 @@ def check_run_arguments(args: argparse.Namespace) -> float:
 
 def cmd_run(args: argparse.Namespace) -> int:
     """
-    Run ``skate run``.
+    Run ``skate run``; return 0, or 130 when a signal stopped the run (its part written).
 
     Every argument is checked, and the ``--out`` folder made and written to, before the
-    run starts.
+    run starts. Inside the run, SIGINT (Ctrl-C) or SIGTERM ends it at the next tick; what
+    was run is summarised (``interrupted``: true) and written as usual; a second signal
+    aborts the writing (skate_ros.interrupt).
     """
     from skate_ros.gait.params import gait_params, with_changes
+    from skate_ros.interrupt import EXIT_INTERRUPTED, SignalStop
     from skate_ros.runner import memory_problem, run_skating, RunOptions
     duration = check_run_arguments(args)
     robot = load_robot(args.config)
@@ -113,18 +116,31 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise ConfigError(f'--duration: {problem}')
     out = prepare_out_dir(args.out) if args.out else None
     progress = _progress_bar if (sys.stderr.isatty() and not args.json) else None
-    summary, record = run_skating(options, robot, progress)
-    if out is not None:
-        bal, gait = robot.config.raw.get('balance', {}), robot.config.raw.get('gait', {})
-        band = (bal.get('capture_min_m'), gait.get('stance_width_m'))
-        files = write_outputs(summary, record, out, plots=not args.no_plots,
-                              band=band if None not in band else None)
-        summary['files'] = [str(f) for f in files]
+    with SignalStop() as stop:
+        summary, record = run_skating(options, robot, progress, stop.requested)
+        stop.abort_on_signal()                 # the run is over: a signal aborts the writing
+        if summary['interrupted']:
+            if progress:
+                sys.stderr.write('\n')         # end the progress bar's line
+            writing = f'; writing what was run to {out} (again to abort)' if out else ''
+            print(f'skate: {stop.name}: the run stopped at {summary["sim_time_s"]:.2f} s of '
+                  f'{duration:g} s{writing}', file=sys.stderr, flush=True)
+        if out is not None:
+            bal, gait = robot.config.raw.get('balance', {}), robot.config.raw.get('gait', {})
+            band = (bal.get('capture_min_m'), gait.get('stance_width_m'))
+            try:
+                files = write_outputs(summary, record, out, plots=not args.no_plots,
+                                      band=band if None not in band else None)
+            except KeyboardInterrupt:
+                print(f'skate: writing aborted: {out} may lack files or hold a part of one',
+                      file=sys.stderr)
+                return EXIT_INTERRUPTED
+            summary['files'] = [str(f) for f in files]
     if args.json:
         print(json.dumps(summary))
     else:
         print(format_summary(summary))
-    return 0
+    return EXIT_INTERRUPTED if summary['interrupted'] else 0
 
 
 def write_outputs(summary: dict, record, out: Path, plots: bool = True,
@@ -132,16 +148,18 @@ def write_outputs(summary: dict, record, out: Path, plots: bool = True,
     """
     Write a run's ``run.csv``, ``summary.json`` and (unless ``plots`` is False) its PNGs.
 
+    The CSV and the summary are written first, the plots (the slowest) last.
+
     :param band: the capture-point band [m] for ``balance.png``.
     :returns: the files written, summary.json last.
     """
     from skate_ros.csvio import write_run_csv
     out.mkdir(parents=True, exist_ok=True)
     files = [write_run_csv(record, out / 'run.csv')]
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     if plots:
         from skate_ros.plots import render, run_figure_jobs
         files += render(run_figure_jobs(record, out, band))
-    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     return files + [out / 'summary.json']
 
 
@@ -159,12 +177,15 @@ def format_summary(s: dict) -> str:
         speed_loop = (f'  speed loop      target {s["target_speed_mps"]:.2f} m/s, '
                       f'{s["target_yaw_rate_radps"]:+.2f} rad/s; steady-state error '
                       f'{num(s["speed_error_mps"])} m/s (mean |v - target| over the last 10 s)')
+    from skate_ros.runner import SUSTAINED_WINDOW_S
+    window = min(SUSTAINED_WINDOW_S, s['sim_time_s'])     # a shorter run: all of it
     lines = [
-        f'skate run ({s["scenario"]}, seed {s["seed"]}): {s["sim_time_s"]:.2f} s simulated',
+        f'skate run ({s["scenario"]}, seed {s["seed"]}): {s["sim_time_s"]:.2f} s simulated'
+        + (', INTERRUPTED (a signal stopped it)' if s.get('interrupted') else ''),
         f'  distance        {s["distance_m"]:.3f} m along the start heading '
         f'(lateral {s["lateral_m"]:+.3f} m)',
         f'  mean speed      {s["mean_speed_mps"]:.3f} m/s   Froude {s["froude"]:.4f}   '
-        f'last 5 s {s["sustained_speed_mps"]:.3f} m/s',
+        f'last {window:.3g} s {num(s["sustained_speed_mps"])} m/s',
         speed_loop,
         f'  heading         {num(s["heading_change_deg"], "+.1f")} deg start to end   turn '
         f'radius {num(s["turn_radius_m"], ".2f")} m   stopped at '

@@ -11,6 +11,7 @@ the paper's Y.
 import multiprocessing
 import os
 from pathlib import Path
+import signal
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import matplotlib
@@ -444,6 +445,12 @@ def run_figure_jobs(record: Columns, out_dir: Union[str, Path],
             (plot_speed, (record, out / SPEED_PNG)), (plot_path, (record, out / PATH_PNG))]
 
 
+def _worker_signals() -> None:
+    """In a drawing worker: Ctrl-C is the parent's to handle, SIGTERM ends the worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def _draw(index: int) -> Path:
     fn, args = _JOBS[index]
     return fn(*args)
@@ -463,7 +470,8 @@ def render(jobs: Sequence[Job], workers: Optional[int] = None) -> List[Path]:
         return [fn(*args) for fn, args in jobs]
     _JOBS[:] = jobs
     try:
-        with multiprocessing.get_context('fork').Pool(min(workers, len(jobs))) as pool:
+        with multiprocessing.get_context('fork').Pool(min(workers, len(jobs)),
+                                                      initializer=_worker_signals) as pool:
             return pool.map(_draw, range(len(jobs)), chunksize=1)
     finally:
         _JOBS.clear()

@@ -309,6 +309,7 @@ class SkateRun:
         self.view = FollowView(self.world.client_id) if options.gui else None
         self._hips = {side: self.kin.hip[side].tolist() for side in self.kin.hip}
         self.record = RunRecord()
+        self.interrupted = False
         self.n_ticks = 0
         self.tick_index = 0
         self.last_command: Optional[GaitCommand] = None
@@ -335,6 +336,7 @@ class SkateRun:
         self._joint_col = len(BASE_COLUMNS)
         self._tick_rows = array('q')          # the tick of each record row
         self.tick_index = 0
+        self.interrupted = False
         self._air_ticks = 0
         self._max_tilt = 0.0
         self._work_j = 0.0
@@ -439,14 +441,25 @@ class SkateRun:
             self._work_j += float(np.maximum(efforts * rates, 0.0).sum()) * self._tick_s
             self._power = []
 
-    def run(self, progress: Optional[Callable[[float], None]] = None) -> dict:
-        """Run to the end (or the first fall) and return the summary."""
+    def run(self, progress: Optional[Callable[[float], None]] = None,
+            stop: Optional[Callable[[], bool]] = None) -> dict:
+        """
+        Run to the end (or the first fall) and return the summary.
+
+        :param progress: called with the share of the ticks run, every 20 ticks and at 1.0
+            when the run has reached its end.
+        :param stop: asked after each tick; once it returns True the run ends there, and
+            its summary says ``interrupted`` (see skate_ros.interrupt).
+        """
         self.start()
         n = self.n_ticks
         while self.tick():
+            if stop is not None and stop():
+                self.interrupted = True
+                break
             if progress and self.tick_index % 20 == 0:
                 progress(self.tick_index / n)
-        if progress:
+        if progress and not self.interrupted:
             progress(1.0)
         return self.finish()
 
@@ -482,6 +495,7 @@ class SkateRun:
             'scenario': self.options.scenario,
             'seed': self.options.seed,
             'sim_time_s': sim,
+            'interrupted': self.interrupted,
             'target_speed_mps': self.gait.params.target_speed_mps if constant else None,
             'target_yaw_rate_radps': (self.schedule.segments[0].yaw_rate_radps if constant
                                       else None),
@@ -556,11 +570,18 @@ class SkateRun:
 
 
 def run_skating(options: RunOptions, robot: Optional[Robot] = None,
-                progress: Optional[Callable[[float], None]] = None) -> tuple:
-    """Run once and return ``(summary, record)``; the world is closed afterwards."""
+                progress: Optional[Callable[[float], None]] = None,
+                stop: Optional[Callable[[], bool]] = None) -> tuple:
+    """
+    Run once and return ``(summary, record)``; the world is closed afterwards.
+
+    ``progress`` and ``stop`` are :meth:`SkateRun.run`'s: with ``stop`` (e.g. a
+    :class:`skate_ros.interrupt.SignalStop`'s ``requested``) the run can end early, its
+    summary and record then covering what was run.
+    """
     run = SkateRun(options, robot)
     try:
-        summary = run.run(progress)
+        summary = run.run(progress, stop)
     finally:
         run.close()
     return summary, run.record
