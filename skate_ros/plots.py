@@ -85,15 +85,26 @@ def _mean_stroke(cols: Dict[str, np.ndarray], u: np.ndarray, v: np.ndarray,
 
 def _stroke_lines(ax: plt.Axes, cols: Dict[str, np.ndarray], u: np.ndarray, v: np.ndarray,
                   strokes: Sequence[slice], colour_by: str) -> None:
-    """Draw every stroke as a line, each segment coloured by its step or by air/ground."""
+    """
+    Draw every stroke as a line, each segment coloured by its step or by air/ground.
+
+    The segment from a sample to the next takes the next one's colour; consecutive
+    segments of one colour are drawn as one polyline (a long run has hundreds of
+    thousands of segments, and matplotlib keeps a Path for each line it is given).
+    """
     segments, colours = [], []
     for s in strokes:
         pts = np.column_stack([u[s], v[s]])
-        segments.extend(np.stack([pts[:-1], pts[1:]], axis=1))
         if colour_by == 'air':
-            colours.extend(AIR_COLOURS[bool(a > 0.5)] for a in cols['foot_in_air'][s][1:])
+            keys = [AIR_COLOURS[bool(a > 0.5)] for a in cols['foot_in_air'][s][1:]]
         else:
-            colours.extend(STEP_COLOURS.get(int(k), 'k') for k in cols['step'][s][1:])
+            keys = [STEP_COLOURS.get(int(k), 'k') for k in cols['step'][s][1:]]
+        first = 0       # segment j joins pts[j] and pts[j + 1]
+        for j in range(1, len(keys) + 1):
+            if j == len(keys) or keys[j] != keys[first]:
+                segments.append(pts[first:j + 1])
+                colours.append(keys[first])
+                first = j
     ax.add_collection(LineCollection(segments, colors=colours, linewidths=1.0, alpha=0.55))
     ax.plot([u[s.start] for s in strokes], [v[s.start] for s in strokes], 'o', color='k',
             markersize=3, alpha=0.5, zorder=3)
