@@ -11,6 +11,7 @@ the paper's Y.
 import multiprocessing
 import os
 from pathlib import Path
+import signal
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import matplotlib
@@ -84,15 +85,26 @@ def _mean_stroke(cols: Dict[str, np.ndarray], u: np.ndarray, v: np.ndarray,
 
 def _stroke_lines(ax: plt.Axes, cols: Dict[str, np.ndarray], u: np.ndarray, v: np.ndarray,
                   strokes: Sequence[slice], colour_by: str) -> None:
-    """Draw every stroke as a line, each segment coloured by its step or by air/ground."""
+    """
+    Draw every stroke as a line, each segment coloured by its step or by air/ground.
+
+    The segment from a sample to the next takes the next one's colour; consecutive
+    segments of one colour are drawn as one polyline (a long run has hundreds of
+    thousands of segments, and matplotlib keeps a Path for each line it is given).
+    """
     segments, colours = [], []
     for s in strokes:
         pts = np.column_stack([u[s], v[s]])
-        segments.extend(np.stack([pts[:-1], pts[1:]], axis=1))
         if colour_by == 'air':
-            colours.extend(AIR_COLOURS[bool(a > 0.5)] for a in cols['foot_in_air'][s][1:])
+            keys = [AIR_COLOURS[bool(a > 0.5)] for a in cols['foot_in_air'][s][1:]]
         else:
-            colours.extend(STEP_COLOURS.get(int(k), 'k') for k in cols['step'][s][1:])
+            keys = [STEP_COLOURS.get(int(k), 'k') for k in cols['step'][s][1:]]
+        first = 0       # segment j joins pts[j] and pts[j + 1]
+        for j in range(1, len(keys) + 1):
+            if j == len(keys) or keys[j] != keys[first]:
+                segments.append(pts[first:j + 1])
+                colours.append(keys[first])
+                first = j
     ax.add_collection(LineCollection(segments, colors=colours, linewidths=1.0, alpha=0.55))
     ax.plot([u[s.start] for s in strokes], [v[s.start] for s in strokes], 'o', color='k',
             markersize=3, alpha=0.5, zorder=3)
@@ -444,6 +456,12 @@ def run_figure_jobs(record: Columns, out_dir: Union[str, Path],
             (plot_speed, (record, out / SPEED_PNG)), (plot_path, (record, out / PATH_PNG))]
 
 
+def _worker_signals() -> None:
+    """In a drawing worker: Ctrl-C is the parent's to handle, SIGTERM ends the worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def _draw(index: int) -> Path:
     fn, args = _JOBS[index]
     return fn(*args)
@@ -463,7 +481,8 @@ def render(jobs: Sequence[Job], workers: Optional[int] = None) -> List[Path]:
         return [fn(*args) for fn, args in jobs]
     _JOBS[:] = jobs
     try:
-        with multiprocessing.get_context('fork').Pool(min(workers, len(jobs))) as pool:
+        with multiprocessing.get_context('fork').Pool(min(workers, len(jobs)),
+                                                      initializer=_worker_signals) as pool:
             return pool.map(_draw, range(len(jobs)), chunksize=1)
     finally:
         _JOBS.clear()
