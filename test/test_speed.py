@@ -12,7 +12,7 @@ import pytest
 
 from skate_ros.cli import main
 from skate_ros.config import ConfigError
-from skate_ros.gait.laws import design_speed_mps, push_margin, return_peak_rate, stroke_for
+from skate_ros.gait.laws import design_speed_mps, shortest_air_s, stroke_for
 from skate_ros.gait.paths import FootOffset, push_splay
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
@@ -123,7 +123,7 @@ def test_the_least_stroke_grows_with_the_target_without_a_step():
         gait.target_speed_mps = target
         gait._phase(0.0, 0.0)
         assert gait._stroke_least == pytest.approx(least)
-    leasts = [stroke_for(p, 0.1 + 0.01 * k)[1] for k in range(121)]
+    leasts = [stroke_for(p, 0.1 + 0.01 * k).least for k in range(121)]
     assert np.all(np.diff(leasts) >= 0.0)
     assert np.max(np.diff(leasts)) < 0.02
 
@@ -239,30 +239,70 @@ def test_asked_to_stop_the_effort_is_0_at_once_and_the_integral_cleared():
     assert loop.integral == 0.0
 
 
-def test_near_the_top_speed_the_push_aims_a_smaller_margin_ahead():
+def test_the_push_aims_the_margin_ahead_and_the_stroke_is_timed_for_that_speed():
     """
-    The splay asks for the measured speed plus effort x margin, the margin falling with Fr.
+    The splay asks for the measured speed plus effort x speed_margin_mps, at every speed.
 
-    speed_margin_mps at rest, times (1 - v^2 / (g L)) at a measured v (L the 0.25 m leg):
-    near the top speed a smaller margin turns the skate out further. No step on the way.
+    The stroke that starts is timed for the target plus the same effort x margin: at an
+    effort of 1 the strokes are shorter than at 0 (above the design speed), and the least
+    D stays the target's.
     """
     robot = load_robot()
-    params = DShapeGait(robot).params
-    g, leg = robot.gravity_mps2, robot.leg_length_m
+    gait = DShapeGait(robot)
+    params = gait.params
     offset = FootOffset(back=0.0, out=0.5 * params.push_width_m, up=0.0, back_rate=0.01,
                         out_rate=0.2, up_rate=0.0)
     m0 = params.speed_margin_mps
-    for speed in (0.0, 0.5, 0.8, 1.0, 1.1):
-        margin = push_margin(params, speed, g, leg)
-        assert margin == pytest.approx(m0 * (1.0 - speed ** 2 / (g * leg)))
-        for effort in (1.0, 0.5):
-            expected = min(math.atan2(0.2, speed + margin * effort - 0.01),
-                           params.splay_max_rad)
-            assert push_splay(params, offset, speed, effort, margin) == pytest.approx(expected)
-    margins = [push_margin(params, 0.01 * k, g, leg) for k in range(131)]
-    assert np.all(np.diff(margins) <= 0.0) and np.max(-np.diff(margins)) < 0.01
-    # Where the push drives the skater at 1 m/s, about a quarter of a m/s.
-    assert 0.2 <= push_margin(params, 1.0, g, leg) <= 0.3
+    for speed in (0.0, 0.5, 0.8, 1.0, 1.3):
+        for effort in (1.0, 0.5, 0.0):
+            expected = min(math.atan2(0.2, speed + m0 * effort - 0.01), params.splay_max_rad)
+            assert push_splay(params, offset, speed, effort) == pytest.approx(expected)
+    rate = robot.joints['left_hip_roll'].velocity
+    periods = {}
+    for effort in (0.0, 1.0):
+        gait.reset()
+        gait.speed_loop.effort = effort
+        gait.target_speed_mps = 1.0
+        gait._phase(0.0, 0.0)
+        periods[effort] = gait._stroke_params.stroke_period_s
+        assert periods[effort] == pytest.approx(
+            stroke_for(params, 1.0 + effort * m0, rate).period_s)
+        assert gait._stroke_least == pytest.approx(stroke_for(params, 1.0).least)
+    assert periods[1.0] < 0.9 * periods[0.0]
+
+
+def test_the_stroke_law_keeps_the_push_in_pace_and_the_return_within_the_hip():
+    """
+    Above the design speed the push keeps pace, and the return stays within the hip.
+
+    The air return never asks the hip roll for more than its velocity limit.
+    The full D's mean outward speed, push_width / (ground_fraction T), is
+    tan(push_splay_rad) times the speed aimed at, at every speed up to 2 m/s. The air
+    return takes the configured share of the stroke until that is shorter than the
+    hip can swing the foot back (laws.shortest_air_s); from there the ground fraction
+    falls. Period and ground fraction change without a step.
+    """
+    robot = load_robot()
+    p = DShapeGait(robot).params
+    rate = robot.joints['left_hip_roll'].velocity
+    v_star = design_speed_mps(p)
+    tan = math.tan(p.push_splay_rad)
+    speeds = [0.1 + 0.01 * k for k in range(191)]
+    plans = [stroke_for(p, v, rate) for v in speeds]
+    for v, plan in zip(speeds, plans):
+        air = (1.0 - plan.ground_fraction) * plan.period_s
+        assert air >= shortest_air_s(p, rate, plan.ground_fraction) - 1e-4  # 3 passes: 0.05 ms
+        if v <= v_star:
+            assert plan.period_s == p.stroke_period_s
+            assert plan.ground_fraction == p.ground_fraction
+        else:
+            u = p.push_width_m / (plan.ground_fraction * plan.period_s)
+            assert u == pytest.approx(tan * v, rel=1e-6)
+    fractions = [plan.ground_fraction for plan in plans]
+    assert fractions[-1] < p.ground_fraction - 0.1      # the hip limit binds by 2 m/s
+    assert np.all(np.diff(fractions) <= 1e-12)
+    periods = np.array([plan.period_s for plan in plans])
+    assert np.all(np.diff(periods) <= 1e-12) and np.max(-np.diff(periods)) < 0.01
 
 
 def test_where_the_effort_no_longer_sizes_the_d_the_loop_is_stiffer_and_slower():
@@ -299,44 +339,20 @@ def test_the_speed_fed_back_is_low_passed():
 
 def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
     """
-    Above the design speed, strokes shorten so the push's outward speed keeps pace.
+    A target changed mid-stroke changes the period from the next stroke on, with no jump.
 
-    A stroke lasts stroke_period_s up to the design speed v*; above it, its period is
-    such that the full D's mean outward speed, push_width / (ground_fraction T), is
-    tan(push_splay_rad) times the target, down to the shortest stroke whose air return
-    the hip roll can follow (the returning foot's peak speed at the joint's velocity
-    limit times the hip's height: about 0.57 s). A target changed mid-stroke changes the
-    period from the next stroke on, and the phase does not jump.
+    Asked for 0.3 m/s (0.3 m/s plus the margin is below the design speed: the longest
+    stroke, 0.7 s, at any effort), then for
+    1.0 m/s at 1.0 s, in the second stroke (0.7-1.4 s): that stroke keeps its 0.7 s; the
+    next ones last what the law gave at their start (laws.stroke_for, for the target plus
+    the effort's margin), each shorter than the longest.
     """
-    robot = load_robot()
-    gait = DShapeGait(robot)
+    gait = DShapeGait(load_robot())
     p = gait.params
-    v_star = design_speed_mps(p)
-    tan = math.tan(p.push_splay_rad)
-    shortest = gait._shortest_stroke()
-    assert 0.5 < shortest < 0.6
-    air = (1.0 - p.ground_fraction) * shortest
-    peak = return_peak_rate(p) * math.hypot(p.push_width_m, p.push_length_m) / air
-    assert peak == pytest.approx(robot.joints['left_hip_roll'].velocity * p.hip_height_m)
-    for target in (0.3, 0.6, v_star, 0.9, 1.0, 1.3):
-        gait.reset()
-        gait.target_speed_mps = target
-        gait._phase(0.0, 0.0)
-        period = gait._stroke_params.stroke_period_s
-        if target <= v_star:
-            assert period == pytest.approx(p.stroke_period_s)
-        elif period > shortest:
-            u = p.push_width_m / (p.ground_fraction * period)
-            assert u == pytest.approx(tan * target)
-        else:
-            assert period == pytest.approx(shortest)
-            assert p.push_width_m / (p.ground_fraction * period) < tan * target
-    # Asked for 0.6 m/s, then for 1.0 m/s at 1.0 s (in the second stroke, 0.7-1.4 s): that
-    # stroke keeps its 0.7 s, the next ones are shorter.
-    short = max(p.stroke_period_s * v_star / 1.0, shortest)
     gait.reset()
-    gait.target_speed_mps = 0.6
-    starts, last = [], None
+    gait.target_speed_mps = 0.3
+    assert 0.3 + p.speed_margin_mps < design_speed_mps(p)
+    starts, periods, last = [], [], None
     for k in range(int(round(2.65 / gait.dt))):
         t = k * gait.dt
         if t >= 1.0:
@@ -344,6 +360,11 @@ def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
         ph, _ = gait._phase(t, 0.5)
         if ph.stroke != last:
             starts.append(round(t, 3))
+            periods.append(gait._stroke_params.stroke_period_s)
             last = ph.stroke
-    expected = [0.0, 0.7, 1.4, 1.4 + short, 1.4 + 2 * short]
-    assert starts == pytest.approx(expected, abs=gait.dt + 1e-9)
+    assert len(starts) >= 4
+    assert starts[:3] == pytest.approx([0.0, 0.7, 1.4], abs=gait.dt + 1e-9)
+    assert periods[0] == periods[1] == p.stroke_period_s
+    assert all(period < 0.95 * p.stroke_period_s for period in periods[2:])
+    for k in range(2, len(starts) - 1):
+        assert starts[k + 1] - starts[k] == pytest.approx(periods[k], abs=gait.dt + 1e-9)

@@ -1,22 +1,29 @@
 """
 How the gait's settings follow the speed: laws with a physical meaning, no breakpoints.
 
-Speeds enter Froude-scaled where the law is about the body (``v^2 / (g L)``, L the leg
-length), so that a resized skater keeps its tuning; lengths are the robot's own.
+Lengths are the robot's own (the D, the hip's height); the one speed limit comes from
+the URDF (the hip roll's velocity limit).
 
 * **The stroke** (:func:`stroke_for`): a skate pushed out at u while the body rolls at v
   is toed out by about atan(u / v). Each stroke's period T and least D size s are chosen
-  at its start so that, at the target speed, the mean outward push speed
-  u = s · push_width / (ground_fraction · T) is tan(``push_splay_rad``) times the target:
+  at its start so that, at the speed the stroke aims at, the mean outward push speed
+  u = s · push_width / (ground_fraction · T) is tan(``push_splay_rad``) times that speed:
   the longest stroke (``stroke_period_s``) with the D grown in proportion to the target
   below the design speed v* = push_width / (ground_fraction · stroke_period_s ·
-  tan(push_splay_rad)); the full D in shorter strokes above it, down to the shortest
-  stroke whose air return the hip can make (:func:`shortest_stroke_s`: the returning
-  foot's peak speed at most the hip roll's velocity limit times the hip's height). The
-  least D is never below ``effort_min_scale``.
-* **The push's margin** (:func:`push_margin`): the push aims ``speed_margin_mps`` above the
-  measured speed at rest, falling in proportion to (1 − Fr): near the top speed a smaller
-  margin turns the skate out further, so more of its sideways force drives the skater.
+  tan(push_splay_rad)); the full D pushed out faster above it. The air return shortens
+  with the push, but never below the shortest return the hip can make
+  (:func:`shortest_air_s`: the returning foot's peak speed at most the hip roll's
+  velocity limit times the hip's height); from there on the push alone shortens, and the
+  ground fraction falls. The least D is never below ``effort_min_scale``. The speed a
+  stroke aims at is the target plus the speed loop's effort times the push's margin: an
+  effort of 1 quickens the strokes as well as turning the skate out further.
+* **The push's margin**: at full effort the push aims ``speed_margin_mps`` above the
+  measured speed, at every speed (:func:`skate_ros.gait.paths.push_splay`), and the
+  stroke is timed for the target plus that margin (above). A margin that fell with the
+  Froude number, as before, left the top speed at about 1.04 m/s on the flat: the
+  strokes could not quicken, and a smaller margin turned the skate out further but
+  pushed less. Aimed at the target plus a constant 0.45 m/s the skater holds 1.3 m/s on
+  the flat nominal world (Froude 0.69).
 * **The speed loop's lever** (:func:`effort_lever`): the effort sizes the D between the
   least D and the full one and sets the push's margin; where the least D is the full D
   only the margin is left, a lever about half as strong (measured near 1 m/s: about
@@ -28,16 +35,11 @@ length), so that a resized skater keeps its tuning; lengths are the robot's own.
   ``turn_lead_m`` at the target speed where that is longer than ``turn_lead_s``.
 """
 
+from dataclasses import replace
 import math
-from typing import Tuple
+from typing import NamedTuple
 
 from skate_ros.gait.params import BalanceParams, GaitParams
-
-
-def froude(speed_mps: float, gravity_mps2: float, leg_m: float) -> float:
-    """Return the Froude number v^2 / (g L) of a speed [m/s] (0 for a negative speed)."""
-    v = max(speed_mps, 0.0)
-    return v * v / (gravity_mps2 * leg_m)
 
 
 def design_speed_mps(params: GaitParams) -> float:
@@ -58,44 +60,59 @@ def return_peak_rate(params: GaitParams) -> float:
                for s in (k / 200.0 for k in range(201)))
 
 
-def shortest_stroke_s(params: GaitParams, hip_rate_radps: float) -> float:
+def shortest_air_s(params: GaitParams, hip_rate_radps: float,
+                   ground_fraction: float) -> float:
     """
-    Return the shortest stroke [s] whose air return the hip can follow.
+    Return the shortest air return [s] the hip can follow, at a ground fraction.
 
-    The returning foot travels the D's size, hypot(push_width, push_length), back in
-    (1 − ground_fraction) · T, at a peak speed of :func:`return_peak_rate` times the mean;
-    the hip roll swings it at most at ``hip_rate_radps`` (the URDF's velocity limit) times
-    the hip's height above the floor.
+    The returning foot travels the D's size, hypot(push_width, push_length), back at a peak
+    speed of :func:`return_peak_rate` (at that ground fraction) times the mean; the hip
+    roll swings it at most at ``hip_rate_radps`` (the URDF's velocity limit) times the
+    hip's height above the floor.
     """
     if hip_rate_radps <= 0.0:
         return 0.0
     size = math.hypot(params.push_width_m, params.push_length_m)
-    return (return_peak_rate(params) * size
-            / ((1.0 - params.ground_fraction) * hip_rate_radps * params.hip_height_m))
+    peak = return_peak_rate(replace(params, ground_fraction=ground_fraction))
+    return peak * size / (hip_rate_radps * params.hip_height_m)
+
+
+class StrokePlan(NamedTuple):
+    """One stroke's timing and least D (:func:`stroke_for`)."""
+
+    period_s: float          # the stroke [s]
+    ground_fraction: float   # share of it the pushing skate is on the floor [-]
+    least: float             # the least D, share of full size [-]
 
 
 def stroke_for(params: GaitParams, target_mps: float,
-               shortest_s: float = 0.0) -> Tuple[float, float]:
+               hip_rate_radps: float = 0.0) -> StrokePlan:
     """
-    Return a stroke's period [s] and least D (share of full size) for a target [m/s].
+    Return a stroke's period, ground fraction and least D for a target [m/s].
 
     Below the design speed v* (:func:`design_speed_mps`): the longest stroke, the least D
-    target / v* (at least ``effort_min_scale``); above: the full D, the period
-    ``stroke_period_s`` · v* / target, but not below ``shortest_s``
-    (:func:`shortest_stroke_s`).
+    target / v* (at least ``effort_min_scale``). Above: the full D pushed out in
+    ``ground_fraction`` · ``stroke_period_s`` · v* / target, so that its outward speed
+    keeps in proportion to the target, and brought back in the air in the configured
+    share of the stroke, but never faster than the hip can swing it
+    (:func:`shortest_air_s`). Where the hip is the limit the ground fraction falls: the
+    push goes on shortening, the return does not (0: no limit).
     """
     v_star = design_speed_mps(params)
     v = max(target_mps, 0.0)
+    gf, t0 = params.ground_fraction, params.stroke_period_s
     if v <= v_star:
-        return params.stroke_period_s, min(max(v / v_star, params.effort_min_scale), 1.0)
-    period = params.stroke_period_s * v_star / v
-    return min(max(period, shortest_s), params.stroke_period_s), 1.0
-
-
-def push_margin(params: GaitParams, speed_mps: float, gravity_mps2: float,
-                leg_m: float) -> float:
-    """Return the speed [m/s] a full-effort push aims above ``speed_mps``: m0 · (1 − Fr)."""
-    return params.speed_margin_mps * max(1.0 - froude(speed_mps, gravity_mps2, leg_m), 0.0)
+        return StrokePlan(t0, gf, min(max(v / v_star, params.effort_min_scale), 1.0))
+    push = gf * t0 * v_star / v
+    air = (1.0 - gf) * t0 * v_star / v
+    if hip_rate_radps > 0.0:
+        # The least air time depends a little on the ground fraction it gives (the
+        # return's shape); three passes settle it to within 0.05 ms (0.05 %) up to 2 m/s.
+        share = gf
+        for _ in range(3):
+            share = push / (push + max(air, shortest_air_s(params, hip_rate_radps, share)))
+        air = push * (1.0 - share) / share
+    return StrokePlan(push + air, push / (push + air), 1.0)
 
 
 def effort_lever(params: GaitParams, least: float) -> float:

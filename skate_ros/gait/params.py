@@ -68,8 +68,8 @@ class GaitParams:
     splay_max_rad: float = knob(0.0, 1.2, 'rad', 'push',
                                 'largest toe-out of the pushing skate (at low speed)')
     speed_margin_mps: float = knob(0.0, 5.0, 'm/s', 'push',
-                                   'speed the push aims above the measured at rest and full '
-                                   'effort; it falls with the Froude number, (1 - v^2/(g L))')
+                                   'speed the push aims above the measured at full effort; '
+                                   'the stroke is timed for the target plus this')
     com_inside_m: float = knob(-0.1, 0.1, 'm', 'push',
                                "CoM inside the stance skate's line when the other lifts")
     # -- speed loop -----------------------------------------------------------------------

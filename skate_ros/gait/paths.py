@@ -93,7 +93,7 @@ def push_splay(params: GaitParams, offset: FootOffset, speed_mps: float,
     margin − back_rate) makes the push ask for a little more than the present speed, so
     it accelerates the skater; ``effort`` (0..1, the speed loop's) scales that margin:
     at 0 the push only keeps pace. ``margin_mps`` is the full-effort margin [m/s]
-    (:func:`skate_ros.gait.laws.push_margin`; None: ``speed_margin_mps``). β is at most
+    (None: ``speed_margin_mps``). β is at most
     ``splay_max_rad``.
     """
     if offset.out_rate <= 1e-6:

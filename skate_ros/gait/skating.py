@@ -19,7 +19,7 @@ from skate_ros.config import ConfigError
 from skate_ros.gait.attitude import AttitudeEstimator, floor_normal
 from skate_ros.gait.balance import capture_offset, LowPass, TiltCompensation
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
-from skate_ros.gait.laws import (effort_lever, push_margin, shortest_stroke_s, stroke_for,
+from skate_ros.gait.laws import (effort_lever, stroke_for, StrokePlan,
                                  turn_factor)
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
@@ -137,6 +137,7 @@ class DShapeGait:
         # the clock runs at the configured period's pace times _clock_rate, so the phase
         # stays continuous when the period changes.
         self._stroke_params = p
+        self._clock_params = p      # the configured period, this stroke's ground fraction
         self._clock_rate = 1.0
         # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
         # the parameter's. Kept across reset(): it is the driver's, not the gait's state.
@@ -205,7 +206,7 @@ class DShapeGait:
         p, b = self.params, self.balance
         dt = max(time_s - (self._last_time or 0.0), 0.0)
         self._last_time = time_s
-        now = phase_at(p, self._clock)
+        now = phase_at(self._clock_params, self._clock)
         lo, hi = PUSH_HOLD_PHASES
         self._push_holding = (not now.in_air and lo < now.ground_phase < hi
                               and self._stat_share < b.push_hold_share
@@ -214,7 +215,7 @@ class DShapeGait:
             self._push_held += dt
             self._holding = False
             return now
-        ahead = phase_at(p, self._clock + dt * self._clock_rate)
+        ahead = phase_at(self._clock_params, self._clock + dt * self._clock_rate)
         lifting = ahead.in_air and not now.in_air and ahead.stroke == now.stroke
         xi = self._capture_inside
         ready = xi is None or b.capture_min_m <= xi <= p.stance_width_m
@@ -329,14 +330,17 @@ class DShapeGait:
         target = self._target_mps()
         if ph.stroke != self._sized_stroke:
             self._sized_stroke = ph.stroke
-            period, self._stroke_least = stroke_for(p, target, self._shortest_stroke())
             effort = self.speed_loop.effort
             if self._turning and target > 0.0:
                 # A turn is made by the landings, and a glide makes none: while turning
                 # the skater strokes on, at the least D and a push that keeps pace.
                 effort = max(effort, TURN_EFFORT)
             self._stroke_effort = effort
-            self._set_stroke_period(period)
+            # The stroke is timed for the speed its push aims at (the target plus the
+            # effort's share of the push margin), its least D for the target.
+            plan = stroke_for(p, target + effort * p.speed_margin_mps, self._hip_rate())
+            self._stroke_least = stroke_for(p, target).least
+            self._set_stroke(plan)
             self.speed_loop.lever = effort_lever(p, self._stroke_least)
         # The speed loop (speed.py): the strokes' effort (0..1); at 0 (and at once when
         # asked to stop) the skater glides on both skates from the next stroke on.
@@ -363,29 +367,31 @@ class DShapeGait:
         self._scale = scale
         return ph, scale
 
-    def _shortest_stroke(self) -> float:
-        """Return the shortest stroke [s] the hip roll's velocity limit allows (laws)."""
-        rate = min(self.robot.joints[f'{s}_hip_roll'].velocity for s in SIDES)
-        return shortest_stroke_s(self.params, rate)
+    def _hip_rate(self) -> float:
+        """Return the hip roll's velocity limit [rad/s], the URDF's (the slower leg's)."""
+        return min(self.robot.joints[f'{s}_hip_roll'].velocity for s in SIDES)
 
     def _target_mps(self) -> float:
         """Return the speed target [m/s]: the driver's, else ``gait.target_speed_mps``."""
         t = self.target_speed_mps
         return self.params.target_speed_mps if t is None else t
 
-    def _set_stroke_period(self, period: float) -> None:
+    def _set_stroke(self, plan: StrokePlan) -> None:
         """
-        Set the period [s] of the stroke that starts now (:func:`laws.stroke_for`).
+        Set the period [s] and ground fraction of the stroke that starts now (laws).
 
         The phase carries on where it is: the clock's pace changes, not its place in the
         stroke.
         """
         p = self.params
-        if period == p.stroke_period_s:
-            self._stroke_params, self._clock_rate = p, 1.0
+        if plan.period_s == p.stroke_period_s and plan.ground_fraction == p.ground_fraction:
+            self._stroke_params = self._clock_params = p
+            self._clock_rate = 1.0
         else:
-            self._stroke_params = replace(p, stroke_period_s=period)
-            self._clock_rate = p.stroke_period_s / period
+            self._stroke_params = replace(p, stroke_period_s=plan.period_s,
+                                          ground_fraction=plan.ground_fraction)
+            self._clock_params = replace(p, ground_fraction=plan.ground_fraction)
+            self._clock_rate = p.stroke_period_s / plan.period_s
 
     def _sense(self, time_s: float, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
                dt: float, foot_forces: Mapping[str, float]) -> '_Sensed':
@@ -524,9 +530,8 @@ class DShapeGait:
             # tick to tick, and turned the pushing skate by 0.4 rad in 5 ms; the hip yaw's
             # reaction turned the skater 10-20° off its heading (docs/gait.md).
             v = self.speed_loop.speed_mps
-            margin = push_margin(p, v, self.robot.gravity_mps2, self.robot.leg_length_m)
-            self._splay = push_splay(self._stroke_params, offset, v, self._stroke_effort,
-                                     margin) * scale
+            self._splay = push_splay(self._stroke_params, offset, v,
+                                     self._stroke_effort) * scale
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
