@@ -23,6 +23,7 @@ from skate_ros.randomize import draw, world_robot, world_sensors
 from skate_ros.robot import load_robot, Robot
 from skate_ros.schedule import DriveSchedule, TIME_TOLERANCE_S
 from skate_ros.sensors import MODELS, sensor_spec
+from skate_ros.topic_columns import fill_topic_columns, topic_columns
 from skate_ros.track import drive_summary
 from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
@@ -238,6 +239,8 @@ class SkateRun:
         names = list(BASE_COLUMNS)
         for n in self.joint_names:
             names += [f'{n}_pos', f'{n}_vel']
+        self._topic_col = len(names)    # then what the standard topics carry (run.mcap)
+        names += topic_columns(self.joint_names)
         self.record = RunRecord(names, self.n_ticks // self._every + 1, INTEGER_COLUMNS)
         self._n_joints = len(self.joint_names)
         self._joint_col = len(BASE_COLUMNS)
@@ -369,6 +372,9 @@ class SkateRun:
         j, n = self._joint_col, self._n_joints
         row[j:j + 2 * n:2] = joints.positions
         row[j + 1:j + 2 * n:2] = joints.velocities
+        w = self.world
+        fill_topic_columns(row[self._topic_col:], torso, joints, feet, odom, w.imu(),
+                           w.com_state())
         self._tick_rows.append(self.tick_index)
 
     def _summary(self) -> dict:
