@@ -38,9 +38,11 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <!--
-    pybullet, cma (skate tune) and imufusion (the attitude filter) have no rosdep key:
-    install them with pip before building,
-      pip install pybullet==3.2.7 cma==4.6.0 imufusion==1.3.3
+    pybullet, cma (skate tune), imufusion (the attitude filter) and mcap with
+    mcap-ros2-support (skate run's run.mcap) have no rosdep key: install them with pip
+    before building,
+      pip install pybullet==3.2.7 cma==4.6.0 imufusion==1.3.3 mcap==1.6.0 \
+        mcap-ros2-support==0.6.0
     (Ubuntu 24.04 marks its Python as externally managed: use pip's break-system-packages
     option, or a virtual environment made with system site packages.)
   -->

@@ -68,6 +68,8 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test']),
+    # ROS 2 Jazzy's .msg files of the topics run.mcap holds (skate_ros/ros2_msgdefs.py)
+    package_data={package_name: ['msgdefs/*/*.msg']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
@@ -80,6 +82,10 @@ setup(
         'matplotlib>=3.5',
         'cma>=4.0',          # skate tune: CMA-ES
         'imufusion>=1.3',    # the controller's attitude (AHRS); see skate_ros/gait/attitude.py
+        # skate run --out: run.mcap, the run as a ROS 2 bag (skate_ros/mcap_record.py),
+        # written with no ROS installed: the MCAP container, and CDR with ROS 2 schemas
+        'mcap>=1.2',
+        'mcap-ros2-support>=0.5',
     ],
     extras_require={
         # skate tune --ray-address: evaluate on a Ray cluster

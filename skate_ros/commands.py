@@ -10,7 +10,7 @@ from typing import List, Optional, Tuple
 from skate_ros.config import ConfigError
 from skate_ros.course import COURSE_DURATION_S, STOP_TIME_S
 from skate_ros.drive import DEFAULT_LIMITS
-from skate_ros.robot import load_robot
+from skate_ros.robot import load_robot, Robot
 
 #: The largest ``--yaw-rate`` [rad/s]: gait_node's default max_yaw_rate_radps.
 MAX_YAW_RATE_RADPS = DEFAULT_LIMITS.max_yaw_rate_radps
@@ -44,9 +44,11 @@ def add_run_parser(sub: argparse._SubParsersAction) -> None:
                         "the YAML's realistic sensors: section)")
     p.add_argument('--gui', action='store_true', help='show the pybullet GUI')
     p.add_argument('--out', metavar='DIR', default=None,
-                   help='write run.csv, summary.json and PNG plots here')
+                   help='write run.csv, summary.json, run.mcap and PNG plots here')
     p.add_argument('--no-plots', action='store_true',
-                   help='with --out, write only run.csv and summary.json')
+                   help='with --out, write no PNG plots')
+    p.add_argument('--no-mcap', action='store_true',
+                   help='with --out, write no run.mcap (the run as a ROS 2 bag)')
     p.add_argument('--json', action='store_true', help='print the summary as one JSON object')
     p.add_argument('--scenario', default='default', metavar='NAME',
                    help="default; 'paper': 5 s, the six steps twice, 100 frames; 'course': "
@@ -107,7 +109,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         bal, gait = robot.config.raw.get('balance', {}), robot.config.raw.get('gait', {})
         band = (bal.get('capture_min_m'), gait.get('stance_width_m'))
         files = write_outputs(summary, record, Path(args.out), plots=not args.no_plots,
-                              band=band if None not in band else None)
+                              band=band if None not in band else None,
+                              mcap=None if args.no_mcap else robot)
         summary['files'] = [str(f) for f in files]
     if args.json:
         print(json.dumps(summary))
@@ -117,16 +120,22 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def write_outputs(summary: dict, record, out: Path, plots: bool = True,
-                  band: Optional[Tuple[float, float]] = None) -> List[Path]:
+                  band: Optional[Tuple[float, float]] = None,
+                  mcap: Optional[Robot] = None) -> List[Path]:
     """
     Write a run's ``run.csv``, ``summary.json`` and (unless ``plots`` is False) its PNGs.
 
     :param band: the capture-point band [m] for ``balance.png``.
+    :param mcap: the robot the run ran: also write ``run.mcap`` (skate_ros.mcap_record);
+        None: no run.mcap.
     :returns: the files written, summary.json last.
     """
     from skate_ros.csvio import write_run_csv
     out.mkdir(parents=True, exist_ok=True)
     files = [write_run_csv(record, out / 'run.csv')]
+    if mcap is not None:
+        from skate_ros.mcap_record import run_sensors, write_run_mcap
+        files.append(write_run_mcap(record, out / 'run.mcap', mcap, run_sensors(mcap, summary)))
     if plots:
         from skate_ros.plots import render, run_figure_jobs
         files += render(run_figure_jobs(record, out, band))
