@@ -4,7 +4,8 @@ A run's record as a ROS 2 bag: ``run.mcap``, the topics sim_node and the launch 
 ``skate run --out DIR`` writes ``DIR/run.mcap`` from the run's record (skate_ros.runner,
 one sample per record row) with the field's libraries: ``mcap`` and
 ``mcap-ros2-support``, CDR messages with ROS 2 Jazzy's definitions
-(skate_ros.ros2_msgdefs), no ROS needed. Foxglove opens it; rosbag2's MCAP storage plays
+(skate_ros.ros2_msgdefs), no ROS needed; each topic's samples encoded at once in the
+library's layout (skate_ros.cdr_layout). Foxglove opens it; rosbag2's MCAP storage plays
 it (``ros2 bag play -s mcap DIR/run.mcap``). Every stamp is sim time: each message's
 ``header.stamp`` and the MCAP log and publish times are the sample's time [ns].
 
@@ -19,19 +20,20 @@ first sample, as robot_state_publisher latches them: /robot_description (the URD
 /tf_static (the fixed joints).
 """
 
-from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
-from mcap_ros2.writer import Writer
+from mcap.well_known import MessageEncoding, Profile, SchemaEncoding
+from mcap.writer import Writer
 import numpy as np
 
+from skate_ros.cdr_layout import cdr_encode, CdrLayout
 from skate_ros.covariances import (COM_VARIANCE, diagonal, imu_variances, NO_ESTIMATE,
                                    ODOM_POSE_VARIANCE, ODOM_TWIST_VARIANCE, TRUTH_VARIANCE)
 from skate_ros.csvio import as_arrays, Columns
 from skate_ros.interface import (CLOCK, CMD_VEL, EQ17, GAIT_STEP, IMU, JOINT_STATES, ODOM, TF,
                                  TRUTH, TRUTH_COM, WRENCHES)
-from skate_ros.link_transforms import LinkTransform, moving_transforms, static_transforms
+from skate_ros.link_transforms import moving_transforms, static_transforms
 from skate_ros.monitor import LABELS
 from skate_ros.randomize import draw, world_sensors
 from skate_ros.robot import Robot, SIDES
@@ -45,15 +47,20 @@ TF_STATIC = ('/tf_static', 'tf2_msgs/msg/TFMessage')
 #: The runner's own columns the topics are made of (skate_ros.runner.BASE_COLUMNS').
 STATE_COLUMNS = ('time_s', 'step', 'x_m', 'y_m', 'z_m', 'qx', 'qy', 'qz', 'qw', 'vx_mps',
                  'vy_mps', 'vz_mps', 'wz_radps', 'odom_x_m', 'odom_speed_mps')
+F8, I4, U4 = '<f8', '<i4', '<u4'
+STAMP = (I4, U4)    # builtin_interfaces/Time: sec, nanosec
+
+
+def needed_columns(joints: Sequence[str]) -> List[str]:
+    """Return the record columns run.mcap is written from, for the joints ``joints``."""
+    return (list(STATE_COLUMNS) + [f'{j}_{q}' for j in joints for q in ('pos', 'vel')]
+            + topic_columns(joints) + [f'eq17_{k}' for k in LABELS]
+            + ['target_speed_mps', 'target_yaw_rate_radps'])
 
 
 def _child(frame: str) -> str:
     """Return the child frame of an interface frame 'parent → child'."""
     return frame.split(' → ')[1]
-
-
-def _header(frame_id: str) -> Dict[str, Any]:
-    return {'stamp': {'sec': 0, 'nanosec': 0}, 'frame_id': frame_id}
 
 
 def _xyz(v: Sequence[float]) -> Dict[str, float]:
@@ -64,19 +71,28 @@ def _xyzw(q: Sequence[float]) -> Dict[str, float]:
     return {'x': q[0], 'y': q[1], 'z': q[2], 'w': q[3]}
 
 
-def _odometry(child: str, pose_variance, twist_variance) -> Dict[str, Any]:
-    return {'header': _header('odom'), 'child_frame_id': child,
-            'pose': {'pose': {'position': _xyz((0.0, 0.0, 0.0)),
-                              'orientation': _xyzw((0.0, 0.0, 0.0, 1.0))},
-                     'covariance': diagonal(pose_variance)},
-            'twist': {'twist': {'linear': _xyz((0.0, 0.0, 0.0)),
-                                'angular': _xyz((0.0, 0.0, 0.0))},
-                      'covariance': diagonal(twist_variance)}}
+def _header(frame_id: str, v: Sequence[Any]) -> Dict[str, Any]:
+    """Return a std_msgs/Header stamped (sec, nanosec) = ``v[0:2]``."""
+    return {'stamp': {'sec': v[0], 'nanosec': v[1]}, 'frame_id': frame_id}
 
 
-def _transform(parent: str, child: str, translation, rotation) -> Dict[str, Any]:
-    return {'header': _header(parent), 'child_frame_id': child,
-            'transform': {'translation': _xyz(translation), 'rotation': _xyzw(rotation)}}
+def _transform(parent: str, child: str, v: Sequence[Any]) -> Dict[str, Any]:
+    """Return a TransformStamped from ``v``: stamp (2), translation (3), rotation (4)."""
+    return {'header': _header(parent, v), 'child_frame_id': child,
+            'transform': {'translation': _xyz(v[2:5]), 'rotation': _xyzw(v[5:9])}}
+
+
+def _odometry(child: str, pose_variance, twist_variance) -> Callable[[Sequence], dict]:
+    """Return the maker of an Odometry from stamp, position, orientation, linear, angular."""
+    pose_cov, twist_cov = diagonal(pose_variance), diagonal(twist_variance)
+
+    def make(v):
+        return {'header': _header('odom', v), 'child_frame_id': child,
+                'pose': {'pose': {'position': _xyz(v[2:5]), 'orientation': _xyzw(v[5:9])},
+                         'covariance': pose_cov},
+                'twist': {'twist': {'linear': _xyz(v[9:12]), 'angular': _xyz(v[12:15])},
+                          'covariance': twist_cov}}
+    return make
 
 
 def _in_body(q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -86,37 +102,130 @@ def _in_body(q: np.ndarray, v: np.ndarray) -> np.ndarray:
     return v + w * t + np.cross(u, t)
 
 
-def needed_columns(joints: Sequence[str]) -> List[str]:
-    """Return the record columns run.mcap is written from, for the joints ``joints``."""
-    return (list(STATE_COLUMNS) + [f'{j}_{q}' for j in joints for q in ('pos', 'vel')]
-            + topic_columns(joints) + [f'eq17_{k}' for k in LABELS]
-            + ['target_speed_mps', 'target_yaw_rate_radps'])
+class _Stream:
+    """A topic written at every sample: its layout and its numbers, one row per sample."""
+
+    def __init__(self, topic: str, msg_type: str, make: Callable[[Sequence], dict],
+                 kinds: Sequence[str], numbers: np.ndarray) -> None:
+        self.topic, self.msg_type = topic, msg_type
+        self.messages = CdrLayout(msg_type, make, kinds).encode(numbers)
 
 
-def _column(cols: Mapping[str, np.ndarray], name: str) -> np.ndarray:
-    return cols[name]
+def _streams(cols: Mapping[str, np.ndarray], stamps: np.ndarray, joints: Sequence[str],
+             robot: Robot, sensors: SensorSpec) -> List[_Stream]:
+    """Return every per-sample topic's messages, in the order they go out in a sample."""
+    n = len(stamps)
+
+    def stack(*parts) -> np.ndarray:
+        return np.column_stack([stamps] + [np.asarray(p, dtype=float).reshape(n, -1)
+                                           for p in parts])
+
+    def col(*names: str) -> np.ndarray:
+        return np.column_stack([cols[k] for k in names])
+
+    zeros = np.zeros((n, 1))
+    streams = [_Stream(CLOCK.resolved, CLOCK.msg_type,
+                       lambda v: {'clock': {'sec': v[0], 'nanosec': v[1]}}, STAMP, stamps)]
+    m = len(joints)
+    streams.append(_Stream(
+        JOINT_STATES.resolved, JOINT_STATES.msg_type,
+        lambda v: {'header': _header(JOINT_STATES.frame, v), 'name': list(joints),
+                   'position': list(v[2:2 + m]), 'velocity': list(v[2 + m:2 + 2 * m]),
+                   'effort': list(v[2 + 2 * m:2 + 3 * m])},
+        STAMP + (F8,) * (3 * m),
+        stack(*(col(*[f'{j}_{q}' for j in joints]) for q in ('pos', 'vel', 'effort')))))
+    gyro, accel = (diagonal(v) for v in imu_variances(sensors))
+    streams.append(_Stream(
+        IMU.resolved, IMU.msg_type,
+        lambda v: {'header': _header(IMU.frame, v),
+                   'orientation': _xyzw((0.0, 0.0, 0.0, 1.0)),
+                   'orientation_covariance': NO_ESTIMATE,
+                   'angular_velocity': _xyz(v[2:5]), 'angular_velocity_covariance': gyro,
+                   'linear_acceleration': _xyz(v[5:8]),
+                   'linear_acceleration_covariance': accel},
+        STAMP + (F8,) * 6,
+        stack(col('imu_wx_radps', 'imu_wy_radps', 'imu_wz_radps', 'imu_ax_mps2',
+                  'imu_ay_mps2', 'imu_az_mps2'))))
+    for side, topic in zip(SIDES, WRENCHES):
+        streams.append(_Stream(
+            topic.resolved, topic.msg_type,
+            lambda v, frame=topic.frame: {'header': _header(frame, v), 'wrench': {
+                'force': _xyz(v[2:5]), 'torque': _xyz(v[5:8])}},
+            STAMP + (F8,) * 6,
+            stack(col(*[f'{side}_foot_{q}' for q in ('fx_n', 'fy_n', 'fz_n', 'tx_nm',
+                                                     'ty_nm', 'tz_nm')]))))
+    # The wheel odometry: x, y and heading in odom; speed along the heading, yaw rate.
+    yaw = cols['odom_yaw_rad']
+    odom_pose = np.column_stack([cols['odom_x_m'], cols['odom_y_m'], zeros[:, 0], zeros[:, 0],
+                                 zeros[:, 0], np.sin(0.5 * yaw), np.cos(0.5 * yaw)])
+    odom_twist = np.column_stack([cols['odom_speed_mps']] + [zeros[:, 0]] * 4
+                                 + [cols['odom_yaw_rate_radps']])
+    odom_kinds = STAMP + (F8,) * 13
+    streams.append(_Stream(ODOM.resolved, ODOM.msg_type,
+                           _odometry(_child(ODOM.frame), ODOM_POSE_VARIANCE,
+                                     ODOM_TWIST_VARIANCE),
+                           odom_kinds, stack(odom_pose, odom_twist)))
+    # sim_node's /tf: odom → base_link from the odometry; robot_state_publisher's: the links.
+    streams.append(_Stream(TF.resolved, TF.msg_type,
+                           lambda v: {'transforms': [_transform('odom', _child(TF.frame), v)]},
+                           STAMP + (F8,) * 7, stack(odom_pose)))
+    links = moving_transforms(robot, {j: cols[f'{j}_pos'] for j in joints})
+    link_numbers = np.column_stack(
+        [np.column_stack([stamps, lk.translation, lk.rotation]) for lk in links])
+    streams.append(_Stream(
+        TF.resolved, TF.msg_type,
+        lambda v: {'transforms': [_transform(lk.parent, lk.child, v[9 * i:9 * i + 9])
+                                  for i, lk in enumerate(links)]},
+        (STAMP + (F8,) * 7) * len(links), link_numbers))
+    # The ground truth: the torso's pose in odom, its twist in base_link; the CoM's point.
+    q = col('qx', 'qy', 'qz', 'qw')
+    streams.append(_Stream(
+        TRUTH.resolved, TRUTH.msg_type,
+        _odometry(_child(TRUTH.frame), TRUTH_VARIANCE, TRUTH_VARIANCE), odom_kinds,
+        stack(col('x_m', 'y_m', 'z_m'), q,
+              _in_body(q, col('vx_mps', 'vy_mps', 'vz_mps')),
+              _in_body(q, col('wx_radps', 'wy_radps', 'wz_radps')))))
+    identity = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
+    streams.append(_Stream(
+        TRUTH_COM.resolved, TRUTH_COM.msg_type,
+        _odometry(_child(TRUTH_COM.frame), COM_VARIANCE, COM_VARIANCE), odom_kinds,
+        stack(col('com_x_m', 'com_y_m', 'com_z_m'), identity,
+              col('com_vx_mps', 'com_vy_mps', 'com_vz_mps'), np.zeros((n, 3)))))
+    dims = [{'label': k, 'size': 1, 'stride': 1} for k in LABELS]
+    streams.append(_Stream(
+        EQ17.resolved, EQ17.msg_type,
+        lambda v: {'layout': {'dim': dims, 'data_offset': 0}, 'data': list(v)},
+        (F8,) * len(LABELS), col(*[f'eq17_{k}' for k in LABELS])))
+    return streams
 
 
-def _stack(cols: Mapping[str, np.ndarray], names: Sequence[str]) -> List[list]:
-    """Return the columns ``names`` side by side, one Python list per row."""
-    return np.column_stack([_column(cols, n) for n in names]).tolist()
+def _changes(values: np.ndarray) -> np.ndarray:
+    """Return the rows where ``values`` (samples × k) differ from the row before; row 0 too."""
+    values = np.asarray(values)
+    if len(values) == 0:
+        return np.zeros(0, dtype=int)
+    differ = np.any(values[1:] != values[:-1], axis=1)
+    return np.concatenate([[0], 1 + np.flatnonzero(differ)])
 
 
-class _Bag:
-    """The writer, each topic's schema registered once, and the stamp of the message."""
-
-    def __init__(self, writer: Writer) -> None:
-        self.writer = writer
-        self.schemas: Dict[str, Any] = {}
-        self.ns = 0
-
-    def write(self, topic: str, msg_type: str, message: Mapping[str, Any]) -> None:
-        schema = self.schemas.get(msg_type)
-        if schema is None:
-            schema = self.schemas[msg_type] = self.writer.register_msgdef(
-                msg_type, full_text(msg_type))
-        self.writer.write_message(topic, schema, message, log_time=self.ns,
-                                  publish_time=self.ns)
+def _events(cols: Mapping[str, np.ndarray]) -> Dict[int, List[Tuple[str, str, bytes]]]:
+    """Return /skate/gait_step and /cmd_vel at the first sample and at their changes, by row."""
+    out: Dict[int, List[Tuple[str, str, bytes]]] = {}
+    step = np.asarray(cols['step'], dtype=np.int64)
+    encoded: Dict[int, bytes] = {}
+    for k in _changes(step[:, None]):
+        s = int(step[k])
+        if s not in encoded:
+            encoded[s] = cdr_encode(GAIT_STEP.msg_type, {'data': s})
+        out.setdefault(int(k), []).append((GAIT_STEP.resolved, GAIT_STEP.msg_type, encoded[s]))
+    targets = np.column_stack([cols['target_speed_mps'], cols['target_yaw_rate_radps']])
+    rows = _changes(targets)
+    twist = CdrLayout(CMD_VEL.msg_type,
+                      lambda v: {'linear': _xyz((v[0], 0.0, 0.0)),
+                                 'angular': _xyz((0.0, 0.0, v[1]))}, (F8, F8))
+    for k, data in zip(rows, twist.encode(targets[rows])):
+        out.setdefault(int(k), []).append((CMD_VEL.resolved, CMD_VEL.msg_type, data))
+    return out
 
 
 def run_sensors(robot: Robot, summary: Mapping[str, Any]) -> SensorSpec:
@@ -134,22 +243,6 @@ def run_sensors(robot: Robot, summary: Mapping[str, Any]) -> SensorSpec:
     return spec
 
 
-def start_run_mcap(record: Columns, path: Union[str, Path], robot: Robot,
-                   sensors: Optional[SensorSpec] = None) -> 'Future[Path]':
-    """
-    Start :func:`write_run_mcap` in a background thread; return its future.
-
-    ``skate run --out`` writes run.csv and the plots meanwhile: the plots are drawn in
-    forked processes (skate_ros.plots.render), and the thread encodes while this process
-    waits for them. ``result()`` returns the path, or raises what the writing raised.
-    """
-    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='run.mcap')
-    try:
-        return pool.submit(write_run_mcap, record, path, robot, sensors)
-    finally:
-        pool.shutdown(wait=False)
-
-
 def write_run_mcap(record: Columns, path: Union[str, Path], robot: Robot,
                    sensors: Optional[SensorSpec] = None) -> Path:
     """
@@ -161,7 +254,7 @@ def write_run_mcap(record: Columns, path: Union[str, Path], robot: Robot,
         robot configuration's realistic sensors).
     :returns: ``path``.
     :raises ValueError: when the record lacks a column the topics need, or its times are
-        not increasing and >= 0.
+        not increasing and >= 0 (no file is written then).
     """
     path = Path(path)
     cols = as_arrays(record)
@@ -174,136 +267,60 @@ def write_run_mcap(record: Columns, path: Union[str, Path], robot: Robot,
     if len(time_s) and not (time_s[0] >= 0.0 and np.all(np.diff(time_s) > 0)):
         raise ValueError("the record's time_s must be >= 0 and increasing")
     ns = np.rint(time_s * 1e9).astype(np.int64)
+    stamps = np.column_stack([ns // 1_000_000_000, ns % 1_000_000_000])
     sensors = sensors or sensor_spec(robot.config.raw, robot.config.path.name)
+    streams = _streams(cols, stamps, joints, robot, sensors) if len(ns) else []
+    events = _events(cols) if len(ns) else {}
     path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open('wb') as f, Writer(f) as writer:
-        bag = _Bag(writer)
+    with path.open('wb') as f:
+        writer = Writer(f)
+        writer.start(profile=Profile.ROS2, library=_library())
+        channels = _Channels(writer)
         if len(ns):
-            _write_samples(bag, cols, ns, joints, robot, sensors)
+            t0 = int(ns[0])
+            first = [int(v) for v in stamps[0]]
+            channels.add(*ROBOT_DESCRIPTION, t0, cdr_encode(ROBOT_DESCRIPTION[1], {
+                'data': robot.urdf_path.read_text(encoding='utf-8')}))
+            channels.add(*TF_STATIC, t0, cdr_encode(TF_STATIC[1], {'transforms': [
+                _transform(t.parent, t.child, first + t.translation.tolist()
+                           + t.rotation.tolist()) for t in static_transforms(robot)]}))
+        ids = [channels.channel(s.topic, s.msg_type) for s in streams]
+        add = writer.add_message
+        for k, t in enumerate(ns.tolist()):
+            for channel, s in zip(ids, streams):
+                add(channel, log_time=t, data=s.messages[k], publish_time=t)
+            for topic, msg_type, data in events.get(k, ()):
+                channels.add(topic, msg_type, t, data)
+        writer.finish()
     return path
 
 
-def _write_samples(bag: _Bag, cols: Mapping[str, np.ndarray], ns: np.ndarray,
-                   joints: Sequence[str], robot: Robot, sensors: SensorSpec) -> None:
-    """Write the latched topics at the first sample, then each sample's messages."""
-    n = len(ns)
-    bag.ns = int(ns[0])
-    stamp = {'sec': int(ns[0] // 1_000_000_000), 'nanosec': int(ns[0] % 1_000_000_000)}
-    bag.write(*ROBOT_DESCRIPTION, {'data': robot.urdf_path.read_text(encoding='utf-8')})
-    static = [_transform(t.parent, t.child, t.translation.tolist(), t.rotation.tolist())
-              for t in static_transforms(robot)]
-    for tf in static:
-        tf['header']['stamp'] = stamp
-    bag.write(*TF_STATIC, {'transforms': static})
-
-    # Each topic's message, made once and filled in place per sample; every header shares
-    # one stamp.
-    joint_msg = {'header': _header(JOINT_STATES.frame), 'name': list(joints)}
-    imu_msg = {'header': _header(IMU.frame), 'orientation': _xyzw((0.0, 0.0, 0.0, 1.0)),
-               'orientation_covariance': NO_ESTIMATE}
-    gyro, accel = imu_variances(sensors)
-    imu_msg['angular_velocity_covariance'] = diagonal(gyro)
-    imu_msg['linear_acceleration_covariance'] = diagonal(accel)
-    wrench_msg = {side: {'header': _header(t.frame)}
-                  for side, t in zip(SIDES, WRENCHES)}
-    odom_msg = _odometry(_child(ODOM.frame), ODOM_POSE_VARIANCE, ODOM_TWIST_VARIANCE)
-    truth_msg = _odometry(_child(TRUTH.frame), TRUTH_VARIANCE, TRUTH_VARIANCE)
-    com_msg = _odometry(_child(TRUTH_COM.frame), COM_VARIANCE, COM_VARIANCE)
-    odom_tf = _transform('odom', _child(TF.frame), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
-    eq17_msg = {'layout': {'dim': [{'label': k, 'size': 1, 'stride': 1} for k in LABELS],
-                           'data_offset': 0}}
-    headers = [joint_msg, imu_msg, odom_msg, truth_msg, com_msg, odom_tf] + list(
-        wrench_msg.values())
-
-    # The samples, one Python list (or number) per row.
-    position = _stack(cols, [f'{j}_pos' for j in joints])
-    velocity = _stack(cols, [f'{j}_vel' for j in joints])
-    effort = _stack(cols, [f'{j}_effort' for j in joints])
-    gyro_rows = _stack(cols, ['imu_wx_radps', 'imu_wy_radps', 'imu_wz_radps'])
-    accel_rows = _stack(cols, ['imu_ax_mps2', 'imu_ay_mps2', 'imu_az_mps2'])
-    wrench_rows = {side: _stack(cols, [f'{side}_foot_{q}' for q in (
-        'fx_n', 'fy_n', 'fz_n', 'tx_nm', 'ty_nm', 'tz_nm')]) for side in SIDES}
-    yaw = _column(cols, 'odom_yaw_rad')
-    odom_rows = np.column_stack([_column(cols, 'odom_x_m'), _column(cols, 'odom_y_m'),
-                                 np.sin(0.5 * yaw), np.cos(0.5 * yaw),
-                                 _column(cols, 'odom_speed_mps'),
-                                 _column(cols, 'odom_yaw_rate_radps')]).tolist()
-    q = np.column_stack([_column(cols, k) for k in ('qx', 'qy', 'qz', 'qw')])
-    v_body = _in_body(q, np.column_stack([_column(cols, k) for k in (
-        'vx_mps', 'vy_mps', 'vz_mps')]))
-    w_body = _in_body(q, np.column_stack([_column(cols, k) for k in (
-        'wx_radps', 'wy_radps', 'wz_radps')]))
-    truth_rows = np.hstack([np.column_stack([_column(cols, k) for k in ('x_m', 'y_m', 'z_m')]),
-                            q, v_body, w_body]).tolist()
-    com_rows = _stack(cols, ['com_x_m', 'com_y_m', 'com_z_m', 'com_vx_mps', 'com_vy_mps',
-                             'com_vz_mps'])
-    eq17_rows = _stack(cols, [f'eq17_{k}' for k in LABELS])
-    links = moving_transforms(robot, {j: _column(cols, f'{j}_pos') for j in joints})
-    link_msgs = [_transform(t.parent, t.child, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
-                 for t in links]
-    headers += link_msgs
-    link_rows = _link_rows(links, n)
-    step = np.asarray(_column(cols, 'step'), dtype=np.int64).tolist()
-    targets = _stack(cols, ['target_speed_mps', 'target_yaw_rate_radps'])
-
-    sec = (ns // 1_000_000_000).tolist()
-    nanosec = (ns % 1_000_000_000).tolist()
-    ns_list = ns.tolist()
-    last_step: Optional[int] = None
-    last_targets: Optional[list] = None
-    for k in range(n):
-        bag.ns = ns_list[k]
-        stamp = {'sec': sec[k], 'nanosec': nanosec[k]}
-        for h in headers:
-            h['header']['stamp'] = stamp
-        bag.write(CLOCK.resolved, CLOCK.msg_type, {'clock': stamp})
-        joint_msg['position'], joint_msg['velocity'], joint_msg['effort'] = (
-            position[k], velocity[k], effort[k])
-        bag.write(JOINT_STATES.resolved, JOINT_STATES.msg_type, joint_msg)
-        imu_msg['angular_velocity'] = _xyz(gyro_rows[k])
-        imu_msg['linear_acceleration'] = _xyz(accel_rows[k])
-        bag.write(IMU.resolved, IMU.msg_type, imu_msg)
-        for side, topic in zip(SIDES, WRENCHES):
-            w = wrench_rows[side][k]
-            wrench_msg[side]['wrench'] = {'force': _xyz(w[0:3]), 'torque': _xyz(w[3:6])}
-            bag.write(topic.resolved, topic.msg_type, wrench_msg[side])
-        x, y, qz, qw, speed, yaw_rate = odom_rows[k]
-        pose, twist = odom_msg['pose']['pose'], odom_msg['twist']['twist']
-        pose['position'] = {'x': x, 'y': y, 'z': 0.0}
-        pose['orientation'] = {'x': 0.0, 'y': 0.0, 'z': qz, 'w': qw}
-        twist['linear'] = {'x': speed, 'y': 0.0, 'z': 0.0}
-        twist['angular'] = {'x': 0.0, 'y': 0.0, 'z': yaw_rate}
-        bag.write(ODOM.resolved, ODOM.msg_type, odom_msg)
-        odom_tf['transform'] = {'translation': pose['position'],
-                                'rotation': pose['orientation']}
-        bag.write(TF.resolved, TF.msg_type, {'transforms': [odom_tf]})
-        for msg, (t, r) in zip(link_msgs, link_rows[k]):
-            msg['transform'] = {'translation': _xyz(t), 'rotation': _xyzw(r)}
-        bag.write(TF.resolved, TF.msg_type, {'transforms': link_msgs})
-        r = truth_rows[k]
-        truth_msg['pose']['pose'] = {'position': _xyz(r[0:3]), 'orientation': _xyzw(r[3:7])}
-        truth_msg['twist']['twist'] = {'linear': _xyz(r[7:10]), 'angular': _xyz(r[10:13])}
-        bag.write(TRUTH.resolved, TRUTH.msg_type, truth_msg)
-        c = com_rows[k]
-        com_msg['pose']['pose']['position'] = _xyz(c[0:3])
-        com_msg['twist']['twist']['linear'] = _xyz(c[3:6])
-        bag.write(TRUTH_COM.resolved, TRUTH_COM.msg_type, com_msg)
-        eq17_msg['data'] = eq17_rows[k]
-        bag.write(EQ17.resolved, EQ17.msg_type, eq17_msg)
-        if step[k] != last_step:
-            last_step = step[k]
-            bag.write(GAIT_STEP.resolved, GAIT_STEP.msg_type, {'data': last_step})
-        if targets[k] != last_targets:
-            last_targets = targets[k]
-            bag.write(CMD_VEL.resolved, CMD_VEL.msg_type,
-                      {'linear': _xyz((last_targets[0], 0.0, 0.0)),
-                       'angular': _xyz((0.0, 0.0, last_targets[1]))})
+def _library() -> str:
+    """Return the MCAP header's library: the writers of the container and the messages."""
+    from importlib.metadata import version
+    return (f'skate_ros run.mcap; mcap {version("mcap")}, '
+            f'mcap-ros2-support {version("mcap-ros2-support")}')
 
 
-def _link_rows(links: Sequence[LinkTransform], n: int) -> List[list]:
-    """Return, per sample (``n``), each link's (translation, rotation) as Python lists."""
-    if not links:
-        return [[] for _ in range(n)]
-    t = np.stack([lk.translation for lk in links], axis=1)      # (n, links, 3)
-    r = np.stack([lk.rotation for lk in links], axis=1)         # (n, links, 4)
-    return [list(zip(tk, rk)) for tk, rk in zip(t.tolist(), r.tolist())]
+class _Channels:
+    """Each message type's schema (ros2msg) and each topic's channel (cdr), registered once."""
+
+    def __init__(self, writer: Writer) -> None:
+        self.writer = writer
+        self.schemas: Dict[str, int] = {}
+        self.channels: Dict[str, int] = {}
+
+    def channel(self, topic: str, msg_type: str) -> int:
+        """Return the channel of ``topic`` (of ``msg_type``), registered on first use."""
+        if topic not in self.channels:
+            if msg_type not in self.schemas:
+                self.schemas[msg_type] = self.writer.register_schema(
+                    msg_type, SchemaEncoding.ROS2, full_text(msg_type).encode())
+            self.channels[topic] = self.writer.register_channel(
+                topic, MessageEncoding.CDR, self.schemas[msg_type])
+        return self.channels[topic]
+
+    def add(self, topic: str, msg_type: str, time_ns: int, data: bytes) -> None:
+        """Write one message of ``topic`` at ``time_ns`` (log and publish time) [ns]."""
+        self.writer.add_message(self.channel(topic, msg_type), log_time=time_ns, data=data,
+                                publish_time=time_ns)

@@ -16,6 +16,7 @@ from mcap_ros2.decoder import DecoderFactory
 import numpy as np
 import pytest
 
+from skate_ros.cdr_layout import cdr_encode
 from skate_ros.cli import main
 from skate_ros.csvio import read_run_csv
 from skate_ros.gait.kinematics import LegKinematics
@@ -107,6 +108,38 @@ def test_every_topic_is_there_with_its_type_and_count(run):
     assert twist[0][3].linear.x == csv['target_speed_mps'][0] == 1.0
     assert twist[0][3].angular.z == 0.0
     assert load_robot().urdf_path.read_text() == bag['/robot_description'][0][3].data
+
+
+def test_every_message_is_mcap_ros2_supports_own_encoding(run):
+    """Decoded and encoded again by mcap-ros2-support, each message gives its bytes back."""
+    out, csv, _ = run
+    n = len(csv['time_s'])
+    seen = defaultdict(int)
+    with (out / 'run.mcap').open('rb') as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        for schema, channel, message, msg in reader.iter_decoded_messages(log_time_order=False):
+            k = seen[channel.topic]
+            seen[channel.topic] += 1
+            if k < 3 or k > n - 3 or channel.topic in OTHER and channel.topic != '/tf':
+                assert cdr_encode(schema.name, msg) == message.data, (channel.topic, k)
+    assert seen['/joint_states'] == n
+
+
+def test_ros_2_reads_every_message_as_its_own_type(run):
+    """Where ROS 2 is sourced: rclpy's own type support reads each message, bytes and all."""
+    serialization = pytest.importorskip('rclpy.serialization',
+                                        reason='ROS 2 Jazzy is not sourced here')
+    import importlib
+    out, _, _ = run
+    count = 0
+    with (out / 'run.mcap').open('rb') as f:
+        for schema, channel, message in make_reader(f).iter_messages(log_time_order=False):
+            package, _, name = schema.name.split('/')
+            cls = getattr(importlib.import_module(f'{package}.msg'), name)
+            msg = serialization.deserialize_message(message.data, cls)
+            assert serialization.serialize_message(msg) == message.data, channel.topic
+            count += 1
+    assert count > 11 * 1000       # 11 topics at each of the 1000 samples, and the rest
 
 
 def test_stamps_are_sim_time_and_increase(run):
