@@ -25,6 +25,7 @@ from skate_ros.randomize import draw, world_robot, world_sensors
 from skate_ros.robot import load_robot, Robot
 from skate_ros.schedule import DriveSchedule, TIME_TOLERANCE_S
 from skate_ros.sensors import MODELS, sensor_spec
+from skate_ros.topic_columns import fill_topic_columns, topic_columns
 from skate_ros.track import drive_summary
 from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld
@@ -197,16 +198,18 @@ def memory_estimate_bytes(options: RunOptions, robot: Robot) -> float:
     """
     Return about the most memory [bytes] a run of ``options`` takes for what it keeps.
 
-    Its record (the sampled columns and those added at the end, 8 bytes a value, one row
-    a control tick unless ``frames``) and the monitor's samples (its inputs and step, once
-    packed and once as arrays at the end, and its terms); not the process's fixed cost
+    Its record (the sampled columns, those of the standard topics and those added at the
+    end, 8 bytes a value, one row a control tick unless ``frames``) and the monitor's
+    samples (its inputs and step, once packed and once as arrays at the end, and its
+    terms); not the process's fixed cost
     (pybullet, numpy, matplotlib: some 150-250 MB), nor the plots'.
     """
     ticks = options.duration_s * gait_params(robot.config.raw).control_rate_hz
     frames = options.frames or (PAPER_FRAMES if options.scenario == 'paper' else None)
     rows = ticks / max(1, ticks // frames) + 1 if frames else ticks + 1
-    joints = len(robot.leg_joint_names) + len(robot.wheel_joint_names)
-    per_row = len(BASE_COLUMNS) + 2 * joints + len(INPUTS) + len(TERMS) + 2
+    names = list(robot.leg_joint_names) + list(robot.wheel_joint_names)
+    per_row = (len(BASE_COLUMNS) + 2 * len(names) + len(topic_columns(names)) + len(INPUTS)
+               + len(TERMS) + 2)
     per_tick = 2 * (len(INPUTS) + 1) + len(TERMS) + 1
     return 8.0 * (rows * per_row + ticks * per_tick)
 
@@ -330,6 +333,8 @@ class SkateRun:
         names = list(BASE_COLUMNS)
         for n in self.joint_names:
             names += [f'{n}_pos', f'{n}_vel']
+        self._topic_col = len(names)    # then what the standard topics carry (run.mcap)
+        names += topic_columns(self.joint_names)
         self.record = RunRecord(names, min(CHUNK_ROWS, self.n_ticks // self._every + 1),
                                 INTEGER_COLUMNS)
         self._n_joints = len(self.joint_names)
@@ -477,6 +482,9 @@ class SkateRun:
         j, n = self._joint_col, self._n_joints
         row[j:j + 2 * n:2] = joints.positions
         row[j + 1:j + 2 * n:2] = joints.velocities
+        w = self.world
+        fill_topic_columns(row[self._topic_col:], torso, joints, feet, odom, w.imu(),
+                           w.com_state())
         self._tick_rows.append(self.tick_index)
 
     def _summary(self) -> dict:
