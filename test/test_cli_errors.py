@@ -110,8 +110,9 @@ def test_a_duration_the_machine_cannot_hold_is_refused_by_the_library_too():
     robot = load_robot()
     hour = RunOptions(duration_s=3600.0)
     need = memory_estimate_bytes(hour, robot)
-    # 200 rows a second of 59 sampled and 18 added columns and the monitor's 30 values.
-    assert need == pytest.approx(8 * 720_001 * 77 + 8 * 720_000 * 30)
+    # 200 rows a second of 59 sampled columns, 45 of the standard topics (run.mcap) and 18
+    # added at the end, and the monitor's 30 values.
+    assert need == pytest.approx(8 * 720_001 * 122 + 8 * 720_000 * 30)
     assert need < 2 ** 30
     assert memory_problem(hour, robot, available=2 ** 30) is None
     problem = memory_problem(hour, robot, available=100 * 2 ** 20)
@@ -240,14 +241,14 @@ def test_ctrl_c_stops_the_run_and_writes_what_ran(tmp_path, drawn_png):
 
 
 def test_sigterm_stops_the_run_and_writes_what_ran(tmp_path):
-    """SIGTERM (a polite kill) does as Ctrl-C: exit 130, CSV and summary written."""
+    """SIGTERM (a polite kill) does as Ctrl-C: exit 130, CSV, summary and run.mcap written."""
     out = tmp_path / 'run'
     code, stderr, stdout = _interrupted(out, signal.SIGTERM, '--no-plots')
     assert code == 130, stderr
     summary = _assert_run_kept(out, stderr, 'SIGTERM')
     assert 'INTERRUPTED' in stdout.splitlines()[0]
     assert f'wrote           {out / "summary.json"}' in stdout
-    assert sorted(p.name for p in out.iterdir()) == ['run.csv', 'summary.json']
+    assert sorted(p.name for p in out.iterdir()) == ['run.csv', 'run.mcap', 'summary.json']
     assert summary['distance_m'] > 0.0
 
 

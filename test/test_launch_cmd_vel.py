@@ -4,7 +4,8 @@ launch_testing test of driving the skater with /cmd_vel under ROS 2 Jazzy (colco
 Launches the installed skate.launch.py, lets the skater reach speed, then publishes
 geometry_msgs/Twist on /cmd_vel: linear.x 0 must bring /ground_truth/odom's forward speed
 below 0.05 m/s within 8 s of sim time, without a fall (the torso stays up); a NaN command
-is refused without stopping anything; and every process exits 0. Skipped with the reason
+is refused, with a warning on /rosout that names it, and the skater skates on; and every
+process exits 0. Skipped with the reason
 where rclpy, launch_testing or launch_ros is not installed.
 """
 
@@ -27,13 +28,15 @@ import launch_testing  # noqa: E402
 import launch_testing.actions  # noqa: E402
 import launch_testing.asserts  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
+from rcl_interfaces.msg import Log  # noqa: E402
 from rclpy.qos import QoSProfile  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 
 from ros_listener import TopicListener  # noqa: E402, I100
 
 RELIABLE = QoSProfile(depth=10)
-TOPICS = {'/ground_truth/odom': (Odometry, RELIABLE), '/clock': (Clock, RELIABLE)}
+TOPICS = {'/ground_truth/odom': (Odometry, RELIABLE), '/clock': (Clock, RELIABLE),
+          '/rosout': (Log, RELIABLE)}
 
 
 @pytest.mark.launch_test
@@ -74,14 +77,31 @@ class TestCmdVel(TopicListener, unittest.TestCase):
         return self.sim_time() - t0
 
     def test_cmd_vel_zero_stops_the_skater_standing(self):
-        """Skating at speed, linear.x 0 brings it below 0.05 m/s within 8 s, standing."""
+        """
+        Skating at speed, linear.x 0 brings it below 0.05 m/s within 8 s, standing.
+
+        Before that a NaN linear.x is refused with a warning on /rosout naming it, and the
+        skater skates on.
+        """
         self.wait_for('/clock')
         self.wait_for('/ground_truth/odom')
         # Skate up to speed on the configured target (no command yet).
         self.wait_until(lambda: self.forward_speed()[0] > 0.3, 600.0,
                         'the skater reaching 0.3 m/s')
-        # A NaN command is refused: the skater keeps going.
-        self.pub.publish(Twist(linear=Vector3(x=math.nan)))
+        # A NaN command is refused, with a warning that names it, and the skater keeps
+        # going on the configured target (no command has been taken yet).
+
+        def refused():
+            self.pub.publish(Twist(linear=Vector3(x=math.nan)))
+            with self.lock:
+                logs = [m for _, m in self.received['/rosout']]
+            return any(m.name.endswith('gait_node') and m.level == Log.WARN
+                       and 'cmd_vel refused' in m.msg and 'linear.x nan' in m.msg
+                       for m in logs)
+        self.wait_until(refused, 60.0, "gait_node's warning that the NaN /cmd_vel is refused")
+        t0 = self.sim_time()
+        self.wait_until(lambda: self.sim_time() > t0 + 1.0, 60.0, '1 s of sim time')
+        self.assertGreater(self.forward_speed()[0], 0.3, 'the NaN command slowed the skater')
         took = self.drive_until(0.0, lambda: abs(self.forward_speed()[0]) < 0.05, 8.0,
                                 'the speed falling below 0.05 m/s')
         speed, height = self.forward_speed()

@@ -7,7 +7,8 @@ instead of /skate/sensor_sample, those at the control rate (``state_publish_rate
 ``publish_rate_hz``), and drives it straight at linear.x 0.4 m/s until
 /ground_truth/odom shows 0.3 m/s; then publishes linear.x 0.4 with angular.z 0.3 rad/s (a
 left turn, REP 103). Within 10 s of sim time the torso's true heading must have turned
-left by at least 30° (0.3 rad/s would turn it 172°), without a fall; every process exits 0.
+left by at least 60 % of what the rate asks (0.3 rad/s for 10 s: 172°, so 103°), without a
+fall; every process exits 0.
 It needs the gait to turn (DShapeGait.target_yaw_rate_radps). Skipped with the reason where
 rclpy, launch_testing or launch_ros is not installed.
 """
@@ -43,7 +44,9 @@ TOPICS = {'/ground_truth/odom': (Odometry, RELIABLE), '/clock': (Clock, RELIABLE
 SPEED_MPS = 0.4
 YAW_RATE_RADPS = 0.3
 TURN_S = 10.0           # sim time given to the turn [s]
-MIN_TURN_DEG = 30.0
+#: At least 60 % of the turn the asked rate implies over TURN_S (skate run's turn trial
+#: from rest, seeds 1000 and 1001: 129° and 155° of 172°).
+MIN_TURN_DEG = 0.6 * math.degrees(YAW_RATE_RADPS * TURN_S)
 
 
 @pytest.mark.launch_test
@@ -92,7 +95,7 @@ class TestCmdVelTurn(TopicListener, unittest.TestCase):
         self.pub.publish(Twist(linear=Vector3(x=linear_x), angular=Vector3(z=angular_z)))
 
     def test_angular_z_turns_the_skater_left(self):
-        """At 0.4 m/s, angular.z 0.3 rad/s turns the true heading 30° left within 10 s."""
+        """At 0.4 m/s, angular.z 0.3 rad/s turns the true heading 103° left within 10 s."""
         self.wait_for('/clock')
         self.wait_for('/ground_truth/odom')
 

@@ -4,14 +4,15 @@ launch_testing integration test of launch/skate.launch.py under ROS 2 Jazzy (col
 Launches the installed skate.launch.py with its default parameters file, subscribes to
 every topic the nodes promise (with the publishers' QoS: /imu/data best effort, the rest
 reliable) and checks what arrives: all topics, /joint_states at state_publish_rate_hz
-within 10%, stamped; /odom x growing by at least 1 m in 10 s of sim time; sim_node and
-gait_node in lockstep; /skate/eq17's labels, with A, B and C finite and B > 0 while a skate
-pushes; a bad /joint_trajectory refused (sim_node's /diagnostics counts it) while the sim keeps
-publishing; gait_node's parameters checked when set (read-only, out of the legs' reach);
-sim_node's ~/reset restarting gait_node too (its first commands are the standing pose
-again, and it does not fall); each node's topics and services as skate_ros.interface
-describes them; and exit code 0 for each of the two processes (the three nodes in one, the
-launch's default, and robot_state_publisher) after launch shuts them down.
+within 10%, stamped; /odom x growing by at least 5 m in 10 s of sim time; sim_node and
+gait_node in lockstep; /skate/eq17's labels, with A, B and C finite while a skate pushes,
+adding up to the model's ÿ, and B the URDF's n·I / (M_t·r); a bad /joint_trajectory
+refused (sim_node's /diagnostics counts it) while the sim keeps publishing; gait_node's
+parameters checked when set (read-only, out of the legs' reach); sim_node's ~/reset
+restarting gait_node too (its first commands are the standing pose again, and it does not
+fall); each node's topics and services as skate_ros.interface describes them; and exit
+code 0 for each of the two processes (the three nodes in one, the launch's default, and
+robot_state_publisher) after launch shuts them down.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
 """
 
@@ -79,6 +80,21 @@ STARTUP_TIMEOUT_S = 60.0
 def share_path(*parts: str) -> str:
     """Return a path inside the installed skate_ros share directory."""
     return os.path.join(get_package_share_directory('skate_ros'), *parts)
+
+
+def urdf_b():
+    """Return B = n·I / (M_t·r) [m] from the installed URDF, parsed here."""
+    from xml.etree import ElementTree
+    path = os.path.join(get_package_share_directory('skate_ros'), 'urdf', 'skater.urdf')
+    root = ElementTree.parse(path).getroot()
+    links = {link.get('name'): link for link in root.iter('link')}
+    mass = sum(float(m.get('value')) for m in root.iter('mass'))
+    wheels = [j for j in root.iter('joint') if j.get('type') == 'continuous'
+              and j.find('parent').get('link') == 'left_foot_link']
+    wheel = links[wheels[0].find('child').get('link')]
+    inertia = float(wheel.find('inertial/inertia').get('iyy'))      # about the axle (y)
+    radius = float(wheel.find('collision/geometry/sphere').get('radius'))
+    return len(wheels) * inertia / (mass * radius)
 
 
 @pytest.mark.launch_test
@@ -180,8 +196,13 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
             self.assertEqual(len(m.velocity), 16)
             self.assertEqual(len(m.effort), 16)
 
-    def test_odom_x_grows_by_a_metre_in_ten_seconds_of_sim_time(self):
-        """The robot skates: /odom x (and the true torso) gain 1 m in 10 s of /clock time."""
+    def test_odom_x_grows_by_five_metres_in_ten_seconds_of_sim_time(self):
+        """
+        The robot skates: /odom x (and the true torso) gain 5 m in 10 s of /clock time.
+
+        At the default 1.0 m/s target from rest (skate run, seeds 1000 and 1001: 6.5 and
+        6.6 m from 1 s to 11 s, the start's crouch, calibration and ramp included).
+        """
         self.wait_for('/clock')
         self.wait_for('/odom')
         self.wait_for('/joint_trajectory')      # the gait is running
@@ -194,10 +215,10 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         self.assertTrue(math.isfinite(x1))
         moved = (f'/odom x went {x0:.3f} -> {x1:.3f} m in 10 s of sim time '
                  f'(ground truth {truth0:.3f} -> {truth1:.3f} m)')
-        self.assertGreaterEqual(x1 - x0, 1.0, moved)
+        self.assertGreaterEqual(x1 - x0, 5.0, moved)
         # Wheels spinning on a fallen robot also turn the odometry: the torso must have
-        # gone the metre too.
-        self.assertGreaterEqual(truth1 - truth0, 1.0, moved)
+        # gone the distance too.
+        self.assertGreaterEqual(truth1 - truth0, 5.0, moved)
 
     def test_sim_and_gait_run_in_lockstep(self):
         """
@@ -252,10 +273,12 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
 
     def test_eq17_terms_are_finite_and_b_positive_while_a_skate_pushes(self):
         """
-        While a skate pushes (F_p > 0, α defined), A, B·θ̈ and C are finite, and B > 0.
+        While a skate pushes (F_p > 0, α defined), A, B·θ̈ and C are finite and add up.
 
-        B = n·I / (M_t·r) is a constant of the robot: where θ̈ is not near 0, B·θ̈ / θ̈ must
-        be that one positive number in every message.
+        ÿ_model = A + B·θ̈ − C in every message, and B = n·I / (M_t·r) is the robot's: where
+        θ̈ is not near 0, B·θ̈ / θ̈ is n·I / (M_t·r) from the installed URDF (n the wheels
+        of a skate, I a wheel's inertia about its axle, r its radius, M_t every link's
+        mass), worked out here from the file, not by the package.
         """
         self.wait_for('/skate/eq17')
         self.wait_for('/joint_trajectory')
@@ -275,11 +298,14 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
         for v in pushing:
             for k in ('A', 'B_theta_ddot', 'C'):
                 self.assertTrue(math.isfinite(v[k]), f'{k} = {v[k]} while pushing: {v}')
+            total = v['A'] + v['B_theta_ddot'] - v['C']
+            self.assertAlmostEqual(v['y_ddot_model'], total, delta=1e-9 * (1 + abs(total)))
             if abs(v['theta_ddot']) > 1e-2:
                 bs.append(v['B_theta_ddot'] / v['theta_ddot'])
         self.assertGreater(len(bs), 10, 'theta_ddot stayed near 0 in every push sample')
-        self.assertGreater(min(bs), 0.0, f'B <= 0: {min(bs)}')
-        self.assertLess(max(bs) - min(bs), 1e-6 * max(bs), f'B is not constant: {bs[:5]}')
+        b = urdf_b()
+        for got in bs:
+            self.assertAlmostEqual(got, b, delta=1e-6 * b)
 
     def test_a_bad_trajectory_is_refused_and_the_sim_keeps_publishing(self):
         """Unknown joint, then NaN: each refused (sim_node's diagnostics), sim still running."""

@@ -338,7 +338,10 @@ class DShapeGait:
             self._stroke_effort = effort
             # The stroke is timed for the speed its push aims at (the target plus the
             # effort's share of the push margin), its least D for the target.
-            plan = stroke_for(p, target + effort * p.speed_margin_mps, self._hip_rate())
+            # Never for more than Froude 1 (sqrt(g L)): asked 2.0 m/s, strokes timed for
+            # 2.45 m/s fell within 5.3 s (seed 1000).
+            aim = min(target + effort * p.speed_margin_mps, self._froude_speed)
+            plan = stroke_for(p, aim, self._hip_rate())
             self._stroke_least = stroke_for(p, target).least
             self._set_stroke(plan)
             self.speed_loop.lever = effort_lever(p, self._stroke_least)
@@ -529,9 +532,13 @@ class DShapeGait:
             # the raw odometry swings within a stroke, at 0.2 m/s from -0.1 to 0.5 m/s
             # tick to tick, and turned the pushing skate by 0.4 rad in 5 ms; the hip yaw's
             # reaction turned the skater 10-20° off its heading (docs/gait.md).
+            # It aims the effort's share of the margin ahead, but never beyond Froude 1, as
+            # the strokes are timed (_phase): asked 2.0 m/s, a push aiming 0.45 m/s ahead
+            # at 1.2 m/s fell at 39.8 s (seed 1001).
             v = self.speed_loop.speed_mps
-            self._splay = push_splay(self._stroke_params, offset, v,
-                                     self._stroke_effort) * scale
+            margin = min(self._stroke_effort * p.speed_margin_mps,
+                         max(self._froude_speed - v, 0.0))
+            self._splay = push_splay(self._stroke_params, offset, v, 1.0, margin) * scale
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
