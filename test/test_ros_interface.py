@@ -4,7 +4,8 @@ The nodes' ROS interface as plain data (skate_ros.interface), and the README's t
 Without rclpy: the description is consistent (names unique, defaults in their ranges, QoS
 and types well formed, every gait and balance field a gait_node parameter), the launch
 parameters file names only declared parameters with the declared types, and README.md's
-tables are exactly what ``skate ros-interface --markdown`` prints. The launch tests check
+topic and service tables and docs/parameters.md's table of the nodes' parameters are exactly
+what ``skate ros-interface --update README.md`` writes. The launch tests check
 under ROS 2 that the running nodes show these topics and services.
 """
 
@@ -22,9 +23,19 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def test_readme_tables_are_generated_from_the_interface():
     readme = (ROOT / 'README.md').read_text(encoding='utf-8')
-    assert interface.readme_block(readme) == interface.markdown(), (
+    assert interface.readme_block(readme) == interface.topic_tables(), (
         "README.md's ROS tables differ from the nodes' interface: run "
         '`skate ros-interface --update README.md`')
+    assert interface.PARAMETERS_BEGIN not in readme
+
+
+def test_the_parameter_table_is_generated_into_docs_parameters_md():
+    page = (ROOT / 'docs' / 'parameters.md').read_text(encoding='utf-8')
+    assert interface.parameters_page(ROOT / 'README.md') == ROOT / 'docs' / 'parameters.md'
+    block = interface.readme_block(page, interface.PARAMETERS_BEGIN, interface.PARAMETERS_END)
+    assert block == interface.parameter_table(), (
+        "docs/parameters.md's table of the nodes' parameters differs from the interface: "
+        'run `skate ros-interface --update README.md`')
 
 
 def test_skate_ros_interface_prints_the_tables(capsys):
@@ -36,15 +47,35 @@ def test_skate_ros_interface_prints_the_tables(capsys):
         assert f'{node.name}: ' in out
 
 
-def test_update_rewrites_only_the_block(tmp_path):
+def test_update_rewrites_only_the_blocks(tmp_path):
     readme = tmp_path / 'README.md'
     readme.write_text(f'# x\n\nbefore\n\n{interface.BEGIN}\nold table\n{interface.END}\n\nafter\n')
+    page = tmp_path / 'docs' / 'parameters.md'
+    page.parent.mkdir()
+    page.write_text(f'# p\n\n{interface.PARAMETERS_BEGIN}\nold\n{interface.PARAMETERS_END}\nend\n')
     assert main(['ros-interface', '--update', str(readme)]) == 0
     text = readme.read_text()
     assert text.startswith('# x\n\nbefore\n\n') and text.endswith('\n\nafter\n')
-    assert interface.readme_block(text) == interface.markdown()
+    assert interface.readme_block(text) == interface.topic_tables()
+    assert '| node | parameter |' not in text
+    text = page.read_text()
+    assert text.startswith('# p\n\n') and text.endswith('\nend\n')
+    assert interface.readme_block(text, interface.PARAMETERS_BEGIN,
+                                  interface.PARAMETERS_END) == interface.parameter_table()
     with pytest.raises(ValueError, match='ros-interface:begin'):
         interface.readme_block('no block here')
+
+
+def test_update_writes_nothing_when_a_page_has_no_block(tmp_path, capsys):
+    readme = tmp_path / 'README.md'
+    readme.write_text(f'{interface.BEGIN}\nold\n{interface.END}\n')
+    assert main(['ros-interface', '--update', str(readme)]) == 2
+    assert 'parameters.md' in capsys.readouterr().err
+    (tmp_path / 'docs').mkdir()
+    (tmp_path / 'docs' / 'parameters.md').write_text('no block\n')
+    assert main(['ros-interface', '--update', str(readme)]) == 2
+    assert 'ros-parameters:begin' in capsys.readouterr().err
+    assert readme.read_text() == f'{interface.BEGIN}\nold\n{interface.END}\n'
 
 
 @pytest.mark.parametrize('node', interface.nodes(), ids=lambda n: n.name)

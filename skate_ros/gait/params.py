@@ -3,7 +3,7 @@ The gait's and the balance loop's parameters, read from ``config/skater.yaml``.
 
 Each parameter is declared once, here: its range, unit, group and one sentence of meaning
 sit in the field's metadata (:func:`knob`). ``GAIT_RANGES`` and ``BALANCE_RANGES`` (the
-checks, gait_node's ROS parameters, ``skate tune``'s search space and the README's table)
+checks, gait_node's ROS parameters, ``skate tune``'s search space and the nodes' parameter table)
 and :func:`describe` (docs/parameters.md, the YAML's comments) are generated from it.
 
 Lengths in m, times in s, angles in rad, rates in Hz. Each field is checked against its
