@@ -19,19 +19,29 @@ A section reads::
     | falls in 20 seeded 20 s runs (seeds 0-19) | 0 | 0 |
     <!-- /results:gait -->
 
-The README's figures table links to these sections (``bench/RESULTS.md#gait``).
+The README's figures table is made from this file: ``python3 bench/results.py --readme``
+rewrites it between :data:`README_BEGIN` and :data:`README_END`, from each section's key
+rows (:func:`key_rows`), with a link to the section (``bench/RESULTS.md#gait``) and its
+command. Run it after a benchmark has rewritten its section (test_bench_results checks
+that the README's table is what it would write).
 """
 
+import argparse
 from datetime import datetime, timezone
 from importlib.metadata import PackageNotFoundError, version
 import os
 from pathlib import Path
 import platform
 import re
-from typing import Any, Dict, List, Optional, Sequence
+import sys
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 #: The file the benchmarks write, beside this module.
 RESULTS_PATH = Path(__file__).resolve().parent / 'RESULTS.md'
+#: The README whose figures table is made from it.
+README_PATH = Path(__file__).resolve().parent.parent / 'README.md'
+README_BEGIN = '<!-- figures:begin -->'
+README_END = '<!-- figures:end -->'
 
 HEADER = """# Benchmark results
 
@@ -173,3 +183,113 @@ def report(section: str, rows: List[Dict[str, Any]], argv: Sequence[str],
         script = Path(argv[0]).name
         command = (f'python3 bench/{script} ' + ' '.join(argv[1:])).strip()
         print(f'wrote {record(section, rows, command)}')
+
+
+# -- the README's figures table --------------------------------------------------------------
+def _cells(line: str) -> List[str]:
+    """Return a Markdown table row's cells, stripped, escaped '|' kept as they are."""
+    return [c.strip() for c in re.split(r'(?<!\\)\|', line.strip()[1:-1])]
+
+
+def parse_section(text: str) -> Tuple[str, List[Dict[str, str]]]:
+    """
+    Return one section's command and its table's rows (column name to cell text).
+
+    :param text: the section, as :func:`sections` gives it.
+    :raises ValueError: a section without a command or a table.
+    """
+    command = re.search(r'^    (\S.*)$', text, re.M)
+    lines = [line for line in text.splitlines() if line.startswith('|')]
+    if command is None or len(lines) < 3 or not lines[1].startswith('|---'):
+        raise ValueError(f'not a results section: {text.splitlines()[:2]}')
+    columns = _cells(lines[0])
+    rows = [dict(zip(columns, _cells(line))) for line in lines[2:]]
+    return command.group(1).strip(), rows
+
+
+def key_rows(rows: Sequence[Dict[str, str]]) -> List[Tuple[str, str, str]]:
+    """
+    Return the rows the README shows, as (what, measured, goal): the first, and every goal.
+
+    The first row is the section's headline; after it come the rows whose goal is not
+    '-'. A table without the what/measured/goal columns (a comparison such as the attitude
+    filters') shows its first row: its first cell as what, the others as measured.
+    """
+    shown = []
+    for k, row in enumerate(rows):
+        if {'what', 'measured'} <= set(row):
+            what, measured, goal = row['what'], row['measured'], row.get('goal', '-')
+        else:
+            first, *others = list(row)
+            what = f'{first}: {row[first]}'
+            measured = '; '.join(f'{c}: {row[c]}' for c in others)
+            goal = '-'
+        if k == 0 or goal not in ('-', ''):
+            shown.append((what, measured, goal or '-'))
+    return shown
+
+
+def readme_figures(text: str) -> str:
+    """
+    Return the README's figures table made from a results file's ``text``.
+
+    One row per key row (:func:`key_rows`) of each section, the sections in name order, so
+    the same file always gives the same bytes whatever order the benchmarks ran in.
+    """
+    lines = ['<!-- generated from bench/RESULTS.md by `python3 bench/results.py --readme`: '
+             'run a benchmark, then that; do not edit this table -->',
+             '| what | measured | goal | section: command |', '|---|---|---|---|']
+    found = sections(text)
+    if not found:
+        raise ValueError('the results file has no sections')
+    for name in sorted(found):
+        command, rows = parse_section(found[name])
+        for what, measured, goal in key_rows(rows):
+            lines.append(f'| {what} | {measured} | {goal} | '
+                         f'[{name}](bench/RESULTS.md#{name}): `{command}` |')
+    return '\n'.join(lines) + '\n'
+
+
+def readme_block(readme: str) -> str:
+    """Return what ``readme`` holds between :data:`README_BEGIN` and :data:`README_END`."""
+    try:
+        _, rest = readme.split(README_BEGIN + '\n', 1)
+        block, _ = rest.split(README_END, 1)
+    except ValueError:
+        raise ValueError(f'the README has no {README_BEGIN} ... {README_END} block') from None
+    return block
+
+
+def update_readme(readme: Optional[Path] = None, results: Optional[Path] = None) -> Path:
+    """Rewrite the README's figures table from the results file; return the README's path."""
+    readme = Path(readme) if readme is not None else README_PATH
+    results = Path(results) if results is not None else RESULTS_PATH
+    text = readme.read_text(encoding='utf-8')
+    old = README_BEGIN + '\n' + readme_block(text) + README_END
+    new = README_BEGIN + '\n' + readme_figures(results.read_text(encoding='utf-8')) + README_END
+    readme.write_text(text.replace(old, new, 1), encoding='utf-8')
+    return readme
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``python3 bench/results.py --readme [README]``: rewrite the README's figures table."""
+    ap = argparse.ArgumentParser(description="bench/RESULTS.md's tools: the README's figures")
+    ap.add_argument('--readme', nargs='?', const=str(README_PATH), default=None,
+                    metavar='README', help='rewrite the figures table of this README '
+                    '(default the repository one) from bench/RESULTS.md')
+    ap.add_argument('--results', default=str(RESULTS_PATH), metavar='FILE',
+                    help='the results file (default bench/RESULTS.md)')
+    args = ap.parse_args(argv)
+    if args.readme is None:
+        print(readme_figures(Path(args.results).read_text(encoding='utf-8')), end='')
+        return 0
+    try:
+        print(f'wrote {update_readme(Path(args.readme), Path(args.results))}')
+    except (OSError, ValueError) as err:
+        print(f'results.py: error: {err}', file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

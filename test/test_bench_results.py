@@ -96,3 +96,53 @@ def test_the_repository_results_file_is_in_this_format():
         assert re.search(stamp, text, re.M), name
         assert re.search(r'^    python3 bench/\S+\.py', text, re.M), name
         assert re.search(r'^\|---', text, re.M), name
+
+
+def test_key_rows_are_the_headline_and_every_row_with_a_goal(tmp_path):
+    """The first row, then each row whose goal is not '-'; a table of its own kind: row 1."""
+    path = tmp_path / 'RESULTS.md'
+    results.record('gait', [{'what': 'top speed', 'measured': 1.04, 'goal': None},
+                            {'what': 'falls', 'measured': 0, 'goal': 'no fall'},
+                            {'what': 'cost', 'measured': 0.1, 'goal': None},
+                            {'what': 'a | b', 'measured': 'x', 'goal': '>= 1'}],
+                   'python3 bench/bench_gait.py', path, WHEN, 'm')
+    results.record('attitude', [{'filter': 'one', 'rms': 0.07}, {'filter': 'two', 'rms': 1}],
+                   'python3 bench/bench_attitude.py', path, WHEN, 'm')
+    command, rows = results.parse_section(results.sections(path.read_text())['gait'])
+    assert command == 'python3 bench/bench_gait.py'
+    assert results.key_rows(rows) == [('top speed', '1.04', '-'), ('falls', '0', 'no fall'),
+                                      ('a \\| b', 'x', '>= 1')]
+    table = results.readme_figures(path.read_text()).splitlines()
+    assert table[1:] == [
+        '| what | measured | goal | section: command |', '|---|---|---|---|',
+        '| filter: one | rms: 0.07 | - | [attitude](bench/RESULTS.md#attitude): '
+        '`python3 bench/bench_attitude.py` |',
+        '| top speed | 1.04 | - | [gait](bench/RESULTS.md#gait): `python3 bench/bench_gait.py` |',
+        '| falls | 0 | no fall | [gait](bench/RESULTS.md#gait): `python3 bench/bench_gait.py` |',
+        '| a \\| b | x | >= 1 | [gait](bench/RESULTS.md#gait): `python3 bench/bench_gait.py` |']
+
+
+def test_the_readme_table_does_not_depend_on_the_order_the_benchmarks_ran_in(tmp_path):
+    """Same sections, either order in the file: the same bytes."""
+    one, two = tmp_path / 'one.md', tmp_path / 'two.md'
+    for path, names in ((one, ('world', 'gait')), (two, ('gait', 'world'))):
+        for name in names:
+            results.record(name, ROWS, f'python3 bench/bench_{name}.py', path, WHEN, 'm')
+    assert one.read_text() != two.read_text()
+    assert results.readme_figures(one.read_text()) == results.readme_figures(two.read_text())
+
+
+def test_readme_mode_rewrites_only_the_figures_block(tmp_path, capsys):
+    """``results.py --readme README``: the block between the markers, nothing else."""
+    path, readme = tmp_path / 'RESULTS.md', tmp_path / 'README.md'
+    results.record('gait', ROWS, 'python3 bench/bench_gait.py', path, WHEN, 'm')
+    readme.write_text(f'# x\n\n{results.README_BEGIN}\nold\n{results.README_END}\n\nafter\n')
+    assert results.main(['--readme', str(readme), '--results', str(path)]) == 0
+    text = readme.read_text()
+    assert text.startswith('# x\n\n') and text.endswith('\n\nafter\n')
+    assert results.readme_block(text) == results.readme_figures(path.read_text())
+    assert results.main(['--readme', str(readme), '--results', str(path)]) == 0
+    assert readme.read_text() == text
+    readme.write_text('no block\n')
+    assert results.main(['--readme', str(readme), '--results', str(path)]) == 2
+    assert 'figures:begin' in capsys.readouterr().err
