@@ -8,7 +8,7 @@ above). Each takes the columns ``skate_ros.runner`` records (``time_s``, ``vx_mp
 at each sample (``target_speed_mps``, ``target_yaw_rate_radps``), so a run written to CSV
 gives the same numbers as the run itself.
 
-The definitions (README, ``skate run --json``):
+The definitions (docs/usage.md, ``skate run --json``):
 
 - *heading*: the torso's x axis in the ground plane, unwrapped over the run.
 - *forward speed*: the torso's horizontal velocity along its heading [m/s].
