@@ -146,3 +146,14 @@ def test_readme_mode_rewrites_only_the_figures_block(tmp_path, capsys):
     readme.write_text('no block\n')
     assert results.main(['--readme', str(readme), '--results', str(path)]) == 2
     assert 'figures:begin' in capsys.readouterr().err
+
+
+def test_the_readme_figures_table_is_today_s_results_file():
+    """README.md's figures are what ``results.py --readme`` writes from bench/RESULTS.md."""
+    text = results.RESULTS_PATH.read_text(encoding='utf-8')
+    readme = results.README_PATH.read_text(encoding='utf-8')
+    assert results.readme_block(readme) == results.readme_figures(text), (
+        "README.md's figures table is not bench/RESULTS.md's: run "
+        '`python3 bench/results.py --readme`')
+    for name in results.sections(text):
+        assert f'](bench/RESULTS.md#{name}):' in results.readme_block(readme), name

@@ -46,7 +46,8 @@ def test_readme_figures_come_from_bench_results():
     readme = (ROOT / 'README.md').read_text(encoding='utf-8')
     table = readme.split('## Figures', 1)[1].split('\n## ', 1)[0]
     results = (ROOT / 'bench' / 'RESULTS.md').read_text(encoding='utf-8')
-    commands = re.findall(r'^\| [^|]+ \| `(python3 bench/[^`]+)`', table, re.M)
+    commands = re.findall(r'\(bench/RESULTS\.md#[a-z0-9_-]+\): `(python3 bench/[^`]+)` \|$',
+                          table, re.M)
     assert len(commands) >= 3
     for command in commands:
         assert f'    {command}' in results, command
