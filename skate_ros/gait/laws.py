@@ -23,7 +23,9 @@ the URDF (the hip roll's velocity limit).
   Froude number, as before, left the top speed at about 1.04 m/s on the flat: the
   strokes could not quicken, and a smaller margin turned the skate out further but
   pushed less. Aimed at the target plus a constant 0.45 m/s the skater holds 1.3 m/s on
-  the flat nominal world (Froude 0.69).
+  the flat nominal world (Froude 0.69). Neither the strokes nor the push aim beyond
+  Froude 1, sqrt(g L) (1.57 m/s for the 0.25 m leg; DShapeGait): asked for 2.0 m/s the
+  skater then holds its top speed, 1.25-1.36 m/s, where uncapped it fell.
 * **The speed loop's lever** (:func:`effort_lever`): the effort sizes the D between the
   least D and the full one and sets the push's margin; where the least D is the full D
   only the margin is left, a lever about half as strong (measured near 1 m/s: about
