@@ -243,9 +243,9 @@ def test_the_push_aims_the_margin_ahead_and_the_stroke_is_timed_for_that_speed()
     """
     The splay asks for the measured speed plus effort x speed_margin_mps, at every speed.
 
-    The stroke that starts is timed for the target plus the same effort x margin: at an
-    effort of 1 the strokes are shorter than at 0 (above the design speed), and the least
-    D stays the target's.
+    The stroke that starts is timed for the measured (low-passed) speed plus the same
+    effort x margin: at 1.0 m/s, an effort of 1 makes the strokes shorter than one of 0,
+    and the least D stays the target's.
     """
     robot = load_robot()
     gait = DShapeGait(robot)
@@ -262,8 +262,9 @@ def test_the_push_aims_the_margin_ahead_and_the_stroke_is_timed_for_that_speed()
     for effort in (0.0, 1.0):
         gait.reset()
         gait.speed_loop.effort = effort
+        gait.speed_loop.speed_mps = 1.0
         gait.target_speed_mps = 1.0
-        gait._phase(0.0, 0.0)
+        gait._phase(0.0, 1.0)
         periods[effort] = gait._stroke_params.stroke_period_s
         assert periods[effort] == pytest.approx(
             stroke_for(params, 1.0 + effort * m0, rate).period_s)
@@ -341,17 +342,16 @@ def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
     """
     A target changed mid-stroke changes the period from the next stroke on, with no jump.
 
-    Asked for 0.3 m/s (0.3 m/s plus the margin is below the design speed: the longest
-    stroke, 0.7 s, at any effort), then for
+    Rolling at 0.5 m/s, asked for 0.3 m/s (the effort falls to 0: the longest stroke,
+    0.7 s), then for
     1.0 m/s at 1.0 s, in the second stroke (0.7-1.4 s): that stroke keeps its 0.7 s; the
-    next ones last what the law gave at their start (laws.stroke_for, for the target plus
-    the effort's margin), each shorter than the longest.
+    next ones last what the law gave at their start (laws.stroke_for, for the measured
+    speed plus the effort's margin), each shorter than the longest.
     """
     gait = DShapeGait(load_robot())
     p = gait.params
     gait.reset()
     gait.target_speed_mps = 0.3
-    assert 0.3 + p.speed_margin_mps < design_speed_mps(p)
     starts, periods, last = [], [], None
     for k in range(int(round(2.65 / gait.dt))):
         t = k * gait.dt

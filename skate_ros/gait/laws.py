@@ -6,8 +6,8 @@ the URDF (the hip roll's velocity limit).
 
 * **The stroke** (:func:`stroke_for`): a skate pushed out at u while the body rolls at v
   is toed out by about atan(u / v). Each stroke's period T and least D size s are chosen
-  at its start so that, at the speed the stroke aims at, the mean outward push speed
-  u = s · push_width / (ground_fraction · T) is tan(``push_splay_rad``) times that speed:
+  at its start so that, at the speed the stroke aims at, the mean outward push speed u =
+  s · push_width / (ground_fraction · T) is tan(``push_splay_rad``) times that speed:
   the longest stroke (``stroke_period_s``) with the D grown in proportion to the target
   below the design speed v* = push_width / (ground_fraction · stroke_period_s ·
   tan(push_splay_rad)); the full D pushed out faster above it. The air return shortens
@@ -15,17 +15,18 @@ the URDF (the hip roll's velocity limit).
   (:func:`shortest_air_s`: the returning foot's peak speed at most the hip roll's
   velocity limit times the hip's height); from there on the push alone shortens, and the
   ground fraction falls. The least D is never below ``effort_min_scale``. The speed a
-  stroke aims at is the target plus the speed loop's effort times the push's margin: an
-  effort of 1 quickens the strokes as well as turning the skate out further.
+  stroke aims at is the measured speed plus the speed loop's effort times the push's
+  margin, as the push aims: an effort of 1 quickens the strokes as well as turning the
+  skate out further.
 * **The push's margin**: at full effort the push aims ``speed_margin_mps`` above the
   measured speed, at every speed (:func:`skate_ros.gait.paths.push_splay`), and the
-  stroke is timed for the target plus that margin (above). A margin that fell with the
-  Froude number, as before, left the top speed at about 1.04 m/s on the flat: the
-  strokes could not quicken, and a smaller margin turned the skate out further but
-  pushed less. Aimed at the target plus a constant 0.45 m/s the skater holds 1.3 m/s on
-  the flat nominal world (Froude 0.69). Neither the strokes nor the push aim beyond
-  Froude 1, sqrt(g L) (1.57 m/s for the 0.25 m leg; DShapeGait): asked for 2.0 m/s the
-  skater then holds its top speed, 1.25-1.36 m/s, where uncapped it fell.
+  stroke is timed for the same speed (above). A margin that fell with the Froude number,
+  as before, left the top speed at about 1.04 m/s on the flat: the strokes could not
+  quicken, and a smaller margin turned the skate out further but pushed less. Aimed a
+  constant 0.45 m/s ahead, the skater holds 1.3 m/s on the flat nominal world (Froude
+  0.69). Neither the strokes nor the push aim beyond Froude 1, sqrt(g L) (1.57 m/s for
+  the 0.25 m leg; DShapeGait): asked for 2.0 m/s the skater then holds its top speed,
+  1.25-1.36 m/s, where uncapped it fell.
 * **The speed loop's lever** (:func:`effort_lever`): the effort sizes the D between the
   least D and the full one and sets the push's margin; where the least D is the full D
   only the margin is left, a lever about half as strong (measured near 1 m/s: about

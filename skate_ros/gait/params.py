@@ -69,7 +69,7 @@ class GaitParams:
                                 'largest toe-out of the pushing skate (at low speed)')
     speed_margin_mps: float = knob(0.0, 5.0, 'm/s', 'push',
                                    'speed the push aims above the measured at full effort; '
-                                   'the stroke is timed for the target plus this')
+                                   'the stroke is timed for the speed it aims at')
     com_inside_m: float = knob(-0.1, 0.1, 'm', 'push',
                                "CoM inside the stance skate's line when the other lifts")
     # -- speed loop -----------------------------------------------------------------------

@@ -336,11 +336,15 @@ class DShapeGait:
                 # the skater strokes on, at the least D and a push that keeps pace.
                 effort = max(effort, TURN_EFFORT)
             self._stroke_effort = effort
-            # The stroke is timed for the speed its push aims at (the target plus the
-            # effort's share of the push margin), its least D for the target.
-            # Never for more than Froude 1 (sqrt(g L)): asked 2.0 m/s, strokes timed for
-            # 2.45 m/s fell within 5.3 s (seed 1000).
-            aim = min(target + effort * p.speed_margin_mps, self._froude_speed)
+            # The stroke is timed for the speed its push aims at (the measured speed plus
+            # the effort's share of the margin, as the splay aims: _place_feet), its least
+            # D for the target. Timed for the target plus that share instead, a skater held
+            # back uphill took strokes as short as at 1.45 m/s while rolling at 0.1-0.5 m/s:
+            # 15 of 20 nominal worlds held 0.95 m/s and 1 of 20 wide ones fell (seeds
+            # 1000-1019), against 16 of 20 and none. Never for more than Froude 1
+            # (sqrt(g L)): asked 2.0 m/s, strokes timed for 2.45 m/s fell within 5.3 s.
+            aim = min(self.speed_loop.speed_mps + effort * p.speed_margin_mps,
+                      self._froude_speed)
             plan = stroke_for(p, aim, self._hip_rate())
             self._stroke_least = stroke_for(p, target).least
             self._set_stroke(plan)
