@@ -1,9 +1,10 @@
 """
 Endurance: seeded 60 s runs from rest at the default settings do not fall.
 
-Real runs (pybullet, free torso), about 15 s of CPU each; they run in CI (its time
-allows). ``python3 bench/bench_gait.py --seeds 20 --duration 60 --jobs 2 --impulses``
-measures the same over 20 seeds (bench/RESULTS.md, section gait-60s).
+The seeds are from 1000 up: no tuning used them. Real runs (pybullet, free torso), about
+15 s of CPU each; they run in CI (its time allows).
+``python3 bench/bench_gait.py --seeds 20 --duration 60 --jobs 2 --impulses`` measures
+the same over 20 seeds (bench/RESULTS.md, section gait-60s).
 """
 
 import pytest
@@ -11,7 +12,7 @@ import pytest
 from skate_ros.runner import run_skating, RunOptions
 
 
-@pytest.mark.parametrize('seed', [3, 11, 17])
+@pytest.mark.parametrize('seed', [1003, 1011, 1017])
 def test_a_seeded_minute_of_skating_does_not_fall(seed):
     """A minute from rest at the default target: no fall, the speed held, the return lifted."""
     summary, _ = run_skating(RunOptions(duration_s=60.0, seed=seed))

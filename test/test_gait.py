@@ -247,8 +247,8 @@ def test_unreachable_foot_path_is_refused(robot, params):
 
 
 def test_ten_second_run_skates_forward_with_a_lifted_return():
-    """A floor of behaviour reached today (seed 0, no perturbation)."""
-    summary, record = run_skating(RunOptions(duration_s=10.0, seed=0))
+    """A floor of behaviour, on a seed no tuning used (1000)."""
+    summary, record = run_skating(RunOptions(duration_s=10.0, seed=1000))
     assert not summary['fell']
     assert summary['distance_m'] > 1.0
     assert summary['air_fraction'] >= 0.1
@@ -262,7 +262,7 @@ def test_ten_second_run_skates_forward_with_a_lifted_return():
     assert steps == {1, 2, 3, 4, 5, 6}
 
 
-@pytest.mark.parametrize('seed', range(3))
+@pytest.mark.parametrize('seed', [1000, 1001, 1002])
 def test_from_rest_the_pushing_skate_turns_out_smoothly_and_the_skater_starts_straight(seed):
     """
     From rest the splay moves at most 0.03 rad a tick on the floor; the heading stays 15°.
@@ -270,7 +270,8 @@ def test_from_rest_the_pushing_skate_turns_out_smoothly_and_the_skater_starts_st
     The splay is set from the skater's speed. Fed the raw wheel odometry, which swings
     within a stroke (at 0.2 m/s from -0.1 to 0.5 m/s tick to tick), it jumped by up to
     0.37 rad in one 5 ms tick, and the hip yaw's reaction turned the skater up to 20° off
-    its heading in the first 6 s (seeds 0-2; 0.009 rad and 8.6-11.3° since).
+    its heading in the first 6 s (seeds 0-2; 0.009 rad and 8.6-11.3° since). Checked on
+    seeds no tuning used (1000-1002).
     """
     run = SkateRun(RunOptions(duration_s=6.0, seed=seed))
     try:
@@ -291,14 +292,13 @@ def test_from_rest_the_pushing_skate_turns_out_smoothly_and_the_skater_starts_st
     assert np.degrees(np.max(np.abs(yaws))) < 15.0
 
 
-@pytest.mark.parametrize('seed', range(1, 7))
+@pytest.mark.parametrize('seed', range(1001, 1007))
 def test_ten_second_run_reaches_the_goal(seed):
     """
     10 s from rest, a seeded twist of the torso: no fall, 0.2 m/s mean, air fraction 0.1.
 
-    Every seed of 1-6 must (issue 3's goal). The benchmark ``python3 bench/bench_gait.py
-    --seeds 20`` measures falls over 20 s on seeds 0-19 (bench/RESULTS.md), which these
-    runs' first 10 s are.
+    Every seed of 1001-1006 must (issue 3's goal, on seeds no tuning used). The benchmark
+    ``python3 bench/bench_gait.py --seeds 20`` measures falls over 20 s (bench/RESULTS.md).
     """
     summary, _ = run_skating(RunOptions(duration_s=10.0, seed=seed))
     assert not summary['fell'], f'seed {seed} fell at {summary["fell_at_s"]} s'

@@ -29,7 +29,7 @@ def last_window_speed(record, window_s: float) -> float:
 
 def test_speed_0_4_is_held_over_the_last_10_s():
     """Asked for 0.4 m/s, a 30 s run from rest holds 0.36-0.44 m/s over its last 10 s."""
-    summary, record = run_skating(RunOptions(duration_s=30.0, seed=1, target_speed_mps=0.4))
+    summary, record = run_skating(RunOptions(duration_s=30.0, seed=1001, target_speed_mps=0.4))
     assert not summary['fell']
     assert summary['target_speed_mps'] == 0.4
     assert 0.36 <= last_window_speed(record, 10.0) <= 0.44
@@ -40,20 +40,20 @@ def test_speed_0_4_is_held_over_the_last_10_s():
 
 def test_speed_0_2_is_held_over_the_last_10_s():
     """
-    Asked for 0.2 m/s, seed 0 holds 0.18-0.22 m/s over the last 10 s of 30 s.
+    Asked for 0.2 m/s, seed 1000 holds 0.18-0.22 m/s over the last 10 s of 30 s.
 
     With the least stroke at half size (effort_min_scale 0.5) it held 0.225 m/s: even the
     least stroke gave more than a glide takes off (0.210 since, at 0.4).
     """
-    summary, record = run_skating(RunOptions(duration_s=30.0, seed=0, target_speed_mps=0.2))
+    summary, record = run_skating(RunOptions(duration_s=30.0, seed=1000, target_speed_mps=0.2))
     assert not summary['fell']
     assert 0.18 <= last_window_speed(record, 10.0) <= 0.22
 
 
 @pytest.fixture(scope='module')
 def default_30s():
-    """Run 30 s from rest at the default settings, seed 0; return the summary and record."""
-    return run_skating(RunOptions(duration_s=30.0, seed=0))
+    """Run 30 s from rest at the default settings, seed 1000; return the summary and record."""
+    return run_skating(RunOptions(duration_s=30.0, seed=1000))
 
 
 def test_thirty_seconds_at_the_default_settings_reach_0_8_mps(default_30s):
@@ -91,13 +91,14 @@ def test_at_the_default_target_the_speed_settles_and_does_not_swing(default_30s)
     assert summary['sustained_speed_mps'] >= 0.99
 
 
-@pytest.mark.parametrize('seed', [0, 17])
+@pytest.mark.parametrize('seed', [1000, 17])
 def test_thirty_seconds_asked_for_0_8_mps(seed):
     """
     Asked for 0.8 m/s (full-size strokes), a seeded 30 s run holds it: no fall, lifted return.
 
     Seed 17 fell at 27.5 s before a push waited for the stationary skate's load
-    (balance.push_hold_share, docs/balance.md). The floor is the target less 10 %.
+    (balance.push_hold_share, docs/balance.md): kept as that fix's regression case; 1000 is
+    a seed no tuning used. The floor is the target less 10 %.
     """
     summary, _ = run_skating(RunOptions(duration_s=30.0, seed=seed, target_speed_mps=0.8))
     assert not summary['fell'], f'fell at {summary["fell_at_s"]} s'
@@ -130,7 +131,7 @@ def test_the_least_stroke_grows_with_the_target_without_a_step():
 
 def test_above_the_target_it_glides():
     """Asked for 0.2 m/s, it does not run away: a 20 s run stays well below the default's."""
-    slow, rec_slow = run_skating(RunOptions(duration_s=20.0, seed=2, target_speed_mps=0.2))
+    slow, rec_slow = run_skating(RunOptions(duration_s=20.0, seed=1002, target_speed_mps=0.2))
     assert not slow['fell']
     assert last_window_speed(rec_slow, 5.0) < 0.3
 
@@ -160,7 +161,7 @@ def test_asked_to_stop_it_glides_to_a_stop_standing():
     """At 0.5 m/s, asked for 0, it is below 0.05 m/s within 6 s and has not fallen."""
     from skate_ros.gait.params import with_changes
     from skate_ros.runner import SkateRun
-    run = SkateRun(RunOptions(duration_s=22.0, seed=2, target_speed_mps=0.5))
+    run = SkateRun(RunOptions(duration_s=22.0, seed=1002, target_speed_mps=0.5))
     try:
         run.start()
         world, gait = run.world, run.gait

@@ -16,7 +16,7 @@ def robot():
     return load_robot()
 
 
-@pytest.mark.parametrize('rate, seed', [(0.3, 1), (-0.3, 2)])
+@pytest.mark.parametrize('rate, seed', [(0.3, 1001), (-0.3, 1002)])
 def test_a_yaw_rate_turns_the_skater_that_way_without_a_fall(rate, seed):
     # From rest at the default speed, asked for 0.3 rad/s from the start: the turn is
     # taken in once the strokes are full-size (from start_ramp_s, 2 s); it must turn at
@@ -31,7 +31,7 @@ def test_a_yaw_rate_turns_the_skater_that_way_without_a_fall(rate, seed):
 
 
 def test_without_a_yaw_rate_the_heading_holds():
-    summary, _ = run_skating(RunOptions(duration_s=12.0, seed=1, target_speed_mps=0.4))
+    summary, _ = run_skating(RunOptions(duration_s=12.0, seed=1001, target_speed_mps=0.4))
     assert not summary['fell']
     assert abs(summary['heading_change_deg']) <= 20.0, summary['heading_change_deg']
 
@@ -87,7 +87,7 @@ def test_a_turn_that_ends_is_completed_and_the_new_heading_held():
     # Asked for 0.3 rad/s from 8 s to 11 s (0.9 rad, 52°): the skater turns slower than
     # that, then catches up with the heading it was asked for and holds it. Times of the
     # gait's clock (its strokes start after the IMU's calibration, standing).
-    run = SkateRun(RunOptions(duration_s=20.0 + START_S, seed=1))
+    run = SkateRun(RunOptions(duration_s=20.0 + START_S, seed=1001))
     try:
         run.start()
         times, headings = [], []
