@@ -97,14 +97,22 @@ def test_each_scenario_has_its_default_duration(scenario, given, duration):
     assert check_run_arguments(args) == pytest.approx(duration)
 
 
-def test_a_yaw_rate_run_reports_its_targets_and_gives_them_to_the_gait(capsys):
-    """The summary carries the targets and the new keys; the gait holds the yaw rate."""
+def test_a_yaw_rate_run_reports_its_targets_and_gives_them_to_the_gait(capsys, tmp_path):
+    """
+    The summary carries the targets and the torso's turn; the gait holds the yaw rate.
+
+    heading_change_deg is the torso's yaw at the last sample less at the first, as run.csv's
+    quaternions give it; a 2 s run turns too little (< 20°) for a turn radius.
+    """
     assert main(['run', '--duration', '2', '--speed', '0.3', '--yaw-rate', '-0.2',
-                 '--json']) == 0
+                 '--json', '--out', str(tmp_path), '--no-plots', '--no-mcap']) == 0
     s = json.loads(capsys.readouterr().out)
     assert s['target_speed_mps'] == 0.3 and s['target_yaw_rate_radps'] == -0.2
-    for key in ('heading_change_deg', 'turn_radius_m', 'stopped_at_s', 'end_error_m'):
-        assert key in s, key
+    c = read_run_csv(tmp_path / 'run.csv')
+    yaw = np.unwrap(np.arctan2(2.0 * (c['qw'] * c['qz'] + c['qx'] * c['qy']),
+                               1.0 - 2.0 * (c['qy'] ** 2 + c['qz'] ** 2)))
+    assert s['heading_change_deg'] == pytest.approx(np.degrees(yaw[-1] - yaw[0]), abs=0.01)
+    assert abs(s['heading_change_deg']) < 20.0 and s['turn_radius_m'] is None
     assert s['end_error_m'] is None and s['stopped_at_s'] is None
     run = SkateRun(RunOptions(duration_s=1.0, target_yaw_rate_radps=0.25))
     try:
