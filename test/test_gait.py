@@ -187,7 +187,9 @@ def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
     Return each full stroke's length [s] of a gait fed standing readouts.
 
     In mid-push (0.3-0.85 of the ground phase, by the last command) the stationary skate
-    carries ``stationary_share`` of the 43 N; elsewhere the two share it evenly.
+    carries ``stationary_share`` of the 43 N; elsewhere the two share it evenly. The
+    odometry reads 0.3 m/s, so that a stroke aims (0.3 m/s plus at most the margin) below
+    the design speed and lasts the longest period, stroke_period_s (laws.stroke_for).
     """
     imu, joints, _ = standing_inputs
     base = DShapeGait(robot)
@@ -201,7 +203,7 @@ def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
         if cmd is not None and not cmd.phase.in_air and 0.3 < cmd.phase.ground_phase < 0.85:
             forces = {cmd.phase.stationary: 43.0 * stationary_share,
                       cmd.phase.pushing: 43.0 * (1.0 - stationary_share)}
-        new = gait.command(t, imu, joints, forces, 0.5)
+        new = gait.command(t, imu, joints, forces, 0.3)
         if cmd is not None and new.phase.stroke != cmd.phase.stroke:
             starts.append(t)
         cmd = new
