@@ -310,14 +310,27 @@ class Eq17Monitor:
         self._evaluate_kept()
         return np.array(self._steps, dtype=int)
 
-    def summary(self) -> dict:
+    def summary(self, last_s: Optional[float] = None) -> dict:
         """
         Return the run's comparison of the models with the CoM's acceleration.
 
         See :func:`skate_ros.eq17_compare.compare`: per tick, over 0.1 s means and per
         stroke, each model against the true CoM's ÿ and against the sensed estimate.
+
+        :param last_s: compare only the last this many seconds of samples [s] (the first
+            of them skipped as compare skips a run's start); None: the whole run. A live
+            monitor's periodic report uses a window: over the whole run its cost grows with
+            the run (at 500 Hz in one process, the period of /joint_states' jitter grew
+            from 0.35 to 1.29 ms over 100 s as the report took longer).
         """
-        return compare(self.history, self.steps, self.dt, self.consts)
+        if last_s is None:
+            return compare(self.history, self.steps, self.dt, self.consts)
+        self._evaluate_kept()
+        n = max(1, int(round(last_s / self.dt)))
+        # Copies of the tails: a view would hold the arrays' buffers and stop them growing.
+        inputs = {k: np.array(v[-n:], dtype=float) for k, v in self._inputs.items()}
+        steps = np.array(self._steps[-n:], dtype=int)
+        return compare(_model_terms(self.consts, inputs), steps, self.dt, self.consts)
 
 
 INPUTS = ('F_p', 'alpha', 'beta', 'theta_ddot', 'F_p_travel', 'N_s', 'F_stationary_travel',

@@ -33,6 +33,7 @@ import re
 import numpy as np
 import pytest
 
+from skate_ros.eq17_compare import compare
 from skate_ros.gait.params import gait_params
 from skate_ros.gait.phase import GaitPhase, phase_at
 from skate_ros.monitor import Eq17Monitor
@@ -598,3 +599,29 @@ def test_kept_readouts_give_the_terms_estimating_each_sample_gives():
         terms = monitor.update(phase, torso, joints, feet, imu, com)
         for key in after:
             assert terms[key] == pytest.approx(after[key], rel=1e-9, abs=1e-9, nan_ok=True)
+
+
+def test_a_windowed_summary_compares_only_the_last_samples():
+    """
+    summary(last_s) is the comparison of the last last_s seconds of samples alone.
+
+    The live monitor reports over a window (monitor_node's /diagnostics), so that its cost
+    does not grow with the run: the same as comparing the tail of the whole history.
+    """
+    run = SkateRun(RunOptions(duration_s=12.0, seed=1000))
+    try:
+        run.start()
+        while run.tick():
+            pass
+        monitor = run.monitor
+        n = int(round(8.0 / monitor.dt))
+        tail = {k: v[-n:] for k, v in monitor.history.items()}
+        expected = compare(tail, monitor.steps[-n:], monitor.dt, monitor.consts)
+        got = monitor.summary(last_s=8.0)
+        whole = monitor.summary()
+    finally:
+        run.close()
+    assert got['samples'] == n - int(round(4.0 / monitor.dt)) == expected['samples']
+    for model in ('paper', 'consistent', 'sensed'):
+        assert got[model]['tick'] == pytest.approx(expected[model]['tick'], nan_ok=True)
+    assert whole['samples'] > got['samples']

@@ -21,6 +21,7 @@ import math
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 from rclpy.node import Node
+from skate_ros.eq17_compare import SKIP_S
 from skate_ros.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
                                  MONITOR_NODE, TRUTH, TRUTH_COM)
 from skate_ros.lockstep import PeriodGate
@@ -34,6 +35,10 @@ from skate_ros.readouts import quat_to_matrix
 from skate_ros.robot import SIDES
 from skate_ros.sample import SensorSample
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+
+#: The span [s] of samples its /diagnostics compares (the first SKIP_S of it skipped): a
+#: window, so that the report's cost does not grow with the run (Eq17Monitor.summary).
+DIAGNOSTICS_WINDOW_S = 15.0
 
 
 class MonitorNode(Node):
@@ -138,10 +143,11 @@ class MonitorNode(Node):
         self.pub_terms.publish(self.terms)
 
     def _publish_diagnostics(self) -> None:
-        s = self.monitor.summary()
+        s = self.monitor.summary(last_s=DIAGNOSTICS_WINDOW_S)
         status = DiagnosticStatus(name='skate_ros: eq17 monitor', hardware_id='model')
         status.level = DiagnosticStatus.OK
-        status.message = "models against the centre of mass's acceleration, per tick"
+        status.message = ("models against the centre of mass's acceleration, per tick, over "
+                          f'the last {DIAGNOSTICS_WINDOW_S - SKIP_S:g} s of samples')
 
         def fmt(v):
             return 'nan' if v is None else f'{v:.4g}'
