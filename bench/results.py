@@ -36,6 +36,11 @@ import re
 import sys
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
+# The page blocks' reader and writer are the ROS interface tables' (skate ros-interface).
+from skate_ros.interface import readme_block as page_block  # noqa: E402, I100
+from skate_ros.interface import with_tables as with_block  # noqa: E402
+
 #: The file the benchmarks write, beside this module.
 RESULTS_PATH = Path(__file__).resolve().parent / 'RESULTS.md'
 #: The README whose figures table is made from it.
@@ -252,12 +257,7 @@ def readme_figures(text: str) -> str:
 
 def readme_block(readme: str) -> str:
     """Return what ``readme`` holds between :data:`README_BEGIN` and :data:`README_END`."""
-    try:
-        _, rest = readme.split(README_BEGIN + '\n', 1)
-        block, _ = rest.split(README_END, 1)
-    except ValueError:
-        raise ValueError(f'the README has no {README_BEGIN} ... {README_END} block') from None
-    return block
+    return page_block(readme, README_BEGIN, README_END)
 
 
 def update_readme(readme: Optional[Path] = None, results: Optional[Path] = None) -> Path:
@@ -265,9 +265,8 @@ def update_readme(readme: Optional[Path] = None, results: Optional[Path] = None)
     readme = Path(readme) if readme is not None else README_PATH
     results = Path(results) if results is not None else RESULTS_PATH
     text = readme.read_text(encoding='utf-8')
-    old = README_BEGIN + '\n' + readme_block(text) + README_END
-    new = README_BEGIN + '\n' + readme_figures(results.read_text(encoding='utf-8')) + README_END
-    readme.write_text(text.replace(old, new, 1), encoding='utf-8')
+    figures = readme_figures(results.read_text(encoding='utf-8'))
+    readme.write_text(with_block(text, figures, README_BEGIN, README_END), encoding='utf-8')
     return readme
 
 
