@@ -65,10 +65,11 @@ class RunOptions:
 
 
 SUSTAINED_WINDOW_S = 5.0   # sustained_speed_mps: the mean speed over the run's last 5 s
-#: The speed loop counts as saturated at this effort or above (its top is 1) ...
-SATURATED_EFFORT = 0.999
-#: ... for at least this share of the last SUSTAINED_WINDOW_S.
-SATURATED_SHARE = 0.9
+#: The speed loop counts as saturated where its effort (top 1) averaged this or more over the
+#: last SUSTAINED_WINDOW_S. Not "at its top nearly all the time": short of the target, the
+#: proportional part dips below the top whenever the measured speed swings up within a stroke
+#: (effort 0.96-0.98 on average, at the top only half of the time, at 0.95 m/s).
+SATURATED_EFFORT = 0.95
 
 
 #: Rows per block of a RunRecord's storage: 4096 rows of the 59 sampled columns are 1.9 MB.
@@ -350,8 +351,8 @@ class SkateRun:
         self._wall = 0.0
         self._mass_g = self.robot.total_mass_kg * self.robot.gravity_mps2
         self._tick_s = self.steps_per_tick * w.dt
-        # Whether the speed loop's effort was at its top, each tick of the last window.
-        self._saturated = deque(maxlen=max(1, int(round(SUSTAINED_WINDOW_S / self._tick_s))))
+        # The speed loop's effort, each tick of the last window.
+        self._efforts = deque(maxlen=max(1, int(round(SUSTAINED_WINDOW_S / self._tick_s))))
 
     @property
     def done(self) -> bool:
@@ -388,7 +389,7 @@ class SkateRun:
         self.monitor.observe_readouts(cmd.phase, torso, joints, feet,
                                       replace(imu, orientation=g.attitude.quaternion),
                                       w.com_state(), legs)
-        self._saturated.append(g.speed_loop.effort >= SATURATED_EFFORT)
+        self._efforts.append(g.speed_loop.effort)
         self._power.append((joints.efforts, joints.velocities))
         if len(self._power) == KEEP_TICKS:
             self._add_work()
@@ -539,14 +540,14 @@ class SkateRun:
         """
         Return True when the speed loop pushed at its top and still fell short of the target.
 
-        The effort at its top (:data:`SATURATED_EFFORT`) for :data:`SATURATED_SHARE` of the
-        last :data:`SUSTAINED_WINDOW_S`: the skater cannot push harder, so a target it
-        does not hold is beyond it in this world (friction, resistance, slope, payload).
+        The effort's mean over the last :data:`SUSTAINED_WINDOW_S` at least
+        :data:`SATURATED_EFFORT`: the skater cannot push much harder, so a target it does not
+        hold is beyond it in this world (friction, resistance, slope, payload).
         """
-        flags = self._saturated
-        if not flags:
+        efforts = self._efforts
+        if not efforts:
             return False
-        return sum(flags) >= SATURATED_SHARE * len(flags)
+        return sum(efforts) >= SATURATED_EFFORT * len(efforts)
 
     def _sustained_speed(self, window_s: float) -> float:
         """Return the torso's mean speed along x [m/s] over the run's last ``window_s``."""
