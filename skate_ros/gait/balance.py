@@ -20,7 +20,7 @@ The loops, each small (docs/balance.md explains them):
 * **Steering** (IMU): the stationary skate is turned into a lateral fall (like a bicycle),
   by ``lean_steer_gain`` times (1 + v / sqrt(g L)) (v the forward speed, L the leg: the
   faster runs fell without the growth) times the lateral speed of the centre of mass over it; a
-  skate in the air is set down along the start heading, and ``heading_gain`` [1/s] turns
+  skate in the air is set down along the commanded heading, and ``heading_gain`` [1/s] turns
   the torso back over its skate.
 """
 

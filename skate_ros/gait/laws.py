@@ -20,13 +20,10 @@ the URDF (the hip roll's velocity limit).
   skate out further.
 * **The push's margin**: at full effort the push aims ``speed_margin_mps`` above the
   measured speed, at every speed (:func:`skate_ros.gait.paths.push_splay`), and the
-  stroke is timed for the same speed (above). A margin that fell with the Froude number,
-  as before, left the top speed at about 1.04 m/s on the flat: the strokes could not
-  quicken, and a smaller margin turned the skate out further but pushed less. Aimed a
-  constant 0.45 m/s ahead, the skater holds 1.3 m/s on the flat nominal world (Froude
-  0.69). Neither the strokes nor the push aim beyond Froude 1, sqrt(g L) (1.57 m/s for
-  the 0.25 m leg; DShapeGait): asked for 2.0 m/s the skater then holds its top speed,
-  1.25-1.36 m/s, where uncapped it fell.
+  stroke is timed for the same speed (above). A margin that fell with the Froude number
+  left the strokes unable to quicken (docs/notes.md). Neither the strokes nor the push aim
+  beyond Froude 1, sqrt(g L) (1.57 m/s for the 0.25 m leg; DShapeGait): asked for more,
+  the skater holds its top speed (bench/RESULTS.md, section sweep), where uncapped it fell.
 * **The speed loop's lever** (:func:`effort_lever`): the effort sizes the D between the
   least D and the full one and sets the push's margin; where the least D is the full D
   only the margin is left, a lever about half as strong (measured near 1 m/s: about

@@ -355,8 +355,8 @@ class DShapeGait:
         # The effort sets how hard the strokes push (their splay, _place_feet) and, down
         # to the least D, how big they are: strokes shrunk to a fifth of full size near a
         # target below the default fell in 1 of 10 straight runs at 0.4 m/s and in 3 of
-        # 20 turning; full-size ones fell at 0.2 m/s (docs/gait.md). At an effort of 0 the
-        # skater glides.
+        # 20 turning; full-size ones fell at 0.2 m/s (docs/notes.md, speed loop). At an
+        # effort of 0 the skater glides.
         e, least = self._stroke_effort, self._stroke_least
         scale *= (least + (1.0 - least) * e) if e > 0.0 else 0.0
         if not self.enabled:
@@ -535,7 +535,7 @@ class DShapeGait:
             # The splay follows the skater's speed, the speed loop's low-passed odometry:
             # the raw odometry swings within a stroke, at 0.2 m/s from -0.1 to 0.5 m/s
             # tick to tick, and turned the pushing skate by 0.4 rad in 5 ms; the hip yaw's
-            # reaction turned the skater 10-20° off its heading (docs/gait.md).
+            # reaction turned the skater 10-20° off its heading (docs/notes.md, gait).
             # It aims the effort's share of the margin ahead, but never beyond Froude 1, as
             # the strokes are timed (_phase): asked 2.0 m/s, a push aiming 0.45 m/s ahead
             # at 1.2 m/s fell at 39.8 s (seed 1001).
@@ -663,7 +663,7 @@ class DShapeGait:
             elif turning and side == push and b.turn_push_align_gain > 0.0:
                 # Turning, the pushing skate is turned toward the stationary one: held
                 # along its old heading, it pointed 0.3-0.4 rad further out than its
-                # splay after a turned landing, and ploughed (docs/balance.md).
+                # splay after a turned landing, and ploughed (docs/turning.md).
                 rel = self._rel_yaw[side] + b.turn_push_align_gain * self.dt * (
                     self._rel_yaw[ph.stationary] - self._rel_yaw[side])
             else:
