@@ -103,7 +103,7 @@ gait:
   start_ramp_s: 2.0                # [s] [0, 30]: the D grows from nothing to full size over this from rest
   crouch_time_s: 0.5               # [s] [0, 30]: time to crouch from the standing pose to hip_height_m
   # -- push
-  push_splay_rad: 0.14606          # [rad] (0, 1.2]: design toe-out: each stroke's period and least D are set so the mean outward push speed is tan(this) times the target speed
+  push_splay_rad: 0.17             # [rad] (0, 1.2]: design toe-out: each stroke's period and least D are set so the mean outward push speed is tan(this) times the target speed
   splay_max_rad: 0.680404          # [rad] [0, 1.2]: largest toe-out of the pushing skate (at low speed)
   speed_margin_mps: 0.45           # [m/s] [0, 5]: speed the push aims above the measured at full effort; the stroke is timed for the speed it aims at
   com_inside_m: 0.0471857          # [m] [-0.1, 0.1]: CoM inside the stance skate's line when the other lifts
