@@ -8,6 +8,7 @@ import pytest
 from skate_ros.config import ConfigError
 from skate_ros.gait.attitude import START_S
 from skate_ros.gait.kinematics import LegKinematics
+from skate_ros.gait.laws import design_speed_mps
 from skate_ros.gait.params import balance_params, gait_params, with_changes
 from skate_ros.gait.paths import d_offset
 from skate_ros.gait.phase import phase_at
@@ -188,8 +189,9 @@ def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
 
     In mid-push (0.3-0.85 of the ground phase, by the last command) the stationary skate
     carries ``stationary_share`` of the 43 N; elsewhere the two share it evenly. The
-    odometry reads 0.3 m/s, so that a stroke aims (0.3 m/s plus at most the margin) below
-    the design speed and lasts the longest period, stroke_period_s (laws.stroke_for).
+    odometry reads 0.05 m/s less than the design speed less the margin, so that a stroke
+    aims (that plus at most the margin) below the design speed and lasts the longest
+    period, stroke_period_s (laws.stroke_for).
     """
     imu, joints, _ = standing_inputs
     base = DShapeGait(robot)
@@ -197,13 +199,14 @@ def _stroke_times(robot, standing_inputs, hold_share, stationary_share):
                                           target_speed_mps=0.6),
                       replace(base.balance, push_hold_share=hold_share))
     gait.use_stored_calibration()       # the strokes from time 0, no standing still
+    odometry = max(design_speed_mps(gait.params) - gait.params.speed_margin_mps - 0.05, 0.0)
     starts, cmd, t = [], None, 0.0
     while t < 4 * (gait.params.stroke_period_s + gait.balance.push_hold_max_s) + 0.1:
         forces = {'left': 21.5, 'right': 21.5}
         if cmd is not None and not cmd.phase.in_air and 0.3 < cmd.phase.ground_phase < 0.85:
             forces = {cmd.phase.stationary: 43.0 * stationary_share,
                       cmd.phase.pushing: 43.0 * (1.0 - stationary_share)}
-        new = gait.command(t, imu, joints, forces, 0.3)
+        new = gait.command(t, imu, joints, forces, odometry)
         if cmd is not None and new.phase.stroke != cmd.phase.stroke:
             starts.append(t)
         cmd = new
