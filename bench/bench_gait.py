@@ -19,7 +19,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
-from skate_ros.robot import load_robot  # noqa: E402, I100
+from skate_ros.robot.description import load_robot  # noqa: E402, I100
 from skate_ros.runner import run_skating, RunOptions, SkateRun  # noqa: E402
 
 

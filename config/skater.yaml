@@ -40,7 +40,7 @@ initial_pose:
   right_ankle_pitch: -0.45
 
 sensors:
-  # What the robot senses, as its parts sense it (skate_ros/sensors.py says how each is
+  # What the robot senses, as its parts sense it (skate_ros/robot/sensors.py says how each is
   # modelled). The simulation applies these; the controller reads only the results.
   # model: realistic (these figures) or ideal (no noise, bias, mounting error or delay:
   # unit tests, and runs compared against them; skate run --ideal-sensors).

@@ -1,7 +1,7 @@
 """
 Checks of the ``skate`` subcommands' values, each naming its flag and what is wrong.
 
-Each raises :class:`~skate_ros.config.ConfigError`, which ``skate`` prints as
+Each raises :class:`~skate_ros.robot.config.ConfigError`, which ``skate`` prints as
 ``skate: error: <message>`` with exit code 2 (argparse's convention), before anything
 is simulated.
 """
@@ -11,7 +11,7 @@ from pathlib import Path
 import tempfile
 from typing import Optional, Union
 
-from skate_ros.config import ConfigError
+from skate_ros.robot.config import ConfigError
 
 #: The largest seed: numpy's seed range (``numpy.random.RandomState``) is 0 to 2**32 - 1.
 SEED_MAX = 2 ** 32 - 1

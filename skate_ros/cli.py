@@ -4,7 +4,7 @@ The ``skate`` command: the command line of the whole package.
 Each subcommand is a pair of functions: ``_add_<name>_parser(sub)`` registers its
 parser (and its ``_cmd_<name>`` as ``func``), and ``_cmd_<name>(args) -> int`` runs it.
 To add one, write the pair and list its ``_add_<name>_parser`` in :data:`SUBCOMMANDS`.
-A :class:`~skate_ros.config.ConfigError` raised by a subcommand is printed as
+A :class:`~skate_ros.robot.config.ConfigError` raised by a subcommand is printed as
 ``skate: error: <message>`` and exits with code 2, like argparse's own usage errors; a
 Ctrl-C that reaches ``main`` (outside a run, which handles its own: skate_ros.interrupt)
 prints ``skate: interrupted`` and exits with code 130.
@@ -20,12 +20,12 @@ from typing import Callable, List, Optional, Sequence
 import xml.etree.ElementTree as ET
 
 from skate_ros.commands import add_figures_parser, add_model_parser, add_run_parser
-from skate_ros.config import ConfigError
 from skate_ros.eq17_report import add_eq17_parser
 from skate_ros.interface import add_ros_interface_parser
 from skate_ros.interrupt import EXIT_INTERRUPTED
-from skate_ros.resources import PACKAGE, share_dir
-from skate_ros.robot import load_robot, Robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot, Robot
+from skate_ros.robot.resources import PACKAGE, share_dir
 from skate_ros.tune.command import add_tune_parser
 
 PROG = 'skate'

@@ -8,10 +8,10 @@ import sys
 from typing import List, Optional, Tuple
 
 from skate_ros.arguments import check_duration, check_seed, prepare_out_dir
-from skate_ros.config import ConfigError
 from skate_ros.course import COURSE_DURATION_S, STOP_TIME_S
 from skate_ros.drive import DEFAULT_LIMITS
-from skate_ros.robot import load_robot, Robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot, Robot
 
 #: The largest ``--yaw-rate`` [rad/s]: gait_node's default max_yaw_rate_radps.
 MAX_YAW_RATE_RADPS = DEFAULT_LIMITS.max_yaw_rate_radps

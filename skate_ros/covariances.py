@@ -36,7 +36,7 @@ def imu_variances(sensors) -> Tuple[Tuple[float, ...], Tuple[float, ...]]:
     Each is a sample's white noise (density² × rate) plus the turn-on bias² (the part is
     not calibrated: the controller calibrates it itself).
 
-    :param sensors: a :class:`skate_ros.sensors.SensorSpec`.
+    :param sensors: a :class:`skate_ros.robot.sensors.SensorSpec`.
     """
     k, rate = sensors.noise_scale, sensors.imu_rate_hz
     gyro = (k * sensors.gyro_noise_density) ** 2 * rate + (k * sensors.gyro_bias_radps) ** 2

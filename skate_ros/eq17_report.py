@@ -182,7 +182,7 @@ def add_eq17_parser(sub: argparse._SubParsersAction) -> None:
 
 def _cmd_eq17(args: argparse.Namespace) -> int:
     from skate_ros.arguments import check_duration, check_seed, prepare_out_dir
-    from skate_ros.config import ConfigError
+    from skate_ros.robot.config import ConfigError
     check_duration(args.duration)
     check_seed(args.seed)
     if args.update:     # the page and its block, before the run

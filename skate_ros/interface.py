@@ -15,9 +15,9 @@ import math
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
-from skate_ros.config import ConfigError, PHYSICS_RATE_RANGE_HZ
 from skate_ros.drive import DEFAULT_LIMITS
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
+from skate_ros.robot.config import ConfigError, PHYSICS_RATE_RANGE_HZ
 
 #: QoS profiles the nodes use, by key: what each means on the wire.
 QOS: Dict[str, str] = {
@@ -257,7 +257,7 @@ def gait_node_interface(gait_params: Any = None, balance_params: Any = None) -> 
     """
     if gait_params is None or balance_params is None:
         from skate_ros.gait.params import balance_params as read_b, gait_params as read_g
-        from skate_ros.robot import load_robot
+        from skate_ros.robot.description import load_robot
         raw = load_robot().config.raw
         gait_params = gait_params or read_g(raw)
         balance_params = balance_params or read_b(raw)

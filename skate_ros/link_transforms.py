@@ -6,7 +6,7 @@ joint's parent link to its child link: the joint's origin (``xyz``, then ``rpy``
 about x, pitch about y, yaw about z, fixed axes) followed by the joint's own motion (a
 rotation by the angle about the joint's axis, or a slide along it). Moving joints go on
 /tf at each /joint_states; fixed joints once on /tf_static. Here the same from the
-robot's URDF (skate_ros.robot), for many samples at once: translations [m] and
+robot's URDF (skate_ros.robot.description), for many samples at once: translations [m] and
 quaternions (x, y, z, w) as arrays with one row per sample.
 """
 
@@ -15,7 +15,7 @@ from typing import List, Mapping, Sequence
 
 import numpy as np
 
-from skate_ros.robot import Robot
+from skate_ros.robot.description import Robot
 
 MOVING = ('revolute', 'continuous', 'prismatic')
 

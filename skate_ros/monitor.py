@@ -40,9 +40,9 @@ from skate_ros.eq17_compare import compare
 from skate_ros.gait.balance import LowPass
 from skate_ros.gait.kinematics import LegFrames, LegKinematics
 from skate_ros.model import consistent_y_ddot, ModelConstants, paper_terms
-from skate_ros.readouts import quat_to_rows
-from skate_ros.robot import Robot, SIDES
-from skate_ros.sensors import sensor_spec
+from skate_ros.robot.description import Robot, SIDES
+from skate_ros.robot.readouts import quat_to_rows
+from skate_ros.robot.sensors import sensor_spec
 
 THETA_DDOT_CUTOFF_HZ = 10.0
 KEEP_SAMPLES = 1024     # observe_readouts' samples evaluated in one batch, at most
@@ -202,7 +202,7 @@ class Eq17Monitor:
         """
         Estimate from the world's readouts (in-process runs): see :meth:`estimate`.
 
-        :param com: the world's true centre of mass (:class:`skate_ros.readouts.ComState`).
+        :param com: the world's true centre of mass (:class:`skate_ros.robot.readouts.ComState`).
         :param legs: the leg frames of this tick's encoders, if already computed.
         """
         self.observe_readouts(phase, torso, joints, feet, imu, com, legs)

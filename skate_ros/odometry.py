@@ -12,7 +12,7 @@ from collections import deque
 import math
 from typing import Sequence, Tuple
 
-from skate_ros.readouts import WheelOdometry
+from skate_ros.robot.readouts import WheelOdometry
 
 
 class OdometryIntegrator:

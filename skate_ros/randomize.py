@@ -22,9 +22,9 @@ from dataclasses import asdict, dataclass, replace
 import random
 from typing import Any, Dict, Mapping, Tuple
 
-from skate_ros.config import ConfigError, number
-from skate_ros.robot import Robot
-from skate_ros.sensors import SensorSpec
+from skate_ros.robot.config import ConfigError, number
+from skate_ros.robot.description import Robot
+from skate_ros.robot.sensors import SensorSpec
 
 #: Each figure's allowed range (a band's ranges must lie inside) and unit.
 FIGURES: Dict[str, Tuple[float, float, str]] = {
@@ -144,6 +144,6 @@ def with_sensor_changes(robot: Robot, **changes: Any) -> Robot:
     section = dict(raw.get('sensors', {}) or {})
     section.update(changes)
     raw['sensors'] = section
-    from skate_ros.sensors import sensor_spec
+    from skate_ros.robot.sensors import sensor_spec
     sensor_spec(raw, f'{robot.config.path.name} (changed)')   # refuse a bad change now
     return replace(robot, config=replace(robot.config, raw=raw))

@@ -22,9 +22,9 @@ from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.memory import available_bytes, format_bytes
 from skate_ros.monitor import Eq17Monitor, INPUTS, TERMS
 from skate_ros.randomize import draw, world_robot, world_sensors
-from skate_ros.robot import load_robot, Robot
+from skate_ros.robot.description import load_robot, Robot
+from skate_ros.robot.sensors import MODELS, sensor_spec
 from skate_ros.schedule import DriveSchedule, TIME_TOLERANCE_S
-from skate_ros.sensors import MODELS, sensor_spec
 from skate_ros.topic_columns import fill_topic_columns, topic_columns
 from skate_ros.track import drive_summary
 from skate_ros.viewer import FollowView

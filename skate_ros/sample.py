@@ -27,8 +27,8 @@ from typing import Dict, Iterable, Sequence, Tuple
 
 import numpy as np
 
-from skate_ros.readouts import ImuSample, JointReadout
-from skate_ros.robot import SIDES
+from skate_ros.robot.description import SIDES
+from skate_ros.robot.readouts import ImuSample, JointReadout
 
 #: Fields after the joints, with their sizes, in the order they are packed.
 TAIL_FIELDS: Tuple[Tuple[str, int], ...] = (

@@ -22,9 +22,9 @@ from typing import Dict, List, Sequence
 
 import numpy as np
 
-from skate_ros.readouts import (ComState, FootState, ImuSample, JointReadout, quat_to_rows,
-                                TorsoState, WheelOdometry)
-from skate_ros.robot import SIDES
+from skate_ros.robot.description import SIDES
+from skate_ros.robot.readouts import (ComState, FootState, ImuSample, JointReadout, quat_to_rows,
+                                      TorsoState, WheelOdometry)
 
 #: The columns before the joints' efforts, in order.
 TOPIC_COLUMNS = (

@@ -24,11 +24,11 @@ import numpy as np
 import pybullet as pb
 
 from skate_ros.odometry import OdometryIntegrator
-from skate_ros.readouts import (ComState, FootState, ImuSample, JointReadout, quat_to_rows,
-                                TorsoState, WheelOdometry)
-from skate_ros.robot import load_robot, Robot, SIDES, WHEELS
-from skate_ros.sensors import (ImuModel, joint_step_rad, quantise, sensor_spec, SensorSpec,
-                               transpose_apply, wheel_step_rad)
+from skate_ros.robot.description import load_robot, Robot, SIDES, WHEELS
+from skate_ros.robot.readouts import (ComState, FootState, ImuSample, JointReadout, quat_to_rows,
+                                      TorsoState, WheelOdometry)
+from skate_ros.robot.sensors import (ImuModel, joint_step_rad, quantise, sensor_spec, SensorSpec,
+                                     transpose_apply, wheel_step_rad)
 
 Targets = Union[Mapping[str, float], Sequence[float], np.ndarray]
 

@@ -13,7 +13,7 @@ import matplotlib.image
 import numpy as np
 import pytest
 
-from skate_ros.sensors import SensorSpec
+from skate_ros.robot.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 
 PNG_MAGIC = b'\x89PNG\r\n\x1a\n'

@@ -12,7 +12,7 @@ import sys
 import pytest
 
 from skate_ros.cli import main
-from skate_ros.robot import load_robot
+from skate_ros.robot.description import load_robot
 
 ROOT = Path(__file__).resolve().parent.parent
 REQUIRED = ('total_mass_kg', 'leg_length_m', 'wheel_radius_m', 'wheel_inertia_kgm2', 'joints')

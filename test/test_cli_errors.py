@@ -22,7 +22,7 @@ import pytest
 
 from skate_ros.csvio import read_run_csv, write_run_csv
 from skate_ros.interrupt import SignalStop
-from skate_ros.robot import load_robot
+from skate_ros.robot.description import load_robot
 from skate_ros.runner import (BASE_COLUMNS, INTEGER_COLUMNS, memory_estimate_bytes,
                               memory_problem, RunOptions, RunRecord)
 

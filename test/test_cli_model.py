@@ -13,8 +13,8 @@ import re
 import pytest
 
 from skate_ros.cli import main
-from skate_ros.resources import default_config_path
-from skate_ros.robot import load_robot
+from skate_ros.robot.description import load_robot
+from skate_ros.robot.resources import default_config_path
 
 SANITY = ['--fp', '30', '--alpha-deg', '90', '--beta-deg', '90', '--theta-ddot', '0',
           '--mass', '3', '--mu', '0.2', '--crr', '0.01', '--inertia', '2e-6',

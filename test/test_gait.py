@@ -5,14 +5,14 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from skate_ros.config import ConfigError
 from skate_ros.gait.attitude import START_S
 from skate_ros.gait.kinematics import LegKinematics
 from skate_ros.gait.params import balance_params, gait_params, with_changes
 from skate_ros.gait.paths import d_offset
 from skate_ros.gait.phase import phase_at
 from skate_ros.gait.skating import DShapeGait
-from skate_ros.robot import load_robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot
 from skate_ros.runner import run_skating, RunOptions, SkateRun
 from skate_ros.world import SkateWorld
 

@@ -13,13 +13,13 @@ import math
 import numpy as np
 import pytest
 
-from skate_ros.config import ConfigError
 from skate_ros.drive import DriveCommand, DriveLimits
 from skate_ros.gait.params import with_changes
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.nodes.gait_loop import GaitLoop, PERIODS_AHEAD, retune, SOURCES
-from skate_ros.readouts import ImuSample
-from skate_ros.robot import load_robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot
+from skate_ros.robot.readouts import ImuSample
 from skate_ros.world import SkateWorld
 
 FORCES = {'left': 30.0, 'right': 12.0}     # vertical contact forces [N], unequal

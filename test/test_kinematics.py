@@ -3,7 +3,7 @@
 import numpy as np
 
 from skate_ros.gait.kinematics import LegKinematics
-from skate_ros.robot import load_robot
+from skate_ros.robot.description import load_robot
 
 
 def test_scalar_and_matrix_walks_give_the_same_frames_and_com():

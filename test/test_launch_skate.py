@@ -53,7 +53,7 @@ import yaml  # noqa: E402
 
 from ros_listener import interface_mismatches, stamp_rate_hz, TopicListener  # noqa: E402, I100
 from skate_ros.interface import gait_node_interface, MONITOR_NODE, SIM_NODE  # noqa: E402
-from skate_ros.robot import load_robot  # noqa: E402
+from skate_ros.robot.description import load_robot  # noqa: E402
 
 EQ17_LABELS = ['F_p', 'alpha', 'beta', 'theta_ddot', 'A', 'B_theta_ddot', 'C',
                'y_ddot_model', 'y_ddot_measured', 'y_ddot_consistent', 'y_ddot_torso',

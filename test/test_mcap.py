@@ -23,7 +23,7 @@ from skate_ros.gait.kinematics import LegKinematics
 from skate_ros.link_transforms import quaternion_product, rotate
 from skate_ros.mcap_record import needed_columns, STATE_COLUMNS, write_run_mcap
 from skate_ros.monitor import LABELS
-from skate_ros.robot import load_robot, SIDES
+from skate_ros.robot.description import load_robot, SIDES
 from skate_ros.ros2_msgdefs import DELIMITER, full_text, MSGDEF_DIR
 from skate_ros.runner import BASE_COLUMNS
 

@@ -6,9 +6,9 @@ import re
 
 import pytest
 
-from skate_ros.config import ConfigError
 from skate_ros.gait import params as gp
-from skate_ros.robot import load_robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot
 
 ROOT = Path(__file__).resolve().parent.parent
 #: Names that mean a speed at which behaviour switches (issue 26): none may be a parameter.

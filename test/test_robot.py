@@ -4,7 +4,7 @@ Tests of the robot description: ``urdf/skater.urdf`` plus ``config/skater.yaml``
 Real files, real pybullet (DIRECT, no display): the URDF must parse in both the package's
 own parser and pybullet, describe a physically valid 12-DOF skater on four passive
 wheels, and every bad configuration or URDF must be refused with a
-:class:`skate_ros.config.ConfigError` that names the file and the field.
+:class:`skate_ros.robot.config.ConfigError` that names the file and the field.
 """
 
 import itertools
@@ -18,9 +18,9 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from skate_ros.config import ConfigError
-from skate_ros.resources import default_config_path
-from skate_ros.robot import LEG_JOINTS, load_robot, parse_urdf, Robot, SIDES, WHEELS
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import LEG_JOINTS, load_robot, parse_urdf, Robot, SIDES, WHEELS
+from skate_ros.robot.resources import default_config_path
 
 AXIS_OF = {'yaw': (0.0, 0.0, 1.0), 'roll': (1.0, 0.0, 0.0), 'pitch': (0.0, 1.0, 0.0)}
 LEG_NAMES = {f'{s}_{j}' for s in SIDES for j in LEG_JOINTS}

@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from skate_ros.config import ConfigError
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.randomize import bands, draw, with_sensor_changes
-from skate_ros.robot import load_robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot
 from skate_ros.runner import run_skating, RunOptions
 from skate_ros.world import SkateWorld
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from skate_ros.nodes import conversions as cv
-from skate_ros.robot import load_robot, SIDES
+from skate_ros.robot.description import load_robot, SIDES
 from skate_ros.sample import SampleError, SampleLayout
 from skate_ros.world import SkateWorld
 

@@ -1,4 +1,4 @@
-"""The sensor models (skate_ros.sensors) as the world applies them, and their configuration."""
+"""The sensor models (skate_ros.robot.sensors) as the world applies them, and their settings."""
 
 import math
 import random
@@ -7,9 +7,9 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from skate_ros.config import ConfigError
-from skate_ros.robot import load_robot
-from skate_ros.sensors import ImuModel, joint_step_rad, sensor_spec, SensorSpec
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot
+from skate_ros.robot.sensors import ImuModel, joint_step_rad, sensor_spec, SensorSpec
 from skate_ros.world import SkateWorld
 
 G = 9.81

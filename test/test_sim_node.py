@@ -50,9 +50,9 @@ import yaml  # noqa: E402
 from ros_listener import interface_mismatches, stamp_rate_hz, TopicListener  # noqa: E402, I100
 from skate_ros.interface import SIM_NODE  # noqa: E402
 from skate_ros.nodes import conversions as cv  # noqa: E402
-from skate_ros.robot import load_robot  # noqa: E402
+from skate_ros.robot.description import load_robot  # noqa: E402
+from skate_ros.robot.sensors import sensor_spec  # noqa: E402
 from skate_ros.sample import SampleLayout  # noqa: E402
-from skate_ros.sensors import sensor_spec  # noqa: E402
 
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {

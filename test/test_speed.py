@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from skate_ros.cli import main
-from skate_ros.config import ConfigError
 from skate_ros.gait.laws import design_speed_mps, shortest_air_s, stroke_for
 from skate_ros.gait.paths import FootOffset, push_splay
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
-from skate_ros.robot import load_robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot
 from skate_ros.runner import run_skating, RunOptions
 
 

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import pytest
 from skate_ros.cli import main
-from skate_ros.config import ConfigError, load_yaml
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
-from skate_ros.resources import default_config_path
+from skate_ros.robot.config import ConfigError, load_yaml
+from skate_ros.robot.resources import default_config_path
 import yaml
 
 PNG_MAGIC = b'\x89PNG\r\n\x1a\n'

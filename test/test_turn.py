@@ -6,7 +6,7 @@ import pytest
 
 from skate_ros.gait.attitude import START_S
 from skate_ros.gait.skating import DShapeGait
-from skate_ros.robot import load_robot
+from skate_ros.robot.description import load_robot
 from skate_ros.runner import run_skating, RunOptions, SkateRun
 from skate_ros.turn_trial import turn_trial
 

@@ -15,9 +15,9 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from skate_ros.resources import default_config_path
-from skate_ros.robot import load_robot
-from skate_ros.sensors import SensorSpec
+from skate_ros.robot.description import load_robot
+from skate_ros.robot.resources import default_config_path
+from skate_ros.robot.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 
 # Friction low enough that μ_f·M·g (2.2 N) is below the push that tips the standing

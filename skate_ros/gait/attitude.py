@@ -1,7 +1,7 @@
 """
 The controller's attitude: a start-up calibration, then imufusion's AHRS on gyro + accelerometer.
 
-The IMU is a raw part (skate_ros.sensors): its readings carry a turn-on bias, noise and the
+The IMU is a raw part (skate_ros.robot.sensors): its readings carry a turn-on bias, noise and the
 part's mounting error, and it reports no orientation. The controller estimates what it
 needs, as a legged robot does:
 
@@ -39,7 +39,7 @@ import numpy as np
 
 from skate_ros.gait.balance import roll_pitch_yaw
 from skate_ros.gait.kinematics import LegFrames
-from skate_ros.readouts import ImuSample
+from skate_ros.robot.readouts import ImuSample
 
 #: Standing still before the calibration averages: the start's settling [s] (a seeded
 #: sideways kick rocks the torso in roll for some 0.2 s).

@@ -14,7 +14,7 @@ from typing import List, NamedTuple, Sequence, Tuple
 
 import numpy as np
 
-from skate_ros.robot import LEG_JOINTS, Robot, SIDES
+from skate_ros.robot.description import LEG_JOINTS, Robot, SIDES
 
 
 def rot_x(a: float) -> np.ndarray:

@@ -7,7 +7,7 @@ checks, gait_node's ROS parameters, ``skate tune``'s search space and the nodes'
 and :func:`describe` (docs/parameters.md, the YAML's comments) are generated from it.
 
 Lengths in m, times in s, angles in rad, rates in Hz. Each field is checked against its
-range when read; a bad value is refused with a :class:`~skate_ros.config.ConfigError`
+range when read; a bad value is refused with a :class:`~skate_ros.robot.config.ConfigError`
 naming ``gait.<field>`` or ``balance.<field>``.
 
 Where the gait's behaviour changes with the speed it follows a law with a physical
@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, fields, replace
 import math
 from typing import Any, Dict, List, Mapping, Tuple
 
-from skate_ros.config import ConfigError, number
+from skate_ros.robot.config import ConfigError, number
 
 
 def knob(low: float, high: float, unit: str, group: str, text: str,

@@ -15,7 +15,6 @@ from typing import Dict, Mapping, NamedTuple, Optional, Tuple
 
 import numpy as np
 
-from skate_ros.config import ConfigError
 from skate_ros.gait.attitude import AttitudeEstimator, floor_normal
 from skate_ros.gait.balance import capture_offset, LowPass, TiltCompensation
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
@@ -26,8 +25,9 @@ from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
 from skate_ros.gait.paths import d_offset, push_splay, smoothstep
 from skate_ros.gait.phase import GaitPhase, phase_at
 from skate_ros.gait.speed import SpeedLoop
-from skate_ros.readouts import ImuSample, JointReadout
-from skate_ros.robot import Robot, SIDES
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import Robot, SIDES
+from skate_ros.robot.readouts import ImuSample, JointReadout
 
 SIGN = {'left': 1.0, 'right': -1.0}
 LANDING_BLEND = 0.3     # share of the push over which a landing offset fades

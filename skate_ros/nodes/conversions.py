@@ -15,8 +15,8 @@ import numpy as np
 from skate_ros.covariances import (COM_VARIANCE, diagonal, imu_variances,  # noqa: F401
                                    NO_ESTIMATE, ODOM_POSE_VARIANCE, ODOM_TWIST_VARIANCE,
                                    TRUTH_VARIANCE)
-from skate_ros.readouts import FootState, quat_to_matrix
-from skate_ros.robot import SIDES
+from skate_ros.robot.description import SIDES
+from skate_ros.robot.readouts import FootState, quat_to_matrix
 
 
 def stamp(time_s: float) -> Tuple[int, int]:

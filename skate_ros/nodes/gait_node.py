@@ -25,7 +25,6 @@ from builtin_interfaces.msg import Duration
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from skate_ros.config import ConfigError
 from skate_ros.drive import DriveCommand, DriveLimits
 from skate_ros.interface import (CMD_VEL, CONFIG_FILE, DRIVE_PARAMETERS, gait_node_interface,
                                  GAIT_STEP, IMU, JOINT_STATES, ODOM, TRAJECTORY)
@@ -36,7 +35,8 @@ from skate_ros.nodes.gait_loop import (build_gait, GaitLoop, PACKED, PERIODS_AHE
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.sensor_sample import subscribe_sensor_sample
 from skate_ros.nodes.spin import run
-from skate_ros.readouts import ImuSample, JointReadout
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.readouts import ImuSample, JointReadout
 from skate_ros.sample import SensorSample
 from std_msgs.msg import UInt8
 from std_srvs.srv import Trigger

@@ -31,8 +31,8 @@ from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.sensor_sample import subscribe_sensor_sample
 from skate_ros.nodes.spin import run
-from skate_ros.readouts import quat_to_matrix
-from skate_ros.robot import SIDES
+from skate_ros.robot.description import SIDES
+from skate_ros.robot.readouts import quat_to_matrix
 from skate_ros.sample import SensorSample
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 

@@ -2,8 +2,8 @@
 
 from dataclasses import replace
 
-from skate_ros.config import number, PHYSICS_RATE_RANGE_HZ
-from skate_ros.robot import Robot
+from skate_ros.robot.config import number, PHYSICS_RATE_RANGE_HZ
+from skate_ros.robot.description import Robot
 
 
 def with_physics_rate(robot: Robot, rate_hz: float,

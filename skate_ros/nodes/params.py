@@ -8,9 +8,9 @@ from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallba
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 
-from skate_ros.config import ConfigError
 from skate_ros.interface import Parameter, Topic
-from skate_ros.robot import load_robot, Robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot, Robot
 
 #: The QoS profiles of skate_ros.interface.QOS.
 QOS_PROFILES = {

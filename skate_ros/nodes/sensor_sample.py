@@ -7,7 +7,7 @@ from rclpy.node import Node
 
 from skate_ros.interface import SENSOR_SAMPLE
 from skate_ros.nodes.params import subscription
-from skate_ros.robot import Robot
+from skate_ros.robot.description import Robot
 from skate_ros.sample import SampleError, SampleLayout, SensorSample
 
 

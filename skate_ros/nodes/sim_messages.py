@@ -24,9 +24,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from skate_ros.interface import IMU, TRUTH_COM, WRENCHES
 from skate_ros.nodes import conversions as cv
-from skate_ros.readouts import ImuSample, JointReadout, WheelOdometry
+from skate_ros.robot.readouts import ImuSample, JointReadout, WheelOdometry
+from skate_ros.robot.sensors import SensorSpec
 from skate_ros.sample import SampleLayout
-from skate_ros.sensors import SensorSpec
 from skate_ros.world import SkateWorld
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from tf2_msgs.msg import TFMessage

@@ -28,7 +28,6 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.task import Future
-from skate_ros.config import ConfigError
 from skate_ros.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE,
                                  SIM_NODE, TF, TRAJECTORY, TRUTH, TRUTH_COM, WRENCHES)
 from skate_ros.lockstep import Lockstep
@@ -38,6 +37,7 @@ from skate_ros.nodes.params import declare, load_robot_for, publisher, subscript
 from skate_ros.nodes.sim_messages import SimMessages
 from skate_ros.nodes.spin import run
 from skate_ros.pacing import Pacer, PublishPlan, steps_per
+from skate_ros.robot.config import ConfigError
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.viewer import FollowView
 from skate_ros.world import SkateWorld

@@ -8,7 +8,7 @@ import sys
 import time
 from typing import Any, Dict, Optional
 
-from skate_ros.resources import default_config_path
+from skate_ros.robot.resources import default_config_path
 
 #: Settings' defaults where the command line does not give them (a new study).
 DEFAULTS = {'generations': 10, 'seeds': 3, 'duration_s': 20.0, 'seed': 0, 'sigma': 0.1,

@@ -3,7 +3,7 @@ One evaluation of ``skate tune``: a seeded skating run of a changed configuratio
 
 Each run is in-process (:func:`skate_ros.runner.run_skating`) on a robot loaded from the
 changed configuration, written as a YAML file and read back through
-:func:`skate_ros.robot.load_robot`, so a candidate is checked exactly as ``skate run
+:func:`skate_ros.robot.description.load_robot`, so a candidate is checked exactly as ``skate run
 --config`` checks ``best.yaml``. A configuration the gait refuses (a D out of the leg's
 reach, ``capture_min_m`` beyond ``stance_width_m``) is an evaluation too: it is recorded with
 its error and no run. Runs go to a pool: this process (one worker), local worker processes,
@@ -20,10 +20,10 @@ import tempfile
 import time
 from typing import Any, Dict, Iterable, Iterator, List, Optional, Tuple
 
-from skate_ros.config import ConfigError
 from skate_ros.gait.kinematics import UnreachableError
-from skate_ros.resources import urdf_path
-from skate_ros.robot import Robot
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import Robot
+from skate_ros.robot.resources import urdf_path
 import yaml
 
 #: What an evaluation reports from the run's summary (``None`` where it has no such key).
@@ -70,7 +70,7 @@ def evaluate(task: RunTask) -> Dict[str, Any]:
     A configuration the loader or the gait refuses gives ``error`` (its message) and no
     run: speeds 0, ``fell`` False, ``sim_time_s`` 0.
     """
-    from skate_ros.robot import load_robot
+    from skate_ros.robot.description import load_robot
     from skate_ros.runner import run_skating, RunOptions
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix='skate_tune_') as folder:

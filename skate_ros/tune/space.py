@@ -19,8 +19,8 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from skate_ros.config import ConfigError
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
+from skate_ros.robot.config import ConfigError
 
 #: The searchable sections and their declared ranges (low, high, low_open, high_open, text).
 SECTIONS: Dict[str, Mapping[str, Tuple[float, float, bool, bool, str]]] = {

@@ -36,7 +36,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from skate_ros.arguments import check_seed, prepare_out_dir
-from skate_ros.config import ConfigError
+from skate_ros.robot.config import ConfigError
 from skate_ros.tune.evaluate import METRIC_KEYS, portable_urdf, RunTask
 from skate_ros.tune.space import build_space, SearchSpace
 import yaml
@@ -218,7 +218,7 @@ class Study:
             differ.
         """
         from skate_ros.gait.skating import DShapeGait
-        from skate_ros.robot import load_robot
+        from skate_ros.robot.description import load_robot
         settings.check()
         self.settings = settings
         self.out = Path(out)

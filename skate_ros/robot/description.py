@@ -14,8 +14,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from skate_ros.config import ConfigError, load_config, PathLike, SkateConfig
-from skate_ros.resources import default_config_path, urdf_path
+from skate_ros.robot.config import ConfigError, load_config, PathLike, SkateConfig
+from skate_ros.robot.resources import default_config_path, urdf_path
 
 SIDES = ('left', 'right')
 LEG_JOINTS = ('hip_yaw', 'hip_roll', 'hip_pitch', 'knee_pitch', 'ankle_pitch', 'ankle_roll')

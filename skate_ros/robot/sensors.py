@@ -36,7 +36,7 @@ import math
 import random
 from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
 
-from skate_ros.config import ConfigError, number
+from skate_ros.robot.config import ConfigError, number
 
 
 def _meta(unit: str, low: float, high: float, text: str) -> Dict[str, Any]:

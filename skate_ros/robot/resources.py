@@ -18,7 +18,7 @@ def share_dir() -> Path:
     override = os.environ.get('SKATE_ROS_SHARE')
     if override:
         return Path(override)
-    source = Path(__file__).resolve().parent.parent
+    source = Path(__file__).resolve().parents[2]
     if (source / 'urdf').is_dir() and (source / 'config').is_dir():
         return source
     try:

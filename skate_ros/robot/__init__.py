@@ -1,0 +1,1 @@
+"""The robot as every layer knows it: its description, configuration, sensors and readouts."""
