@@ -33,9 +33,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import report  # noqa: E402, I100
-from skate_ros.randomize import with_sensor_changes  # noqa: E402
 from skate_ros.robot.description import load_robot  # noqa: E402
 from skate_ros.runner import run_skating, RunOptions  # noqa: E402
+from skate_ros.sim.randomize import with_sensor_changes  # noqa: E402
 
 HELD_MPS = 0.95         # the speed over the last 5 s a world must keep
 GRIP_TOLERANCE = 0.01   # [m/s] more grip may be this much slower than less (noise)

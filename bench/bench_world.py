@@ -29,7 +29,7 @@ import pybullet as pb
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 
 from skate_ros.robot.description import load_robot, Robot  # noqa: E402
-from skate_ros.world import SkateWorld  # noqa: E402
+from skate_ros.sim.world import SkateWorld  # noqa: E402
 
 CONTROL_EVERY = 5  # physics steps per control step: 1 kHz / 200 Hz
 

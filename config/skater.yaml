@@ -67,7 +67,7 @@ sensors:
 
 randomize:
   # Worlds off the tuned one (skate run --randomize [BAND], bench/bench_robust.py): the
-  # seed draws each figure uniformly from its [low, high] (skate_ros/randomize.py). The
+  # seed draws each figure uniformly from its [low, high] (skate_ros/sim/randomize.py). The
   # controller is not told the draw.
   nominal:
     mu_f: [0.45, 0.6]                 # wheel-floor friction [-]

@@ -35,10 +35,10 @@ from skate_ros.interface import (CLOCK, CMD_VEL, EQ17, GAIT_STEP, IMU, JOINT_STA
                                  TRUTH, TRUTH_COM, WRENCHES)
 from skate_ros.link_transforms import moving_transforms, static_transforms
 from skate_ros.monitor import LABELS
-from skate_ros.randomize import draw, world_sensors
 from skate_ros.robot.description import Robot, SIDES
 from skate_ros.robot.sensors import sensor_spec, SensorSpec
 from skate_ros.ros2_msgdefs import full_text
+from skate_ros.sim.randomize import draw, world_sensors
 from skate_ros.topic_columns import topic_columns
 
 #: robot_state_publisher's latched topics: (name, type).

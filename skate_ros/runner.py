@@ -21,14 +21,14 @@ from skate_ros.gait.params import fall_params, gait_params, with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.memory import available_bytes, format_bytes
 from skate_ros.monitor import Eq17Monitor, INPUTS, TERMS
-from skate_ros.randomize import draw, world_robot, world_sensors
 from skate_ros.robot.description import load_robot, Robot
 from skate_ros.robot.sensors import MODELS, sensor_spec
 from skate_ros.schedule import DriveSchedule, TIME_TOLERANCE_S
+from skate_ros.sim.randomize import draw, world_robot, world_sensors
+from skate_ros.sim.viewer import FollowView
+from skate_ros.sim.world import SkateWorld
 from skate_ros.topic_columns import fill_topic_columns, topic_columns
 from skate_ros.track import drive_summary
-from skate_ros.viewer import FollowView
-from skate_ros.world import SkateWorld
 
 SCENARIOS = ('default', 'paper', 'course')
 #: Each scenario's duration [s] when none is asked for ('course': the course and 6 s to stop).
@@ -49,7 +49,7 @@ class RunOptions:
     ``sensors`` is 'realistic' (the YAML's ``sensors:`` figures) or 'ideal' (no error).
     ``randomize`` names a band of the YAML's ``randomize:`` section ('nominal', 'wide'):
     the seed then draws the floor, payload, slope and sensor errors from it
-    (skate_ros.randomize); None: the configured world.
+    (skate_ros.sim.randomize); None: the configured world.
     """
 
     duration_s: float = 20.0

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from skate_ros.robot.sensors import SensorSpec
-from skate_ros.world import SkateWorld
+from skate_ros.sim.world import SkateWorld
 
 PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
 

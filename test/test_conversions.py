@@ -17,7 +17,7 @@ from skate_ros.gait.kinematics import LegKinematics
 from skate_ros.nodes import conversions as cv
 from skate_ros.robot.readouts import quat_to_matrix
 from skate_ros.robot.sensors import SensorSpec
-from skate_ros.world import SkateWorld
+from skate_ros.sim.world import SkateWorld
 
 
 # -- covariances -------------------------------------------------------------------------

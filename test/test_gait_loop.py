@@ -20,7 +20,7 @@ from skate_ros.nodes.gait_loop import GaitLoop, PERIODS_AHEAD, retune, SOURCES
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot
 from skate_ros.robot.readouts import ImuSample
-from skate_ros.world import SkateWorld
+from skate_ros.sim.world import SkateWorld
 
 FORCES = {'left': 30.0, 'right': 12.0}     # vertical contact forces [N], unequal
 SPEED = 0.3                                 # m/s

@@ -10,7 +10,7 @@ import pytest
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot
 from skate_ros.robot.sensors import ImuModel, joint_step_rad, sensor_spec, SensorSpec
-from skate_ros.world import SkateWorld
+from skate_ros.sim.world import SkateWorld
 
 G = 9.81
 

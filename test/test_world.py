@@ -18,7 +18,7 @@ import pytest
 from skate_ros.robot.description import load_robot
 from skate_ros.robot.resources import default_config_path
 from skate_ros.robot.sensors import SensorSpec
-from skate_ros.world import SkateWorld
+from skate_ros.sim.world import SkateWorld
 
 # Friction low enough that μ_f·M·g (2.2 N) is below the push that tips the standing
 # skater over (about 5 N at the torso): grip is then measured without a fall.

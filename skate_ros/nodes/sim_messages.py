@@ -27,7 +27,7 @@ from skate_ros.nodes import conversions as cv
 from skate_ros.robot.readouts import ImuSample, JointReadout, WheelOdometry
 from skate_ros.robot.sensors import SensorSpec
 from skate_ros.sample import SampleLayout
-from skate_ros.world import SkateWorld
+from skate_ros.sim.world import SkateWorld
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from tf2_msgs.msg import TFMessage
 

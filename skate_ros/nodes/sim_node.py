@@ -6,7 +6,7 @@ Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom,
 /left_foot/wrench, /right_foot/wrench, the same sample in one message on
 /skate/sensor_sample (skate_ros.sample), /clock and /diagnostics; follows /joint_trajectory;
 offers ``~/reset``, ``~/pause`` and ``~/step``. Its interface is
-skate_ros.interface.SIM_NODE. All physics lives in skate_ros.world; this file only moves
+skate_ros.interface.SIM_NODE. All physics lives in skate_ros.sim.world; this file only moves
 numbers in and out.
 
 The sample goes out at ``publish_rate_hz`` (the control rate), the standard topics at
@@ -38,9 +38,9 @@ from skate_ros.nodes.sim_messages import SimMessages
 from skate_ros.nodes.spin import run
 from skate_ros.pacing import Pacer, PublishPlan, steps_per
 from skate_ros.robot.config import ConfigError
+from skate_ros.sim.viewer import FollowView
+from skate_ros.sim.world import SkateWorld
 from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
-from skate_ros.viewer import FollowView
-from skate_ros.world import SkateWorld
 from std_srvs.srv import SetBool, Trigger
 
 #: Wall time [s] ~/reset waits for the controller's reset before it resets the world alone.

@@ -1,7 +1,7 @@
 """
 The robot's sensors as a robot has them: noise, bias, mounting error, resolution, latency.
 
-The simulation (:class:`~skate_ros.world.SkateWorld`) measures the true motion and passes
+The simulation (:class:`~skate_ros.sim.world.SkateWorld`) measures the true motion and passes
 it through these models before anything reads it; the controller never sees the truth.
 Each figure is declared once, in :data:`SENSOR_FIELDS`, with its unit, range and the
 datasheet class it comes from; ``config/skater.yaml``'s ``sensors:`` section sets it and

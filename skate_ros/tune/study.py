@@ -226,7 +226,7 @@ class Study:
         robot = load_robot(settings.config)
         DShapeGait(robot)  # the start must be a gait: its parameters and its D's reach
         if settings.randomize is not None:
-            from skate_ros.randomize import draw
+            from skate_ros.sim.randomize import draw
             draw(robot, settings.randomize, 1)  # refuse a band the configuration lacks
         self.base = copy.deepcopy(robot.config.raw)
         self.base['robot']['urdf'] = portable_urdf(robot)

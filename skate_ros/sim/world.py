@@ -23,12 +23,12 @@ from typing import Deque, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 import pybullet as pb
 
-from skate_ros.odometry import OdometryIntegrator
 from skate_ros.robot.description import load_robot, Robot, SIDES, WHEELS
 from skate_ros.robot.readouts import (ComState, FootState, ImuSample, JointReadout, quat_to_rows,
                                       TorsoState, WheelOdometry)
 from skate_ros.robot.sensors import (ImuModel, joint_step_rad, quantise, sensor_spec, SensorSpec,
                                      transpose_apply, wheel_step_rad)
+from skate_ros.sim.odometry import OdometryIntegrator
 
 Targets = Union[Mapping[str, float], Sequence[float], np.ndarray]
 
@@ -607,7 +607,7 @@ class SkateWorld:
         return out
 
     def odometry(self) -> WheelOdometry:
-        """Return the wheel odometry, as :class:`skate_ros.odometry.OdometryIntegrator` has it."""
+        """Return the wheel odometry, as the integrator of skate_ros.sim.odometry has it."""
         return self._odom.state()
 
     def other_contacts(self) -> int:
