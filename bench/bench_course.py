@@ -2,7 +2,7 @@
 Benchmark the scripted drive (``skate run --scenario course``) over seeded runs.
 
 From rest to 0.5 m/s, 90° left at 0.3 rad/s, straight on, 90° right, straight on, stop
-(``skate_ros/course.py``). Goals (issue 11): no fall in 10 seeds, and the end point within
+(``skate_ros/drive/course.py``). Goals (issue 11): no fall in 10 seeds, and the end point within
 1 m of where the course's targets put it (``end_error_m``). Also printed: the heading
 change at the end (the targets' is 0°) and when it stopped. Run from the repository::
 

@@ -8,8 +8,8 @@ import sys
 from typing import List, Optional, Tuple
 
 from skate_ros.arguments import check_duration, check_seed, prepare_out_dir
-from skate_ros.course import COURSE_DURATION_S, STOP_TIME_S
-from skate_ros.drive import DEFAULT_LIMITS
+from skate_ros.drive.command import DEFAULT_LIMITS
+from skate_ros.drive.course import COURSE_DURATION_S, STOP_TIME_S
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot, Robot
 

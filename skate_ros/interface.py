@@ -15,7 +15,7 @@ import math
 from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
-from skate_ros.drive import DEFAULT_LIMITS
+from skate_ros.drive.command import DEFAULT_LIMITS
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
 from skate_ros.robot.config import ConfigError, PHYSICS_RATE_RANGE_HZ
 
@@ -229,7 +229,7 @@ def _section(prefix: str, ranges: Mapping[str, tuple], values: Any,
     return tuple(out)
 
 
-#: gait_node's /cmd_vel parameters (skate_ros.drive).
+#: gait_node's /cmd_vel parameters (skate_ros.drive.command).
 DRIVE_PARAMETERS = (
     Parameter('cmd_vel_timeout_s', DEFAULT_LIMITS.timeout_s, 'a /cmd_vel silent this long '
               '[s of sim time] means stop', 0.0, 10.0, low_open=True),

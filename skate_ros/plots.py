@@ -22,10 +22,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from skate_ros.csvio import Columns  # noqa: E402
+from skate_ros.drive.schedule import expected_path, Pose  # noqa: E402
+from skate_ros.drive.track import torso_heading  # noqa: E402
 from skate_ros.figures import (_agreement_text, _run_columns, _save, _shade_air,  # noqa: E402
                                fig7_fig8_run, overlay_model_vs_sim)
-from skate_ros.schedule import expected_path, Pose  # noqa: E402
-from skate_ros.track import torso_heading  # noqa: E402
 
 D_PATH_PNG = 'd_path.png'
 SPEED_PNG = 'speed.png'
@@ -367,7 +367,7 @@ def draw_path(ax: plt.Axes, record: Columns) -> Optional[np.ndarray]:
     equal axes. The track is ``x_m``, ``y_m``; the dashed path is the unicycle that the
     targets in force at each sample (``target_speed_mps``, ``target_yaw_rate_radps``)
     command from the first sample's pose, changing speed and turn at once (see
-    skate_ros.schedule). Circles mark where a target changes (on both), stars the ends.
+    skate_ros.drive.schedule). Circles mark where a target changes (on both), stars the ends.
 
     :returns: that path (n×3: x, y [m], heading [rad]), or None without the target
         columns (then only the track is drawn).

@@ -16,19 +16,19 @@ from typing import Callable, Dict, Iterator, List, Optional, Sequence
 
 import numpy as np
 
-from skate_ros.course import COURSE, COURSE_DURATION_S
+from skate_ros.drive.course import COURSE, COURSE_DURATION_S
+from skate_ros.drive.schedule import DriveSchedule, TIME_TOLERANCE_S
+from skate_ros.drive.track import drive_summary
 from skate_ros.gait.params import fall_params, gait_params, with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.memory import available_bytes, format_bytes
 from skate_ros.monitor import Eq17Monitor, INPUTS, TERMS
 from skate_ros.robot.description import load_robot, Robot
 from skate_ros.robot.sensors import MODELS, sensor_spec
-from skate_ros.schedule import DriveSchedule, TIME_TOLERANCE_S
 from skate_ros.sim.randomize import draw, world_robot, world_sensors
 from skate_ros.sim.viewer import FollowView
 from skate_ros.sim.world import SkateWorld
 from skate_ros.topic_columns import fill_topic_columns, topic_columns
-from skate_ros.track import drive_summary
 
 SCENARIOS = ('default', 'paper', 'course')
 #: Each scenario's duration [s] when none is asked for ('course': the course and 6 s to stop).
@@ -44,7 +44,7 @@ class RunOptions:
 
     ``target_speed_mps`` [m/s] and ``target_yaw_rate_radps`` [rad/s, REP 103: positive
     turns left] are held for the whole run (None: the YAML's speed, straight ahead);
-    scenario 'course' drives the targets of skate_ros.course instead.
+    scenario 'course' drives the targets of skate_ros.drive.course instead.
 
     ``sensors`` is 'realistic' (the YAML's ``sensors:`` figures) or 'ideal' (no error).
     ``randomize`` names a band of the YAML's ``randomize:`` section ('nominal', 'wide'):

@@ -1,10 +1,10 @@
-"""The /cmd_vel logic (skate_ros.drive), plain Python: limits, refusals, the timeout."""
+"""The /cmd_vel logic (skate_ros.drive.command), plain Python: limits, refusals, the timeout."""
 
 import math
 
 import pytest
 
-from skate_ros.drive import DriveCommand, DriveLimits
+from skate_ros.drive.command import DriveCommand, DriveLimits
 
 LIMITS = DriveLimits(max_speed_mps=0.6, max_yaw_rate_radps=0.5, timeout_s=0.5)
 

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from skate_ros.drive import DriveCommand, DriveLimits
+from skate_ros.drive.command import DriveCommand, DriveLimits
 from skate_ros.gait.params import with_changes
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.nodes.gait_loop import GaitLoop, PERIODS_AHEAD, retune, SOURCES

@@ -12,8 +12,8 @@ import matplotlib
 import numpy as np
 import pytest
 
-from skate_ros.course import COURSE, COURSE_DURATION_S
 from skate_ros.csvio import read_run_csv, write_run_csv
+from skate_ros.drive.course import COURSE, COURSE_DURATION_S
 from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
 from skate_ros.plots import (
     draw_path,

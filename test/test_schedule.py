@@ -1,5 +1,5 @@
 """
-Driving targets over time (skate_ros.schedule) and the scripted course (skate_ros.course).
+Driving targets over time and the scripted course (skate_ros.drive.schedule, .course).
 
 Plain Python: which segment is in force when, and where the targets put a unicycle, checked
 against geometry worked out by hand (a quarter circle of radius v / ω turns the heading by
@@ -11,9 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from skate_ros.course import (COURSE, COURSE_DURATION_S, COURSE_LENGTH_S, COURSE_SPEED_MPS,
-                              COURSE_TURN_RATE_RADPS, STOP_TIME_S, TURN_S)
-from skate_ros.schedule import advance, DriveSchedule, expected_path, Pose, Segment
+from skate_ros.drive.course import (COURSE, COURSE_DURATION_S, COURSE_LENGTH_S, COURSE_SPEED_MPS,
+                                    COURSE_TURN_RATE_RADPS, STOP_TIME_S, TURN_S)
+from skate_ros.drive.schedule import advance, DriveSchedule, expected_path, Pose, Segment
 
 R = COURSE_SPEED_MPS / COURSE_TURN_RATE_RADPS      # the course's turn radius [m]
 

@@ -1,5 +1,5 @@
 """
-What a run's track shows against its targets (skate_ros.track), on synthetic records.
+What a run's track shows against its targets (skate_ros.drive.track), on synthetic records.
 
 Each record is made by hand (a turn, a circle, a stop), so the answer is known: no
 simulation. The same functions give ``skate run``'s summary keys.
@@ -10,9 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from skate_ros.course import COURSE, COURSE_DURATION_S
+from skate_ros.drive.course import COURSE, COURSE_DURATION_S
+from skate_ros.drive.track import drive_summary, TRACK_COLUMNS
 from skate_ros.runner import RunRecord
-from skate_ros.track import drive_summary, TRACK_COLUMNS
 
 DT = 0.01
 

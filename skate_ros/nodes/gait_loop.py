@@ -4,7 +4,7 @@ gait_node's logic without rclpy: sensor samples in, trajectory points out; reset
 gait_node (rclpy) only moves message fields into a :class:`GaitLoop` and its points out.
 A sample is complete once every source has brought the same stamp (SampleSync); the loop
 then computes a command from it, at most once per control period of sim time, or answers
-with the last one. With a :class:`~skate_ros.drive.DriveCommand` (the /cmd_vel commands),
+with the last one. With a :class:`~skate_ros.drive.command.DriveCommand` (the /cmd_vel commands),
 each stamp gives the gait the drive's forward speed and yaw rate for that time.
 :meth:`GaitLoop.restart` starts everything again from standing, as ``~/reset`` asks;
 :func:`retune` applies a parameter change live, checked as the robot's configuration file
@@ -14,7 +14,7 @@ is.
 from dataclasses import asdict
 from typing import Any, List, Mapping, Optional, Tuple
 
-from skate_ros.drive import DriveCommand
+from skate_ros.drive.command import DriveCommand
 from skate_ros.gait.balance import TiltCompensation
 from skate_ros.gait.params import balance_params, gait_params
 from skate_ros.gait.skating import DShapeGait, GaitCommand

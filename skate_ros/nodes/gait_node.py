@@ -4,7 +4,7 @@ gait_node: the six-step D-shape gait on /joint_trajectory, its balance loop clos
 Subscribes /skate/sensor_sample (sim_node's sample in one message; with ``sensor_sample``
 false, /imu/data, /joint_states, /left_foot/wrench, /right_foot/wrench and /odom instead,
 as from another simulator or a robot), and /cmd_vel (its linear.x and angular.z are the
-gait's speed and yaw-rate targets; skate_ros.drive checks them and times them out);
+gait's speed and yaw-rate targets; skate_ros.drive.command checks them and times them out);
 publishes /joint_trajectory and, when it changes, the step on /skate/gait_step; offers
 ``~/reset`` (std_srvs/Trigger: start again from standing). Its interface is
 skate_ros.interface.gait_node_interface; its logic skate_ros.nodes.gait_loop.GaitLoop
@@ -25,7 +25,7 @@ from builtin_interfaces.msg import Duration
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
-from skate_ros.drive import DriveCommand, DriveLimits
+from skate_ros.drive.command import DriveCommand, DriveLimits
 from skate_ros.interface import (CMD_VEL, CONFIG_FILE, DRIVE_PARAMETERS, gait_node_interface,
                                  GAIT_STEP, IMU, JOINT_STATES, ODOM, TRAJECTORY)
 from skate_ros.nodes import conversions as cv

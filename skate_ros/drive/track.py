@@ -31,7 +31,7 @@ from typing import Dict, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from skate_ros.schedule import DriveSchedule, Pose
+from skate_ros.drive.schedule import DriveSchedule, Pose
 
 STEADY_WINDOW_S = 10.0     # constant targets: the steady state is the run's last 10 s
 SETTLE_S = 3.0             # changing targets: samples this long after a change are steady

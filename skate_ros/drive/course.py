@@ -4,7 +4,7 @@ The scripted drive of ``skate run --scenario course``: straight, left, straight,
 From rest the skater is asked for 0.5 m/s, turns 90° left at 0.3 rad/s, skates on, turns
 90° right, skates on and is then asked to stop (target 0), which it is until the run ends.
 Each turn lasts (π/2) / 0.3 ≈ 5.24 s, a quarter circle of radius 0.5 / 0.3 ≈ 1.67 m. The
-course's targets alone (skate_ros.schedule: speed and yaw rate changing at once) put it,
+course's targets alone (skate_ros.drive.schedule: speed and yaw rate changing at once) put it,
 from the origin heading along x, at x = 12 · 0.5 + 2 · R + 12 · 0.5, y = 2 · R + 10 · 0.5
 with R = 0.5 / 0.3, heading 0 again: (15.33, 8.33) m. The skater needs seconds to reach
 the speed from rest and to brake, so its track lags behind that and overshoots the stop.
@@ -12,7 +12,7 @@ the speed from rest and to brake, so its track lags behind that and overshoots t
 
 import math
 
-from skate_ros.schedule import DriveSchedule, Segment
+from skate_ros.drive.schedule import DriveSchedule, Segment
 
 #: The course's cruising speed [m/s] and turn rate [rad/s].
 COURSE_SPEED_MPS = 0.5

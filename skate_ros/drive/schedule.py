@@ -5,7 +5,7 @@ A :class:`DriveSchedule` is segments one after another from time 0, each a durat
 a forward speed [m/s] and a yaw rate [rad/s] (REP 103: positive turns left, counter-
 clockwise seen from above); the last segment holds to the end of any run. ``skate run``
 applies the segment in force at each control tick (``--speed``/``--yaw-rate``: one
-segment; ``--scenario course``: skate_ros.course).
+segment; ``--scenario course``: skate_ros.drive.course).
 
 Where the targets lead is the unicycle they command, integrated exactly (an arc per
 segment) from a start pose in ``odom`` (x forward at the start, y left). That path changes

@@ -1,0 +1,1 @@
+"""What the skater is asked to do: /cmd_vel's commands, timed targets, the course, the track."""
