@@ -247,8 +247,8 @@ def add_model_parser(sub: argparse._SubParsersAction) -> None:
 
 def cmd_model(args: argparse.Namespace) -> int:
     """Run ``skate model``."""
-    from skate_ros.model import ModelConstants, paper_terms
-    from skate_ros.monitor import model_constants
+    from skate_ros.eq17.model import ModelConstants, paper_terms
+    from skate_ros.eq17.monitor import model_constants
     base = model_constants(load_robot(args.config))
     try:
         consts = ModelConstants(
@@ -298,9 +298,9 @@ def add_figures_parser(sub: argparse._SubParsersAction) -> None:
 
 def cmd_figures(args: argparse.Namespace) -> int:
     """Run ``skate figures``."""
+    from skate_ros.eq17.monitor import model_constants
     from skate_ros.figures import (fig4_a_over_alpha, fig5_y_ddot_over_theta_ddot,
                                    fig7_fig8_run, overlay_model_vs_sim)
-    from skate_ros.monitor import model_constants
     from skate_ros.runner import run_skating, RunOptions
     robot = load_robot(args.config)
     consts = model_constants(robot)

@@ -2,7 +2,7 @@
 ``skate eq17``: the figures of docs/equation17.md, written by a run, never typed by hand.
 
 One seeded run at the default target (``skate run``'s), its ``eq17`` summary
-(skate_ros.eq17_compare) made into Markdown tables: each model against the centre of mass's
+(skate_ros.eq17.compare) made into Markdown tables: each model against the centre of mass's
 acceleration per tick, over 0.1 s means and per stroke; the models against the
 sensors-only estimate; the stroke table; and the consistent model's assumptions measured.
 ``--update PAGE`` rewrites the block between :data:`BEGIN` and :data:`END` of a page
@@ -86,7 +86,7 @@ def markdown(eq17: dict, duration_s: float, seed: int) -> str:
     """
     Return the block of docs/equation17.md for a run's ``eq17`` summary (its lines).
 
-    :param eq17: ``skate run --json``'s ``eq17`` (skate_ros.eq17_compare.compare).
+    :param eq17: ``skate run --json``'s ``eq17`` (skate_ros.eq17.compare.compare).
     :param duration_s: the run's duration [s]; ``seed``: its seed (named in the block).
     """
     cmd = command_line(duration_s, seed)

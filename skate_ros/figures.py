@@ -17,9 +17,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from skate_ros.csvio import as_arrays, Columns  # noqa: E402
-from skate_ros.eq17_compare import first_sample  # noqa: E402
-from skate_ros.model import agreement  # noqa: E402
-from skate_ros.model import ModelConstants, paper_terms  # noqa: E402
+from skate_ros.eq17.compare import first_sample  # noqa: E402
+from skate_ros.eq17.model import agreement  # noqa: E402
+from skate_ros.eq17.model import ModelConstants, paper_terms  # noqa: E402
 
 _CONVENTIONS = 'SI units, angles in rad; paper Y (travel) = ROS x'
 _DPI = 100
@@ -175,7 +175,7 @@ def _agreement_text(model: np.ndarray, measured: np.ndarray,
     Return 'RMSE … m/s², r = …' of a model's ÿ against the measured ÿ, per sample.
 
     With ``time_s`` [s], over the samples the run's summary compares
-    (skate_ros.eq17_compare: from 5 s, or the second half of a shorter run), and says so.
+    (skate_ros.eq17.compare: from 5 s, or the second half of a shorter run), and says so.
     """
     since = ''
     if time_s is not None and len(time_s) > 1:

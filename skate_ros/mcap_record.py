@@ -31,10 +31,10 @@ from skate_ros.cdr_layout import cdr_encode, CdrLayout
 from skate_ros.covariances import (COM_VARIANCE, diagonal, imu_variances, NO_ESTIMATE,
                                    ODOM_POSE_VARIANCE, ODOM_TWIST_VARIANCE, TRUTH_VARIANCE)
 from skate_ros.csvio import as_arrays, Columns
+from skate_ros.eq17.monitor import LABELS
 from skate_ros.interface import (CLOCK, CMD_VEL, EQ17, GAIT_STEP, IMU, JOINT_STATES, ODOM, TF,
                                  TRUTH, TRUTH_COM, WRENCHES)
 from skate_ros.link_transforms import moving_transforms, static_transforms
-from skate_ros.monitor import LABELS
 from skate_ros.robot.description import Robot, SIDES
 from skate_ros.robot.sensors import sensor_spec, SensorSpec
 from skate_ros.ros2_msgdefs import full_text

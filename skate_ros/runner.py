@@ -19,10 +19,10 @@ import numpy as np
 from skate_ros.drive.course import COURSE, COURSE_DURATION_S
 from skate_ros.drive.schedule import DriveSchedule, TIME_TOLERANCE_S
 from skate_ros.drive.track import drive_summary
+from skate_ros.eq17.monitor import Eq17Monitor, INPUTS, TERMS
 from skate_ros.gait.params import fall_params, gait_params, with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.memory import available_bytes, format_bytes
-from skate_ros.monitor import Eq17Monitor, INPUTS, TERMS
 from skate_ros.robot.description import load_robot, Robot
 from skate_ros.robot.sensors import MODELS, sensor_spec
 from skate_ros.sim.randomize import draw, world_robot, world_sensors

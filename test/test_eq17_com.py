@@ -5,7 +5,7 @@ What a user checks in ``skate run --json``'s ``eq17``: Newton's law closes (the 
 forces over M_t follow the CoM's acceleration), the consistent model follows the CoM's
 acceleration, the sensors-only estimate follows it too, and the per-stroke means agree.
 The floors are the issue's (23) goals; the measured figures are in docs/equation17.md.
-The stroke and block arithmetic of skate_ros.eq17_compare is checked on series made by
+The stroke and block arithmetic of skate_ros.eq17.compare is checked on series made by
 hand.
 """
 
@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from skate_ros import eq17_report
-from skate_ros.eq17_compare import block_means, compare, strokes
-from skate_ros.model import ModelConstants
+from skate_ros.eq17.compare import block_means, compare, strokes
+from skate_ros.eq17.model import ModelConstants
 from skate_ros.runner import RunOptions, SkateRun
 
 

@@ -1,4 +1,4 @@
-"""Tests of skate_ros.model (equation (17), read as docs/equation17.md says) and figures."""
+"""Tests of skate_ros.eq17.model (equation (17), read as docs/equation17.md says) and figures."""
 
 from dataclasses import replace
 import json
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from skate_ros.model import (
+from skate_ros.eq17.model import (
     agreement,
     consistent_y_ddot,
     Eq17Terms,

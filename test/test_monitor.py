@@ -33,10 +33,10 @@ import re
 import numpy as np
 import pytest
 
-from skate_ros.eq17_compare import compare
+from skate_ros.eq17.compare import compare
+from skate_ros.eq17.monitor import Eq17Monitor
 from skate_ros.gait.params import gait_params
 from skate_ros.gait.phase import GaitPhase, phase_at
-from skate_ros.monitor import Eq17Monitor
 from skate_ros.robot.description import load_robot, Robot, SIDES
 from skate_ros.robot.resources import default_config_path
 from skate_ros.robot.sensors import SensorSpec

@@ -4,7 +4,7 @@ monitor_node: equation (17)'s terms live, on /skate/eq17, and their agreement on
 Subscribes /skate/sensor_sample (sim_node's sample in one message, the ground truth of
 the torso and of the centre of mass in it; with ``sensor_sample`` false /joint_states,
 /imu/data, /ground_truth/odom, /ground_truth/com, /left_foot/wrench and /right_foot/wrench
-instead) and /skate/gait_step. The estimators are skate_ros.monitor.Eq17Monitor, exactly as
+instead) and /skate/gait_step. The estimators are skate_ros.eq17.monitor.Eq17Monitor, exactly as
 ``skate run`` uses them, sampled at ``rate_hz`` of sim time on the samples' stamps (with
 the standard topics, on /ground_truth/com's, which sim_node publishes after the sample's
 other topics): no sim-time timer, whose wake-up on each /clock would cost the executor a
@@ -21,11 +21,11 @@ import math
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 from rclpy.node import Node
-from skate_ros.eq17_compare import SKIP_S
+from skate_ros.eq17.compare import SKIP_S
+from skate_ros.eq17.monitor import Eq17Monitor, LABELS
 from skate_ros.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
                                  MONITOR_NODE, TRUTH, TRUTH_COM)
 from skate_ros.lockstep import PeriodGate
-from skate_ros.monitor import Eq17Monitor, LABELS
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription

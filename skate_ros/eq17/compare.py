@@ -1,7 +1,7 @@
 """
 Equation (17)'s models against the body they model: the centre of mass's acceleration.
 
-Plain numpy. :func:`compare` takes a monitor's history (skate_ros.monitor) and reports
+Plain numpy. :func:`compare` takes a monitor's history (skate_ros.eq17.monitor) and reports
 each model's ÿ against the measured one, the true centre of mass's acceleration along
 travel (and against the sensors-only estimate), three ways:
 
@@ -11,7 +11,7 @@ travel (and against the sensors-only estimate), three ways:
   left's), which is what a propulsion model claims to predict.
 
 Each comparison is RMSE, bias (model − measured) and Pearson's r
-(:func:`skate_ros.model.agreement`). The run's start (the standing calibration and the
+(:func:`skate_ros.eq17.model.agreement`). The run's start (the standing calibration and the
 start ramp) is left out: the comparison begins at :data:`SKIP_S`, or halfway through a
 shorter run. All accelerations in m/s², along the direction of travel.
 """
@@ -21,7 +21,7 @@ from typing import Dict, List, Mapping, Optional
 
 import numpy as np
 
-from skate_ros.model import agreement, ModelConstants
+from skate_ros.eq17.model import agreement, ModelConstants
 
 #: The comparison leaves out the run's first seconds [s]: the calibration's standing
 #: (0.7 s) and the start ramp (2 s) of the default gait, and the speed's rise after them.
@@ -76,7 +76,7 @@ def compare(history: Mapping[str, np.ndarray], steps: np.ndarray, dt: float,
     """
     Return each model against the CoM's acceleration, the stroke table and what costs what.
 
-    :param history: a monitor's history (skate_ros.monitor.Eq17Monitor.history).
+    :param history: a monitor's history (skate_ros.eq17.monitor.Eq17Monitor.history).
     :param steps: the gait step of each sample.
     :param dt: the samples' period [s].
     :param consts: the model's constants (M_t, g, C_rr, the wheels).

@@ -24,9 +24,9 @@ Per sample, as docs/equation17.md defines them (REP 103: travel is odom x):
   attitude and the encoders' leg kinematics, summed, along the attitude's heading, over
   M_t: what a robot without a motion-capture room can measure).
 
-From these, the paper's A, B·θ̈, C and ÿ (skate_ros.model.paper_terms) and the
-physically consistent model's ÿ (skate_ros.model.consistent_y_ddot);
-skate_ros.eq17_compare compares them with the measured, per tick, over 0.1 s and per stroke.
+From these, the paper's A, B·θ̈, C and ÿ (skate_ros.eq17.model.paper_terms) and the
+physically consistent model's ÿ (skate_ros.eq17.model.consistent_y_ddot);
+skate_ros.eq17.compare compares them with the measured, per tick, over 0.1 s and per stroke.
 """
 
 from array import array
@@ -36,10 +36,10 @@ from typing import Dict, List, Mapping, Optional, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from skate_ros.eq17_compare import compare
+from skate_ros.eq17.compare import compare
+from skate_ros.eq17.model import consistent_y_ddot, ModelConstants, paper_terms
 from skate_ros.gait.balance import LowPass
 from skate_ros.gait.kinematics import LegFrames, LegKinematics
-from skate_ros.model import consistent_y_ddot, ModelConstants, paper_terms
 from skate_ros.robot.description import Robot, SIDES
 from skate_ros.robot.readouts import quat_to_rows
 from skate_ros.robot.sensors import sensor_spec
@@ -314,7 +314,7 @@ class Eq17Monitor:
         """
         Return the run's comparison of the models with the CoM's acceleration.
 
-        See :func:`skate_ros.eq17_compare.compare`: per tick, over 0.1 s means and per
+        See :func:`skate_ros.eq17.compare.compare`: per tick, over 0.1 s means and per
         stroke, each model against the true CoM's ÿ and against the sensed estimate.
 
         :param last_s: compare only the last this many seconds of samples [s] (the first
