@@ -68,8 +68,8 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test']),
-    # ROS 2 Jazzy's .msg files of the topics run.mcap holds (skate_ros/ros2_msgdefs.py)
-    package_data={package_name: ['msgdefs/*/*.msg']},
+    # ROS 2 Jazzy's .msg files of the topics run.mcap holds (skate_ros/ros_io/ros2_msgdefs.py)
+    package_data={package_name + '.ros_io': ['msgdefs/*/*.msg']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),

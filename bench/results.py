@@ -38,8 +38,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 # The page blocks' reader and writer are the ROS interface tables' (skate ros-interface).
-from skate_ros.interface import readme_block as page_block  # noqa: E402, I100
-from skate_ros.interface import with_tables as with_block  # noqa: E402
+from skate_ros.ros_io.interface import readme_block as page_block  # noqa: E402, I100
+from skate_ros.ros_io.interface import with_tables as with_block  # noqa: E402
 
 #: The file the benchmarks write, beside this module.
 RESULTS_PATH = Path(__file__).resolve().parent / 'RESULTS.md'

@@ -21,11 +21,11 @@ import xml.etree.ElementTree as ET
 
 from skate_ros.commands import add_figures_parser, add_model_parser, add_run_parser
 from skate_ros.eq17_report import add_eq17_parser
-from skate_ros.interface import add_ros_interface_parser
 from skate_ros.interrupt import EXIT_INTERRUPTED
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot, Robot
 from skate_ros.robot.resources import PACKAGE, share_dir
+from skate_ros.ros_io.interface import add_ros_interface_parser
 from skate_ros.tune.command import add_tune_parser
 
 PROG = 'skate'

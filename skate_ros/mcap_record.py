@@ -4,16 +4,16 @@ A run's record as a ROS 2 bag: ``run.mcap``, the topics sim_node and the launch 
 ``skate run --out DIR`` writes ``DIR/run.mcap`` from the run's record (skate_ros.runner,
 one sample per record row) with the field's libraries: ``mcap`` and
 ``mcap-ros2-support``, CDR messages with ROS 2 Jazzy's definitions
-(skate_ros.ros2_msgdefs), no ROS needed; each topic's samples encoded at once in the
-library's layout (skate_ros.cdr_layout). Foxglove opens it; rosbag2's MCAP storage plays
+(skate_ros.ros_io.ros2_msgdefs), no ROS needed; each topic's samples encoded at once in the
+library's layout (skate_ros.ros_io.cdr_layout). Foxglove opens it; rosbag2's MCAP storage plays
 it (``ros2 bag play -s mcap DIR/run.mcap``). Every stamp is sim time: each message's
 ``header.stamp`` and the MCAP log and publish times are the sample's time [ns].
 
 At each sample, as sim_node, robot_state_publisher and monitor_node publish them (the
-names, types and frames of skate_ros.interface): /clock, /joint_states, /imu/data,
+names, types and frames of skate_ros.ros_io.interface): /clock, /joint_states, /imu/data,
 /left_foot/wrench, /right_foot/wrench, /odom, /tf (twice: sim_node's odom → base_link
 from the odometry, and robot_state_publisher's every moving joint's link from the
-URDF, skate_ros.link_transforms), /ground_truth/odom, /ground_truth/com, /skate/eq17.
+URDF, skate_ros.ros_io.link_transforms), /ground_truth/odom, /ground_truth/com, /skate/eq17.
 /skate/gait_step at the first sample and when the step changes (as gait_node), /cmd_vel
 (geometry_msgs/Twist) at the first sample and when the targets change. Once at the
 first sample, as robot_state_publisher latches them: /robot_description (the URDF) and
@@ -27,17 +27,17 @@ from mcap.well_known import MessageEncoding, Profile, SchemaEncoding
 from mcap.writer import Writer
 import numpy as np
 
-from skate_ros.cdr_layout import cdr_encode, CdrLayout
-from skate_ros.covariances import (COM_VARIANCE, diagonal, imu_variances, NO_ESTIMATE,
-                                   ODOM_POSE_VARIANCE, ODOM_TWIST_VARIANCE, TRUTH_VARIANCE)
 from skate_ros.csvio import as_arrays, Columns
 from skate_ros.eq17.monitor import LABELS
-from skate_ros.interface import (CLOCK, CMD_VEL, EQ17, GAIT_STEP, IMU, JOINT_STATES, ODOM, TF,
-                                 TRUTH, TRUTH_COM, WRENCHES)
-from skate_ros.link_transforms import moving_transforms, static_transforms
 from skate_ros.robot.description import Robot, SIDES
 from skate_ros.robot.sensors import sensor_spec, SensorSpec
-from skate_ros.ros2_msgdefs import full_text
+from skate_ros.ros_io.cdr_layout import cdr_encode, CdrLayout
+from skate_ros.ros_io.covariances import (COM_VARIANCE, diagonal, imu_variances, NO_ESTIMATE,
+                                          ODOM_POSE_VARIANCE, ODOM_TWIST_VARIANCE, TRUTH_VARIANCE)
+from skate_ros.ros_io.interface import (CLOCK, CMD_VEL, EQ17, GAIT_STEP, IMU, JOINT_STATES, ODOM,
+                                        TF, TRUTH, TRUTH_COM, WRENCHES)
+from skate_ros.ros_io.link_transforms import moving_transforms, static_transforms
+from skate_ros.ros_io.ros2_msgdefs import full_text
 from skate_ros.sim.randomize import draw, world_sensors
 from skate_ros.topic_columns import topic_columns
 

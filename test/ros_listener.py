@@ -39,7 +39,7 @@ def stamp_rate_hz(messages):
 
 def interface_mismatches(node, interface, timeout_s=30.0):
     """
-    Return how a running node's graph differs from its skate_ros.interface description.
+    Return how a running node's graph differs from its skate_ros.ros_io.interface description.
 
     The publishers, subscriptions and services the ROS graph shows for the node named
     ``interface.name`` (waiting up to ``timeout_s`` for discovery) against the interface's

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from skate_ros.cdr_layout import cdr_encode, CdrLayout
+from skate_ros.ros_io.cdr_layout import cdr_encode, CdrLayout
 
 
 def _wrench(v):

@@ -1,5 +1,5 @@
 """
-gait_node's /joint_trajectory points (skate_ros.trajectory.command_points), without rclpy.
+gait_node's /joint_trajectory points (skate_ros.ros_io.trajectory.command_points), without rclpy.
 
 What sim_node's follower makes of them: the command itself at the trajectory's start, and
 between the points a motion that keeps the command's rates (no wiggle, no reversal). The
@@ -10,7 +10,8 @@ fail the same check.
 import numpy as np
 import pytest
 
-from skate_ros.trajectory import command_points, TrajectoryError, TrajectoryFollower, validate
+from skate_ros.ros_io.trajectory import (command_points, TrajectoryError, TrajectoryFollower,
+                                         validate)
 
 ORDER = ('a', 'b', 'c')
 POSITIONS = (0.2, -0.4, 1.0)        # rad

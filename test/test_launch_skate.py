@@ -10,7 +10,7 @@ adding up to the model's ÿ, and B the URDF's n·I / (M_t·r); a bad /joint_traj
 refused (sim_node's /diagnostics counts it) while the sim keeps publishing; gait_node's
 parameters checked when set (read-only, out of the legs' reach); sim_node's ~/reset
 restarting gait_node too (its first commands are the standing pose again, and it does not
-fall); each node's topics and services as skate_ros.interface describes them; and exit
+fall); each node's topics and services as skate_ros.ros_io.interface describes them; and exit
 code 0 for each of the two processes (the three nodes in one, the launch's default, and
 robot_state_publisher) after launch shuts them down.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
@@ -52,8 +52,8 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E
 import yaml  # noqa: E402
 
 from ros_listener import interface_mismatches, stamp_rate_hz, TopicListener  # noqa: E402, I100
-from skate_ros.interface import gait_node_interface, MONITOR_NODE, SIM_NODE  # noqa: E402
 from skate_ros.robot.description import load_robot  # noqa: E402
+from skate_ros.ros_io.interface import gait_node_interface, MONITOR_NODE, SIM_NODE  # noqa: E402
 
 EQ17_LABELS = ['F_p', 'alpha', 'beta', 'theta_ddot', 'A', 'B_theta_ddot', 'C',
                'y_ddot_model', 'y_ddot_measured', 'y_ddot_consistent', 'y_ddot_torso',
@@ -428,7 +428,7 @@ class TestSkateLaunch(TopicListener, unittest.TestCase):
                            'the robot fell after ~/reset')
 
     def test_each_node_offers_what_its_interface_describes(self):
-        """Topics (names, types) and services as skate_ros.interface lists them."""
+        """Topics (names, types) and services as skate_ros.ros_io.interface lists them."""
         self.wait_for('/skate/eq17')
         for interface in (SIM_NODE, gait_node_interface(), MONITOR_NODE):
             self.assertEqual(interface_mismatches(self.node, interface), [])

@@ -4,7 +4,7 @@ launch_testing test of ``skate.launch.py single_process:=false`` under ROS 2 Jaz
 The launch file runs the three nodes in one process by default (test_launch_skate.py tests
 that); this launches the installed skate.launch.py with one process per node and checks
 what a user would: sim_node, gait_node and monitor_node each with the topics and services
-skate_ros.interface describes; gait_node and monitor_node on sim time and sim_node on the
+skate_ros.ros_io.interface describes; gait_node and monitor_node on sim time and sim_node on the
 wall clock (their parameters); the two in lockstep and the skater 1 m further on in 10 s of
 sim time; and four processes (robot_state_publisher too), each exiting with code 0.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
@@ -33,7 +33,7 @@ from rclpy.qos import QoSProfile  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 
 from ros_listener import interface_mismatches, TopicListener  # noqa: E402, I100
-from skate_ros.interface import gait_node_interface, MONITOR_NODE, SIM_NODE  # noqa: E402
+from skate_ros.ros_io.interface import gait_node_interface, MONITOR_NODE, SIM_NODE  # noqa: E402
 
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {'/ground_truth/odom': (Odometry, RELIABLE), '/clock': (Clock, RELIABLE),

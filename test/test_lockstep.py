@@ -1,8 +1,8 @@
-"""The simulator/controller lockstep (skate_ros.lockstep): plain Python, no ROS."""
+"""The simulator/controller lockstep (skate_ros.ros_io.lockstep): plain Python, no ROS."""
 
 import pytest
 
-from skate_ros.lockstep import ENGAGE_AFTER, Lockstep, PeriodGate, SampleSync
+from skate_ros.ros_io.lockstep import ENGAGE_AFTER, Lockstep, PeriodGate, SampleSync
 
 DT = 0.005      # sample period [s]
 

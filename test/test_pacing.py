@@ -1,7 +1,7 @@
-"""The sample and the standard topics at rates of their own, paced (skate_ros.pacing)."""
+"""The sample and the standard topics at rates of their own, paced (skate_ros.ros_io.pacing)."""
 
 import pytest
-from skate_ros.pacing import Pacer, PublishPlan, steps_per
+from skate_ros.ros_io.pacing import Pacer, PublishPlan, steps_per
 
 
 def test_steps_per_rounds_to_whole_physics_steps():

@@ -84,7 +84,7 @@ def test_the_start_up_calibration_recovers_a_1_degree_mounting_error():
 def test_no_module_of_the_controller_imports_the_simulation():
     """skate_ros/gait/ imports neither pybullet nor the world, the runner or the nodes."""
     banned = ('pybullet', 'skate_ros.sim.world', 'skate_ros.runner', 'skate_ros.nodes',
-              'skate_ros.sample', 'skate_ros.sim.randomize')
+              'skate_ros.ros_io.sample', 'skate_ros.sim.randomize')
     for path in sorted(GAIT_DIR.glob('*.py')):
         tree = ast.parse(path.read_text())
         for node in ast.walk(tree):

@@ -1,5 +1,5 @@
 """
-The nodes' ROS interface as plain data (skate_ros.interface), and the README's tables of it.
+The nodes' ROS interface as plain data (skate_ros.ros_io.interface), and the README's tables of it.
 
 Without rclpy: the description is consistent (names unique, defaults in their ranges, QoS
 and types well formed, every gait and balance field a gait_node parameter), the launch
@@ -13,9 +13,9 @@ from pathlib import Path
 import re
 
 import pytest
-from skate_ros import interface
 from skate_ros.cli import main
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
+from skate_ros.ros_io import interface
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent

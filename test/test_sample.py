@@ -7,7 +7,7 @@ import pytest
 
 from skate_ros.nodes import conversions as cv
 from skate_ros.robot.description import load_robot, SIDES
-from skate_ros.sample import SampleError, SampleLayout
+from skate_ros.ros_io.sample import SampleError, SampleLayout
 from skate_ros.sim.world import SkateWorld
 
 

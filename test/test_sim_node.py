@@ -9,7 +9,7 @@ was no controller to restart); parameters outside their range (or read-only) are
 with a reason and the old value kept; /skate/sensor_sample at publish_rate_hz and the
 standard topics at state_publish_rate_hz, each changed when set; a good
 /joint_trajectory moves a joint there, a bad one changes nothing; the node's topics and
-services are those skate_ros.interface.SIM_NODE describes; exit code 0.
+services are those skate_ros.ros_io.interface.SIM_NODE describes; exit code 0.
 Skipped with the reason where rclpy, launch_testing or launch_ros is not installed.
 """
 
@@ -48,11 +48,11 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E
 import yaml  # noqa: E402
 
 from ros_listener import interface_mismatches, stamp_rate_hz, TopicListener  # noqa: E402, I100
-from skate_ros.interface import SIM_NODE  # noqa: E402
 from skate_ros.nodes import conversions as cv  # noqa: E402
 from skate_ros.robot.description import load_robot  # noqa: E402
 from skate_ros.robot.sensors import sensor_spec  # noqa: E402
-from skate_ros.sample import SampleLayout  # noqa: E402
+from skate_ros.ros_io.interface import SIM_NODE  # noqa: E402
+from skate_ros.ros_io.sample import SampleLayout  # noqa: E402
 
 RELIABLE = QoSProfile(depth=10)
 TOPICS = {
@@ -278,7 +278,7 @@ class TestSimNode(TopicListener, unittest.TestCase):
 
     # -- parameters ------------------------------------------------------------------------
     def test_the_node_offers_what_its_interface_describes(self):
-        """Topics (names, types) and services as skate_ros.interface.SIM_NODE lists them."""
+        """Topics (names, types) and services as skate_ros.ros_io.interface.SIM_NODE lists them."""
         self.wait_for('/joint_states')
         self.assertEqual(interface_mismatches(self.node, SIM_NODE), [])
 

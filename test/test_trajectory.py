@@ -1,5 +1,5 @@
 """
-Tests of skate_ros.trajectory: what sim_node does with a /joint_trajectory, without rclpy.
+Tests of skate_ros.ros_io.trajectory: what sim_node does with a /joint_trajectory, without rclpy.
 
 validate() refuses every malformed trajectory with a TrajectoryError naming the problem
 and reorders a good one into the follower's joint order; TrajectoryFollower holds, then
@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from skate_ros.trajectory import Trajectory, TrajectoryError, TrajectoryFollower, validate
+from skate_ros.ros_io.trajectory import Trajectory, TrajectoryError, TrajectoryFollower, validate
 
 ORDER = ('a', 'b', 'c')
 ZERO = (0.0, 0.0, 0.0)

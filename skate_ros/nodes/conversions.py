@@ -11,12 +11,12 @@ from typing import Sequence, Tuple
 
 import numpy as np
 
-# The covariances are skate_ros.covariances' (run.mcap carries them too), named here.
-from skate_ros.covariances import (COM_VARIANCE, diagonal, imu_variances,  # noqa: F401
-                                   NO_ESTIMATE, ODOM_POSE_VARIANCE, ODOM_TWIST_VARIANCE,
-                                   TRUTH_VARIANCE)
+# The covariances are skate_ros.ros_io.covariances' (run.mcap carries them too), named here.
 from skate_ros.robot.description import SIDES
 from skate_ros.robot.readouts import FootState, quat_to_matrix
+from skate_ros.ros_io.covariances import (COM_VARIANCE, diagonal, imu_variances,  # noqa: F401
+                                          NO_ESTIMATE, ODOM_POSE_VARIANCE, ODOM_TWIST_VARIANCE,
+                                          TRUTH_VARIANCE)
 
 
 def stamp(time_s: float) -> Tuple[int, int]:

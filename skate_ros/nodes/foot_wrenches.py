@@ -5,9 +5,9 @@ from typing import Callable, Dict, Optional
 import numpy as np
 from rclpy.node import Node
 
-from skate_ros.interface import WRENCHES
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.params import subscription
+from skate_ros.ros_io.interface import WRENCHES
 
 
 def subscribe_foot_forces(

@@ -19,12 +19,12 @@ from skate_ros.gait.balance import TiltCompensation
 from skate_ros.gait.params import balance_params, gait_params
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.gait.speed import SpeedLoop
-from skate_ros.interface import GAIT_READ_ONLY
-from skate_ros.lockstep import SampleSync
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import Robot, SIDES
 from skate_ros.robot.readouts import ImuSample, JointReadout
-from skate_ros.trajectory import command_points, Point
+from skate_ros.ros_io.interface import GAIT_READ_ONLY
+from skate_ros.ros_io.lockstep import SampleSync
+from skate_ros.ros_io.trajectory import command_points, Point
 
 #: The sensor sources of one sample, as gait_node names them, from the standard topics.
 SOURCES: Tuple[str, ...] = ('imu', 'joints', 'odom') + SIDES

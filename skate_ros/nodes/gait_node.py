@@ -7,14 +7,14 @@ as from another simulator or a robot), and /cmd_vel (its linear.x and angular.z 
 gait's speed and yaw-rate targets; skate_ros.drive.command checks them and times them out);
 publishes /joint_trajectory and, when it changes, the step on /skate/gait_step; offers
 ``~/reset`` (std_srvs/Trigger: start again from standing). Its interface is
-skate_ros.interface.gait_node_interface; its logic skate_ros.nodes.gait_loop.GaitLoop
+skate_ros.ros_io.interface.gait_node_interface; its logic skate_ros.nodes.gait_loop.GaitLoop
 over skate_ros.gait.skating.DShapeGait, exactly as ``skate run`` uses it.
 
 It runs on the sensor samples, as a robot's controller runs on its sensors' cycle: once
 the sample stamped T is complete (its one message, or every topic with that stamp), it
 computes a command (at most once per control period of sim time) and publishes it
 stamped T; a sample that comes sooner is answered with the last command, restamped.
-sim_node in lockstep waits for that answer before it steps on (skate_ros.lockstep), so
+sim_node in lockstep waits for that answer before it steps on (skate_ros.ros_io.lockstep), so
 over ROS the loop has the in-process run's timing.
 """
 
@@ -26,8 +26,6 @@ import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from skate_ros.drive.command import DriveCommand, DriveLimits
-from skate_ros.interface import (CMD_VEL, CONFIG_FILE, DRIVE_PARAMETERS, gait_node_interface,
-                                 GAIT_STEP, IMU, JOINT_STATES, ODOM, TRAJECTORY)
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.gait_loop import (build_gait, GaitLoop, PACKED, PERIODS_AHEAD, retune,
@@ -37,7 +35,10 @@ from skate_ros.nodes.sensor_sample import subscribe_sensor_sample
 from skate_ros.nodes.spin import run
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.readouts import ImuSample, JointReadout
-from skate_ros.sample import SensorSample
+from skate_ros.ros_io.interface import (CMD_VEL, CONFIG_FILE, DRIVE_PARAMETERS,
+                                        gait_node_interface, GAIT_STEP, IMU, JOINT_STATES, ODOM,
+                                        TRAJECTORY)
+from skate_ros.ros_io.sample import SensorSample
 from std_msgs.msg import UInt8
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint

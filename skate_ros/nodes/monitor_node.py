@@ -23,9 +23,6 @@ import numpy as np
 from rclpy.node import Node
 from skate_ros.eq17.compare import SKIP_S
 from skate_ros.eq17.monitor import Eq17Monitor, LABELS
-from skate_ros.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
-                                 MONITOR_NODE, TRUTH, TRUTH_COM)
-from skate_ros.lockstep import PeriodGate
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.foot_wrenches import subscribe_foot_forces
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
@@ -33,7 +30,10 @@ from skate_ros.nodes.sensor_sample import subscribe_sensor_sample
 from skate_ros.nodes.spin import run
 from skate_ros.robot.description import SIDES
 from skate_ros.robot.readouts import quat_to_matrix
-from skate_ros.sample import SensorSample
+from skate_ros.ros_io.interface import (DIAGNOSTICS, EQ17, GAIT_STEP, IMU, JOINT_STATES,
+                                        MONITOR_NODE, TRUTH, TRUTH_COM)
+from skate_ros.ros_io.lockstep import PeriodGate
+from skate_ros.ros_io.sample import SensorSample
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 #: The span [s] of samples its /diagnostics compares (the first SKIP_S of it skipped): a

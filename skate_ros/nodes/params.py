@@ -1,4 +1,4 @@
-"""Declaring a node's parameters, topics and services from skate_ros.interface (rclpy, Jazzy)."""
+"""Declaring a node's parameters, topics and services from ros_io.interface (rclpy, Jazzy)."""
 
 import importlib
 from typing import Any, Callable, Dict, Iterable
@@ -8,11 +8,11 @@ from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallba
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile
 
-from skate_ros.interface import Parameter, Topic
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot, Robot
+from skate_ros.ros_io.interface import Parameter, Topic
 
-#: The QoS profiles of skate_ros.interface.QOS.
+#: The QoS profiles of skate_ros.ros_io.interface.QOS.
 QOS_PROFILES = {
     'reliable': QoSProfile(depth=10),
     'sensor_data': qos_profile_sensor_data,

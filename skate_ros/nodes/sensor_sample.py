@@ -5,10 +5,10 @@ from typing import Callable
 import numpy as np
 from rclpy.node import Node
 
-from skate_ros.interface import SENSOR_SAMPLE
 from skate_ros.nodes.params import subscription
 from skate_ros.robot.description import Robot
-from skate_ros.sample import SampleError, SampleLayout, SensorSample
+from skate_ros.ros_io.interface import SENSOR_SAMPLE
+from skate_ros.ros_io.sample import SampleError, SampleLayout, SensorSample
 
 
 def subscribe_sensor_sample(node: Node, robot: Robot,

@@ -4,7 +4,7 @@ The messages sim_node publishes, made once and filled in place from the world's 
 One message of each kind: every header shares one stamp object, so a sample's stamp is
 written once; covariances and frame names are set once; array fields are filled in bulk
 from numpy. :meth:`SimMessages.read` takes one sample's readouts from the world and packs
-them into the one-message sample (/skate/sensor_sample, skate_ros.sample) the controller
+them into the one-message sample (/skate/sensor_sample, skate_ros.ros_io.sample) the controller
 reads first; :meth:`SimMessages.fill_sensors` and :meth:`SimMessages.fill_state` then put the
 same numbers into the standard messages, which sim_node publishes (at their own rate) while
 the controller computes. Between two samples :meth:`SimMessages.read_state` reads what the
@@ -22,11 +22,11 @@ from nav_msgs.msg import Odometry
 import numpy as np
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
-from skate_ros.interface import IMU, TRUTH_COM, WRENCHES
 from skate_ros.nodes import conversions as cv
 from skate_ros.robot.readouts import ImuSample, JointReadout, WheelOdometry
 from skate_ros.robot.sensors import SensorSpec
-from skate_ros.sample import SampleLayout
+from skate_ros.ros_io.interface import IMU, TRUTH_COM, WRENCHES
+from skate_ros.ros_io.sample import SampleLayout
 from skate_ros.sim.world import SkateWorld
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from tf2_msgs.msg import TFMessage

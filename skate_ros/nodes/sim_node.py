@@ -4,17 +4,17 @@ sim_node: the pybullet world in its own process, with ROS 2 sensors, /clock and 
 Publishes /joint_states, /odom (+ /tf odom→base_link), /ground_truth/odom,
 /ground_truth/com (the whole robot's centre of mass), /imu/data,
 /left_foot/wrench, /right_foot/wrench, the same sample in one message on
-/skate/sensor_sample (skate_ros.sample), /clock and /diagnostics; follows /joint_trajectory;
+/skate/sensor_sample (skate_ros.ros_io.sample), /clock and /diagnostics; follows /joint_trajectory;
 offers ``~/reset``, ``~/pause`` and ``~/step``. Its interface is
-skate_ros.interface.SIM_NODE. All physics lives in skate_ros.sim.world; this file only moves
+skate_ros.ros_io.interface.SIM_NODE. All physics lives in skate_ros.sim.world; this file only moves
 numbers in and out.
 
 The sample goes out at ``publish_rate_hz`` (the control rate), the standard topics at
-``state_publish_rate_hz`` of their own (skate_ros.pacing): the world steps in chunks that
+``state_publish_rate_hz`` of their own (skate_ros.ros_io.pacing): the world steps in chunks that
 end on both, paced to the wall clock at ``real_time_factor`` (a late chunk made up). In
 lockstep (parameter ``lockstep``, on by default) it waits, once a controller answers each
 sample (gait_node does), for the trajectory stamped with its last sample before it steps
-on; see skate_ros.lockstep. ``~/reset`` first restarts the controller through its
+on; see skate_ros.ros_io.lockstep. ``~/reset`` first restarts the controller through its
 ``std_srvs/Trigger`` service (``gait_reset_service``), then the world.
 """
 
@@ -28,19 +28,19 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
 from rclpy.task import Future
-from skate_ros.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE,
-                                 SIM_NODE, TF, TRAJECTORY, TRUTH, TRUTH_COM, WRENCHES)
-from skate_ros.lockstep import Lockstep
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.overrides import with_physics_rate
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
 from skate_ros.nodes.sim_messages import SimMessages
 from skate_ros.nodes.spin import run
-from skate_ros.pacing import Pacer, PublishPlan, steps_per
 from skate_ros.robot.config import ConfigError
+from skate_ros.ros_io.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE,
+                                        SIM_NODE, TF, TRAJECTORY, TRUTH, TRUTH_COM, WRENCHES)
+from skate_ros.ros_io.lockstep import Lockstep
+from skate_ros.ros_io.pacing import Pacer, PublishPlan, steps_per
+from skate_ros.ros_io.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.sim.viewer import FollowView
 from skate_ros.sim.world import SkateWorld
-from skate_ros.trajectory import TrajectoryError, TrajectoryFollower, validate
 from std_srvs.srv import SetBool, Trigger
 
 #: Wall time [s] ~/reset waits for the controller's reset before it resets the world alone.

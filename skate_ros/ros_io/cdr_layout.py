@@ -19,7 +19,7 @@ from mcap.reader import make_reader
 from mcap_ros2.writer import Writer
 import numpy as np
 
-from skate_ros.ros2_msgdefs import full_text
+from skate_ros.ros_io.ros2_msgdefs import full_text
 
 #: The kinds of number a layout fills: CDR's little-endian float64, int32, uint32.
 KINDS = ('<f8', '<i4', '<u4')

@@ -1,7 +1,7 @@
 """
 ROS 2 Jazzy message definitions as rosbag2 stores them in a bag, without ROS.
 
-``skate_ros/msgdefs/<package>/<Type>.msg`` are Jazzy's own ``.msg`` files (copied from
+``skate_ros/ros_io/msgdefs/<package>/<Type>.msg`` are Jazzy's own ``.msg`` files (copied from
 ``/opt/ros/jazzy/share/<package>/msg/``) of the types that sim_node, gait_node and
 monitor_node publish, and of every type their fields use. :func:`full_text` joins a
 type's definition with its dependencies' in rosbag2's ``ros2msg`` encoding (rosbag2_cpp's

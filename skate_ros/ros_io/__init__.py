@@ -1,0 +1,1 @@
+"""ROS 2 without rclpy: the nodes' interface, lockstep, trajectories, samples, message formats."""
