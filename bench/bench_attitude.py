@@ -32,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
 import skate_ros.gait.attitude as attitude  # noqa: E402
 from skate_ros.gait.balance import roll_pitch_yaw  # noqa: E402
-from skate_ros.runner import RunOptions, SkateRun  # noqa: E402
+from skate_ros.run.runner import RunOptions, SkateRun  # noqa: E402
 
 
 def recorded_stream(seconds: float, seed: int) -> dict:

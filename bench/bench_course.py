@@ -19,7 +19,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
-from skate_ros.runner import DEFAULT_DURATION_S, run_skating, RunOptions  # noqa: E402
+from skate_ros.run.runner import DEFAULT_DURATION_S, run_skating, RunOptions  # noqa: E402
 
 
 def _one(seed: int) -> dict:

@@ -20,7 +20,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a ch
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
 from skate_ros.robot.description import load_robot  # noqa: E402, I100
-from skate_ros.runner import run_skating, RunOptions, SkateRun  # noqa: E402
+from skate_ros.run.runner import run_skating, RunOptions, SkateRun  # noqa: E402
 
 
 def push_survived(impulse_ns: float, at_s: float = 6.0, duration_s: float = 20.0) -> bool:

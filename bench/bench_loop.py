@@ -38,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_world import RawSkater  # noqa: E402, I100
 from results import record  # noqa: E402, I100
 from skate_ros.robot.description import load_robot, Robot  # noqa: E402
-from skate_ros.runner import RunOptions, SkateRun  # noqa: E402
+from skate_ros.run.runner import RunOptions, SkateRun  # noqa: E402
 
 GOAL_RATIO = 0.8
 GOAL_PLOTS_S = 3.0

@@ -62,7 +62,7 @@ def part_run(duration_s: float, plots: bool) -> dict:
 def part_hour(hours: float, plots: bool) -> dict:
     """Fill a real SkateRun with ``hours`` of rows and samples, finish it and write it."""
     from skate_ros.commands import write_outputs
-    from skate_ros.runner import memory_estimate_bytes, RunOptions, SkateRun
+    from skate_ros.run.runner import memory_estimate_bytes, RunOptions, SkateRun
     options = RunOptions(duration_s=3600.0 * hours)
     run = SkateRun(options)
     run.start()

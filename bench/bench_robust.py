@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a ch
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import report  # noqa: E402, I100
 from skate_ros.robot.description import load_robot  # noqa: E402
-from skate_ros.runner import run_skating, RunOptions  # noqa: E402
+from skate_ros.run.runner import run_skating, RunOptions  # noqa: E402
 from skate_ros.sim.randomize import with_sensor_changes  # noqa: E402
 
 HELD_MPS = 0.95         # the speed over the last 5 s a world must keep

@@ -58,7 +58,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / 'bench'))
 
 import results  # noqa: E402, I100
-from skate_ros.runner import run_skating, RunOptions  # noqa: E402
+from skate_ros.run.runner import run_skating, RunOptions  # noqa: E402
 
 SETTLE_S = 5.0      # wall seconds after the first /clock before the first window opens
 WINDOWS = 5

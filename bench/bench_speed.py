@@ -21,7 +21,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
-from skate_ros.runner import run_skating, RunOptions  # noqa: E402
+from skate_ros.run.runner import run_skating, RunOptions  # noqa: E402
 
 TOLERANCE = 0.10    # the share of the target the steady speed may miss it by
 

@@ -25,7 +25,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # run from a checkout
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from results import record  # noqa: E402, I100
-from skate_ros.turn_trial import turn_trial  # noqa: E402
+from skate_ros.run.turn_trial import turn_trial  # noqa: E402
 
 
 PHASE_STEP_S = 0.14   # seed k asks for the turn (k mod 10) x this later: a stroke pair
@@ -37,7 +37,7 @@ def turn_run(seed: int, speed: float, rate: float, turn_at: float, duration: flo
 
     Returns the fall time (None), the time to turn 90° after ``turn_at`` (None if not
     reached) and the heading change [rad] from ``turn_at`` to the end
-    (skate_ros.turn_trial).
+    (skate_ros.run.turn_trial).
     """
     return asdict(turn_trial(seed, speed, rate, turn_at, duration))
 

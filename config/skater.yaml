@@ -139,7 +139,7 @@ balance:
   turn_push_align_gain: 4.0        # [1/s] [0, 50]: rate the pushing skate is turned to the stationary one while turning (0: it holds its heading)
 
 fall:
-  # The rule a run is judged by (skate_ros.runner), not the controller's.
+  # The rule a run is judged by (skate_ros.run.runner), not the controller's.
   # -- fall
   tilt_rad: 0.6                    # [rad] (0, 3.14159]: a run has fallen beyond this torso tilt
   height_m: 0.25                   # [m] [0, 1]: ... or with the torso origin below this height

@@ -7,11 +7,11 @@ from pathlib import Path
 import sys
 from typing import List, Optional, Tuple
 
-from skate_ros.arguments import check_duration, check_seed, prepare_out_dir
 from skate_ros.drive.command import DEFAULT_LIMITS
 from skate_ros.drive.course import COURSE_DURATION_S, STOP_TIME_S
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot, Robot
+from skate_ros.run.arguments import check_duration, check_seed, prepare_out_dir
 
 #: The largest ``--yaw-rate`` [rad/s]: gait_node's default max_yaw_rate_radps.
 MAX_YAW_RATE_RADPS = DEFAULT_LIMITS.max_yaw_rate_radps
@@ -75,7 +75,7 @@ def check_run_arguments(args: argparse.Namespace) -> float:
         is not finite or beyond gait_node's declared max_yaw_rate_radps, or targets given
         with the course (it drives its own).
     """
-    from skate_ros.runner import DEFAULT_DURATION_S, SCENARIOS
+    from skate_ros.run.runner import DEFAULT_DURATION_S, SCENARIOS
     if args.scenario not in SCENARIOS:
         raise ConfigError(f'--scenario must be one of {", ".join(SCENARIOS)}, got '
                           f'{args.scenario!r}')
@@ -103,7 +103,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     """
     from skate_ros.gait.params import gait_params, with_changes
     from skate_ros.interrupt import EXIT_INTERRUPTED, SignalStop
-    from skate_ros.runner import memory_problem, run_skating, RunOptions
+    from skate_ros.run.runner import memory_problem, run_skating, RunOptions
     duration = check_run_arguments(args)
     robot = load_robot(args.config)
     if args.speed is not None:
@@ -186,7 +186,7 @@ def format_summary(s: dict) -> str:
         speed_loop = (f'  speed loop      target {s["target_speed_mps"]:.2f} m/s, '
                       f'{s["target_yaw_rate_radps"]:+.2f} rad/s; steady-state error '
                       f'{num(s["speed_error_mps"])} m/s (mean |v - target| over the last 10 s)')
-    from skate_ros.runner import SUSTAINED_WINDOW_S
+    from skate_ros.run.runner import SUSTAINED_WINDOW_S
     window = min(SUSTAINED_WINDOW_S, s['sim_time_s'])     # a shorter run: all of it
     lines = [
         f'skate run ({s["scenario"]}, seed {s["seed"]}): {s["sim_time_s"]:.2f} s simulated'
@@ -301,7 +301,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
     from skate_ros.eq17.monitor import model_constants
     from skate_ros.figures import (fig4_a_over_alpha, fig5_y_ddot_over_theta_ddot,
                                    fig7_fig8_run, overlay_model_vs_sim)
-    from skate_ros.runner import run_skating, RunOptions
+    from skate_ros.run.runner import run_skating, RunOptions
     robot = load_robot(args.config)
     consts = model_constants(robot)
     out = prepare_out_dir(args.out)

@@ -5,7 +5,7 @@ The header row holds the column names in the record's order. Integer columns (th
 step, flags) are written as integers; every other value as ``repr(float(v))``, the
 shortest text that reads back to the same double, so ``nan``, ``inf`` and ``-inf``
 round-trip as well. Reading gives float arrays, one per column. Units are in the column
-names (``_m``, ``_mps``, ``_n``, ...; see skate_ros.runner).
+names (``_m``, ``_mps``, ``_n``, ...; see skate_ros.run.runner).
 """
 
 import collections.abc
@@ -17,7 +17,7 @@ from typing import Dict, Iterable, Iterator, List, Mapping, Sequence, TYPE_CHECK
 import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover - typing only; runner imports pybullet
-    from skate_ros.runner import RunRecord
+    from skate_ros.run.runner import RunRecord
 
 #: What the plotting functions accept: a RunRecord, or columns such as read_run_csv's.
 Columns = Union['RunRecord', Mapping[str, Sequence[float]]]
@@ -70,7 +70,7 @@ def write_run_csv(record: 'RunRecord', path: Union[str, Path]) -> Path:
     Write every column of ``record.columns`` to a CSV file at ``path`` and return it.
 
     The header is the column names in order; a row per sample. A RunRecord is written
-    block by block (:meth:`~skate_ros.runner.RunRecord.blocks`), without a copy of it.
+    block by block (:meth:`~skate_ros.run.runner.RunRecord.blocks`), without a copy of it.
     Parent folders are created. Raises ValueError when the columns differ in length.
     """
     path = Path(path)

@@ -155,7 +155,7 @@ def numbers(text: str) -> List[str]:
 
 def run_eq17(duration_s: float, seed: int, out: Optional[Path] = None) -> dict:
     """Run the default scenario for ``duration_s`` [s] with ``seed``; return its ``eq17``."""
-    from skate_ros.runner import run_skating, RunOptions
+    from skate_ros.run.runner import run_skating, RunOptions
     summary, record = run_skating(RunOptions(duration_s=duration_s, seed=seed))
     if out is not None:
         from skate_ros.figures import overlay_model_vs_sim
@@ -181,8 +181,8 @@ def add_eq17_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_eq17(args: argparse.Namespace) -> int:
-    from skate_ros.arguments import check_duration, check_seed, prepare_out_dir
     from skate_ros.robot.config import ConfigError
+    from skate_ros.run.arguments import check_duration, check_seed, prepare_out_dir
     check_duration(args.duration)
     check_seed(args.seed)
     if args.update:     # the page and its block, before the run

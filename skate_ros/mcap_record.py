@@ -1,7 +1,7 @@
 """
 A run's record as a ROS 2 bag: ``run.mcap``, the topics sim_node and the launch publish.
 
-``skate run --out DIR`` writes ``DIR/run.mcap`` from the run's record (skate_ros.runner,
+``skate run --out DIR`` writes ``DIR/run.mcap`` from the run's record (skate_ros.run.runner,
 one sample per record row) with the field's libraries: ``mcap`` and
 ``mcap-ros2-support``, CDR messages with ROS 2 Jazzy's definitions
 (skate_ros.ros_io.ros2_msgdefs), no ROS needed; each topic's samples encoded at once in the
@@ -38,13 +38,13 @@ from skate_ros.ros_io.interface import (CLOCK, CMD_VEL, EQ17, GAIT_STEP, IMU, JO
                                         TF, TRUTH, TRUTH_COM, WRENCHES)
 from skate_ros.ros_io.link_transforms import moving_transforms, static_transforms
 from skate_ros.ros_io.ros2_msgdefs import full_text
+from skate_ros.run.topic_columns import topic_columns
 from skate_ros.sim.randomize import draw, world_sensors
-from skate_ros.topic_columns import topic_columns
 
 #: robot_state_publisher's latched topics: (name, type).
 ROBOT_DESCRIPTION = ('/robot_description', 'std_msgs/msg/String')
 TF_STATIC = ('/tf_static', 'tf2_msgs/msg/TFMessage')
-#: The runner's own columns the topics are made of (skate_ros.runner.BASE_COLUMNS').
+#: The runner's own columns the topics are made of (skate_ros.run.runner.BASE_COLUMNS').
 STATE_COLUMNS = ('time_s', 'step', 'x_m', 'y_m', 'z_m', 'qx', 'qy', 'qz', 'qw', 'vx_mps',
                  'vy_mps', 'vz_mps', 'wz_radps', 'odom_x_m', 'odom_speed_mps')
 F8, I4, U4 = '<f8', '<i4', '<u4'
@@ -232,7 +232,7 @@ def run_sensors(robot: Robot, summary: Mapping[str, Any]) -> SensorSpec:
     """
     Return the sensor model a run ran with, from its summary's ``sensors`` and ``world``.
 
-    As skate_ros.runner builds it: the configuration's ``sensors:`` as the model named
+    As skate_ros.run.runner builds it: the configuration's ``sensors:`` as the model named
     ('realistic' or 'ideal'), with ``--randomize``'s drawn mounting error and noise scale.
     """
     spec = sensor_spec(robot.config.raw, robot.config.path.name,
@@ -262,7 +262,7 @@ def write_run_mcap(record: Columns, path: Union[str, Path], robot: Robot,
     missing = [c for c in needed_columns(joints) if c not in cols]
     if missing:
         raise ValueError(f'the record has no column {", ".join(missing)}: run.mcap needs '
-                         'the columns skate_ros.runner records (skate_ros.topic_columns)')
+                         'the columns skate_ros.run.runner records (skate_ros.run.topic_columns)')
     time_s = cols['time_s']
     if len(time_s) and not (time_s[0] >= 0.0 and np.all(np.diff(time_s) > 0)):
         raise ValueError("the record's time_s must be >= 0 and increasing")

@@ -3,7 +3,7 @@ Plots of one skating run: the pushing foot's D, the speed, the gait step, equati
 
 matplotlib with the non-interactive Agg backend, so it runs headless. Every function
 takes a RunRecord or a mapping of columns (such as skate_ros.csvio.read_run_csv gives),
-named as skate_ros.runner writes them. Frames: the D is the pushing ankle relative to its
+named as skate_ros.run.runner writes them. Frames: the D is the pushing ankle relative to its
 hip in the torso frame ``base_link`` (x forward, y left, z up); travel is odom x (REP 103),
 the paper's Y.
 """

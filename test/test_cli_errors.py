@@ -23,8 +23,8 @@ import pytest
 from skate_ros.csvio import read_run_csv, write_run_csv
 from skate_ros.interrupt import SignalStop
 from skate_ros.robot.description import load_robot
-from skate_ros.runner import (BASE_COLUMNS, INTEGER_COLUMNS, memory_estimate_bytes,
-                              memory_problem, RunOptions, RunRecord)
+from skate_ros.run.runner import (BASE_COLUMNS, INTEGER_COLUMNS, memory_estimate_bytes,
+                                  memory_problem, RunOptions, RunRecord)
 
 ROOT = Path(__file__).resolve().parent.parent
 #: A refused command must not have run a simulation: it answers well within this [s].
@@ -117,7 +117,7 @@ def test_a_duration_the_machine_cannot_hold_is_refused_by_the_library_too():
     assert memory_problem(hour, robot, available=2 ** 30) is None
     problem = memory_problem(hour, robot, available=100 * 2 ** 20)
     assert 'a run of 3600 s' in problem and '100 MiB' in problem
-    from skate_ros.runner import SkateRun
+    from skate_ros.run.runner import SkateRun
     with pytest.raises(ValueError, match='memory available'):
         SkateRun(RunOptions(duration_s=1e12), robot)
 
@@ -259,7 +259,7 @@ def test_a_short_interrupted_run_summarises_and_writes_without_error(tmp_path, d
     The last-5-s speed is over what ran; the plots are drawn from its ten rows.
     """
     from skate_ros.commands import format_summary, write_outputs
-    from skate_ros.runner import run_skating
+    from skate_ros.run.runner import run_skating
     calls = []
 
     def stop() -> bool:

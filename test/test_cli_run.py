@@ -11,7 +11,7 @@ from skate_ros.csvio import read_run_csv
 from skate_ros.drive.course import COURSE_DURATION_S
 from skate_ros.gait.params import gait_params
 from skate_ros.robot.description import load_robot
-from skate_ros.runner import RunOptions, SkateRun
+from skate_ros.run.runner import RunOptions, SkateRun
 
 
 def test_skate_run_json_summary_and_files(tmp_path, capsys, drawn_png):

@@ -15,7 +15,7 @@ import pytest
 from skate_ros.csvio import read_run_csv, write_run_csv
 from skate_ros.drive.course import COURSE
 from skate_ros.drive.track import drive_summary
-from skate_ros.runner import DEFAULT_DURATION_S, run_skating, RunOptions, SkateRun
+from skate_ros.run.runner import DEFAULT_DURATION_S, run_skating, RunOptions, SkateRun
 
 
 @pytest.fixture(scope='module')

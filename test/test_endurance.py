@@ -9,7 +9,7 @@ the same over 20 seeds (bench/RESULTS.md, section gait-60s).
 
 import pytest
 
-from skate_ros.runner import run_skating, RunOptions
+from skate_ros.run.runner import run_skating, RunOptions
 
 
 @pytest.mark.parametrize('seed', [1003, 1011, 1017])

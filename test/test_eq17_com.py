@@ -18,7 +18,7 @@ import pytest
 from skate_ros import eq17_report
 from skate_ros.eq17.compare import block_means, compare, strokes
 from skate_ros.eq17.model import ModelConstants
-from skate_ros.runner import RunOptions, SkateRun
+from skate_ros.run.runner import RunOptions, SkateRun
 
 
 def run_summary(**options) -> tuple:

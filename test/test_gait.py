@@ -13,7 +13,7 @@ from skate_ros.gait.phase import phase_at
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot
-from skate_ros.runner import run_skating, RunOptions, SkateRun
+from skate_ros.run.runner import run_skating, RunOptions, SkateRun
 from skate_ros.sim.world import SkateWorld
 
 # A run has fallen when the torso tilts beyond fall.tilt_rad (0.6 rad = 34°) or

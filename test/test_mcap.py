@@ -25,7 +25,7 @@ from skate_ros.robot.description import load_robot, SIDES
 from skate_ros.ros_io.cdr_layout import cdr_encode
 from skate_ros.ros_io.link_transforms import quaternion_product, rotate
 from skate_ros.ros_io.ros2_msgdefs import DELIMITER, full_text, MSGDEF_DIR
-from skate_ros.runner import BASE_COLUMNS
+from skate_ros.run.runner import BASE_COLUMNS
 
 #: Each topic the run's samples carry, with its type (as sim_node, robot_state_publisher
 #: and monitor_node publish them).

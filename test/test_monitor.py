@@ -40,7 +40,7 @@ from skate_ros.gait.phase import GaitPhase, phase_at
 from skate_ros.robot.description import load_robot, Robot, SIDES
 from skate_ros.robot.resources import default_config_path
 from skate_ros.robot.sensors import SensorSpec
-from skate_ros.runner import RunOptions, SkateRun
+from skate_ros.run.runner import RunOptions, SkateRun
 from skate_ros.sim.world import SkateWorld
 
 # Sampled after the low-pass (10 Hz: time constant 16 ms) and the start-up transient of a

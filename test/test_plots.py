@@ -28,7 +28,7 @@ from skate_ros.plots import (
     run_figure_jobs,
     stroke_starts,
 )
-from skate_ros.runner import run_skating, RunOptions
+from skate_ros.run.runner import run_skating, RunOptions
 
 
 @pytest.fixture(scope='module')

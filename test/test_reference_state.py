@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from skate_ros.runner import RunOptions, SkateRun
+from skate_ros.run.runner import RunOptions, SkateRun
 
 REFERENCE = Path(__file__).resolve().parent / 'data' / 'reference_state.json'
 SEED = 3

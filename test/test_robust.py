@@ -14,7 +14,7 @@ import pytest
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot
-from skate_ros.runner import run_skating, RunOptions
+from skate_ros.run.runner import run_skating, RunOptions
 from skate_ros.sim.randomize import bands, draw, with_sensor_changes
 from skate_ros.sim.world import SkateWorld
 
@@ -83,7 +83,7 @@ def test_the_start_up_calibration_recovers_a_1_degree_mounting_error():
 
 def test_no_module_of_the_controller_imports_the_simulation():
     """skate_ros/gait/ imports neither pybullet nor the world, the runner or the nodes."""
-    banned = ('pybullet', 'skate_ros.sim.world', 'skate_ros.runner', 'skate_ros.nodes',
+    banned = ('pybullet', 'skate_ros.sim.world', 'skate_ros.run.runner', 'skate_ros.nodes',
               'skate_ros.ros_io.sample', 'skate_ros.sim.randomize')
     for path in sorted(GAIT_DIR.glob('*.py')):
         tree = ast.parse(path.read_text())

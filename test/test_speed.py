@@ -17,7 +17,7 @@ from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot
-from skate_ros.runner import run_skating, RunOptions
+from skate_ros.run.runner import run_skating, RunOptions
 
 
 def last_window_speed(record, window_s: float) -> float:
@@ -160,7 +160,7 @@ def test_summary_reports_the_target(capsys):
 def test_asked_to_stop_it_glides_to_a_stop_standing():
     """At 0.5 m/s, asked for 0, it is below 0.05 m/s within 6 s and has not fallen."""
     from skate_ros.gait.params import with_changes
-    from skate_ros.runner import SkateRun
+    from skate_ros.run.runner import SkateRun
     run = SkateRun(RunOptions(duration_s=22.0, seed=1002, target_speed_mps=0.5))
     try:
         run.start()

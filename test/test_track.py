@@ -12,7 +12,7 @@ import pytest
 
 from skate_ros.drive.course import COURSE, COURSE_DURATION_S
 from skate_ros.drive.track import drive_summary, TRACK_COLUMNS
-from skate_ros.runner import RunRecord
+from skate_ros.run.runner import RunRecord
 
 DT = 0.01
 

@@ -199,7 +199,7 @@ def test_a_study_across_randomised_worlds_scores_its_quantile(tmp_path):
     worlds (the same summary as ``skate run --randomize nominal --seed K``), and the
     objective is the lower of the two scores.
     """
-    from skate_ros.runner import run_skating, RunOptions
+    from skate_ros.run.runner import run_skating, RunOptions
     from skate_ros.tune.evaluate import make_pool
     from skate_ros.tune.study import Study, StudySettings
     settings = StudySettings(config=str(default_config_path()),

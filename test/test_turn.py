@@ -7,8 +7,8 @@ import pytest
 from skate_ros.gait.attitude import START_S
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.robot.description import load_robot
-from skate_ros.runner import run_skating, RunOptions, SkateRun
-from skate_ros.turn_trial import turn_trial
+from skate_ros.run.runner import run_skating, RunOptions, SkateRun
+from skate_ros.run.turn_trial import turn_trial
 
 SLOWER_TURNS = ('issue 26: since the strokes are timed for the speed they aim at (the measured '
                 'speed plus the effort times speed_margin_mps, 0.45 m/s), turns at 0.4-0.6 m/s '

@@ -118,7 +118,7 @@ def test_foot_forces_are_the_mean_over_the_control_period():
     (SkateRun.tick); the forces are read after each tick's 5 steps.
     It checks the physics (a momentum balance), not the sensor model: ideal sensors.
     """
-    from skate_ros.runner import RunOptions, SkateRun
+    from skate_ros.run.runner import RunOptions, SkateRun
     ticks = 600
     run = SkateRun(RunOptions(duration_s=ticks * 0.005, sensors='ideal'))
     try:

@@ -3,7 +3,7 @@ What a run's track shows against its targets: speed error, heading change, turn,
 
 Plain functions on a run's record (ground truth, odom frame of REP 105: x along the start
 heading, y to its left, z up; heading by REP 103, positive counter-clockwise seen from
-above). Each takes the columns ``skate_ros.runner`` records (``time_s``, ``vx_mps``,
+above). Each takes the columns ``skate_ros.run.runner`` records (``time_s``, ``vx_mps``,
 ``vy_mps``, the torso quaternion ``qx``..``qw``, ``x_m``, ``y_m``) and the targets in force
 at each sample (``target_speed_mps``, ``target_yaw_rate_radps``), so a run written to CSV
 gives the same numbers as the run itself.

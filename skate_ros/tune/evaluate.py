@@ -1,7 +1,7 @@
 """
 One evaluation of ``skate tune``: a seeded skating run of a changed configuration.
 
-Each run is in-process (:func:`skate_ros.runner.run_skating`) on a robot loaded from the
+Each run is in-process (:func:`skate_ros.run.runner.run_skating`) on a robot loaded from the
 changed configuration, written as a YAML file and read back through
 :func:`skate_ros.robot.description.load_robot`, so a candidate is checked exactly as ``skate run
 --config`` checks ``best.yaml``. A configuration the gait refuses (a D out of the leg's
@@ -71,7 +71,7 @@ def evaluate(task: RunTask) -> Dict[str, Any]:
     run: speeds 0, ``fell`` False, ``sim_time_s`` 0.
     """
     from skate_ros.robot.description import load_robot
-    from skate_ros.runner import run_skating, RunOptions
+    from skate_ros.run.runner import run_skating, RunOptions
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix='skate_tune_') as folder:
         path = Path(folder) / f'g{task.generation}c{task.candidate}.yaml'

@@ -35,8 +35,8 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from skate_ros.arguments import check_seed, prepare_out_dir
 from skate_ros.robot.config import ConfigError
+from skate_ros.run.arguments import check_seed, prepare_out_dir
 from skate_ros.tune.evaluate import METRIC_KEYS, portable_urdf, RunTask
 from skate_ros.tune.space import build_space, SearchSpace
 import yaml

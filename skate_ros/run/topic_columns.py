@@ -2,7 +2,7 @@
 The record's columns of what sim_node's standard topics carry beyond the torso and joints.
 
 ``skate run`` records the torso's pose and velocity, the joints' angles and rates and the
-gait (skate_ros.runner). These columns add, at the same samples, the rest of what
+gait (skate_ros.run.runner). These columns add, at the same samples, the rest of what
 sim_node publishes, so that ``run.mcap`` (skate_ros.mcap_record) holds the same topics:
 
 * ``wx_radps``, ``wy_radps``: the torso's true angular velocity about odom's x and y

@@ -22,13 +22,13 @@ from skate_ros.drive.track import drive_summary
 from skate_ros.eq17.monitor import Eq17Monitor, INPUTS, TERMS
 from skate_ros.gait.params import fall_params, gait_params, with_changes
 from skate_ros.gait.skating import DShapeGait, GaitCommand
-from skate_ros.memory import available_bytes, format_bytes
 from skate_ros.robot.description import load_robot, Robot
 from skate_ros.robot.sensors import MODELS, sensor_spec
+from skate_ros.run.memory import available_bytes, format_bytes
+from skate_ros.run.topic_columns import fill_topic_columns, topic_columns
 from skate_ros.sim.randomize import draw, world_robot, world_sensors
 from skate_ros.sim.viewer import FollowView
 from skate_ros.sim.world import SkateWorld
-from skate_ros.topic_columns import fill_topic_columns, topic_columns
 
 SCENARIOS = ('default', 'paper', 'course')
 #: Each scenario's duration [s] when none is asked for ('course': the course and 6 s to stop).
@@ -221,7 +221,7 @@ def memory_problem(options: RunOptions, robot: Robot,
     Return why the machine cannot hold a run of ``options``, or None when it can.
 
     :param available: the memory free for it [bytes]; default: what the kernel reports
-        (skate_ros.memory.available_bytes); when that is unknown, no limit.
+        (skate_ros.run.memory.available_bytes); when that is unknown, no limit.
     """
     have = available_bytes() if available is None else available
     need = memory_estimate_bytes(options, robot)

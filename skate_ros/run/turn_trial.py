@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import math
 from typing import Optional
 
-from skate_ros.runner import RunOptions, SkateRun
+from skate_ros.run.runner import RunOptions, SkateRun
 
 
 @dataclass(frozen=True)
