@@ -82,7 +82,7 @@ setup(
         'matplotlib>=3.5',
         'cma>=4.0',          # skate tune: CMA-ES
         'imufusion>=1.3',    # the controller's attitude (AHRS); see skate_ros/gait/attitude.py
-        # skate run --out: run.mcap, the run as a ROS 2 bag (skate_ros/mcap_record.py),
+        # skate run --out: run.mcap, the run as a ROS 2 bag (skate_ros/app/mcap_record.py),
         # written with no ROS installed: the MCAP container, and CDR with ROS 2 schemas
         'mcap>=1.2',
         'mcap-ros2-support>=0.5',
@@ -111,7 +111,7 @@ setup(
     cmdclass={'develop': _Develop, 'install': _Install},
     entry_points={
         'console_scripts': [
-            'skate = skate_ros.cli:main',
+            'skate = skate_ros.app.cli:main',
             'sim_node = skate_ros.nodes.sim_node:main',
             'gait_node = skate_ros.nodes.gait_node:main',
             'monitor_node = skate_ros.nodes.monitor_node:main',

@@ -134,7 +134,7 @@ def loop_ratio(duration_s: float, chunk: int) -> Dict[str, float]:
 
 def output_costs(duration_s: float) -> Dict[str, float]:
     """Return the seconds ``skate run --out`` spends after its loop: CSV + summary, plots."""
-    from skate_ros.commands import write_outputs
+    from skate_ros.app.commands import write_outputs
     run = SkateRun(RunOptions(duration_s=duration_s, seed=0))
     try:
         summary = run.run()

@@ -51,7 +51,7 @@ def peak_bytes(who: int = resource.RUSAGE_SELF) -> float:
 
 def part_run(duration_s: float, plots: bool) -> dict:
     """Run ``skate run`` here for real; return its peak RSS and the plot workers'."""
-    from skate_ros.cli import main
+    from skate_ros.app.cli import main
     with tempfile.TemporaryDirectory() as out:
         argv = ['run', '--duration', f'{duration_s:g}', '--out', out, '--json']
         code = main(argv + ([] if plots else ['--no-plots']))
@@ -61,7 +61,7 @@ def part_run(duration_s: float, plots: bool) -> dict:
 
 def part_hour(hours: float, plots: bool) -> dict:
     """Fill a real SkateRun with ``hours`` of rows and samples, finish it and write it."""
-    from skate_ros.commands import write_outputs
+    from skate_ros.app.commands import write_outputs
     from skate_ros.run.runner import memory_estimate_bytes, RunOptions, SkateRun
     options = RunOptions(duration_s=3600.0 * hours)
     run = SkateRun(options)

@@ -2,6 +2,6 @@
 
 import sys
 
-from skate_ros.cli import main
+from skate_ros.app.cli import main
 
 sys.exit(main())

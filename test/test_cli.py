@@ -11,7 +11,7 @@ import sys
 
 import pytest
 
-from skate_ros.cli import main
+from skate_ros.app.cli import main
 from skate_ros.robot.description import load_robot
 
 ROOT = Path(__file__).resolve().parent.parent

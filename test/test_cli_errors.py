@@ -20,8 +20,8 @@ import time
 import numpy as np
 import pytest
 
-from skate_ros.csvio import read_run_csv, write_run_csv
-from skate_ros.interrupt import SignalStop
+from skate_ros.app.csvio import read_run_csv, write_run_csv
+from skate_ros.app.interrupt import SignalStop
 from skate_ros.robot.description import load_robot
 from skate_ros.run.runner import (BASE_COLUMNS, INTEGER_COLUMNS, memory_estimate_bytes,
                                   memory_problem, RunOptions, RunRecord)
@@ -258,7 +258,7 @@ def test_a_short_interrupted_run_summarises_and_writes_without_error(tmp_path, d
 
     The last-5-s speed is over what ran; the plots are drawn from its ten rows.
     """
-    from skate_ros.commands import format_summary, write_outputs
+    from skate_ros.app.commands import format_summary, write_outputs
     from skate_ros.run.runner import run_skating
     calls = []
 

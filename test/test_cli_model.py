@@ -1,5 +1,5 @@
 """
-Tests of ``skate model``, run in-process through ``skate_ros.cli.main``.
+Tests of ``skate model``, run in-process through ``skate_ros.app.cli.main``.
 
 The sanity figures (docs/equation17.md) from flags, the robot's constants as defaults (``--config``
 included), and refusal of bad input: non-numbers (argparse, exit 2), non-positive mass,
@@ -12,7 +12,7 @@ import re
 
 import pytest
 
-from skate_ros.cli import main
+from skate_ros.app.cli import main
 from skate_ros.robot.description import load_robot
 from skate_ros.robot.resources import default_config_path
 

@@ -5,9 +5,9 @@ import json
 import numpy as np
 import pytest
 
-from skate_ros.cli import build_parser, main
-from skate_ros.commands import check_run_arguments
-from skate_ros.csvio import read_run_csv
+from skate_ros.app.cli import build_parser, main
+from skate_ros.app.commands import check_run_arguments
+from skate_ros.app.csvio import read_run_csv
 from skate_ros.drive.course import COURSE_DURATION_S
 from skate_ros.gait.params import gait_params
 from skate_ros.robot.description import load_robot

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from skate_ros.csvio import read_run_csv, write_run_csv
+from skate_ros.app.csvio import read_run_csv, write_run_csv
 from skate_ros.drive.course import COURSE
 from skate_ros.drive.track import drive_summary
 from skate_ros.run.runner import DEFAULT_DURATION_S, run_skating, RunOptions, SkateRun

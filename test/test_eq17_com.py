@@ -15,7 +15,7 @@ import re
 import numpy as np
 import pytest
 
-from skate_ros import eq17_report
+from skate_ros.app import eq17_report
 from skate_ros.eq17.compare import block_means, compare, strokes
 from skate_ros.eq17.model import ModelConstants
 from skate_ros.run.runner import RunOptions, SkateRun

@@ -16,11 +16,11 @@ from mcap_ros2.decoder import DecoderFactory
 import numpy as np
 import pytest
 
-from skate_ros.cli import main
-from skate_ros.csvio import read_run_csv
+from skate_ros.app.cli import main
+from skate_ros.app.csvio import read_run_csv
+from skate_ros.app.mcap_record import needed_columns, STATE_COLUMNS, write_run_mcap
 from skate_ros.eq17.monitor import LABELS
 from skate_ros.gait.kinematics import LegKinematics
-from skate_ros.mcap_record import needed_columns, STATE_COLUMNS, write_run_mcap
 from skate_ros.robot.description import load_robot, SIDES
 from skate_ros.ros_io.cdr_layout import cdr_encode
 from skate_ros.ros_io.link_transforms import quaternion_product, rotate

@@ -296,7 +296,7 @@ def test_agreement_correlation_undefined_cases():
 
 def test_fig4_writes_png(sanity_consts, tmp_path, drawn_png):
     """fig4_a_over_alpha writes, where asked, a PNG with its curves drawn."""
-    from skate_ros.figures import fig4_a_over_alpha
+    from skate_ros.app.figures import fig4_a_over_alpha
     path = fig4_a_over_alpha(sanity_consts, tmp_path / 'fig4.png')
     assert path.parent == tmp_path
     drawn_png(path)
@@ -304,7 +304,7 @@ def test_fig4_writes_png(sanity_consts, tmp_path, drawn_png):
 
 def test_fig5_writes_png(sanity_consts, tmp_path, drawn_png):
     """fig5_y_ddot_over_theta_ddot writes, where asked, a PNG with its lines drawn."""
-    from skate_ros.figures import fig5_y_ddot_over_theta_ddot
+    from skate_ros.app.figures import fig5_y_ddot_over_theta_ddot
     path = fig5_y_ddot_over_theta_ddot(sanity_consts, str(tmp_path / 'fig5.png'))
     assert path.parent == tmp_path
     drawn_png(path)

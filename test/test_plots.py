@@ -1,5 +1,5 @@
 """
-Tests of a run's CSV and plots (skate_ros.csvio, skate_ros.plots, the run figures).
+Tests of a run's CSV and plots (skate_ros.app.csvio, skate_ros.app.plots, the run figures).
 
 One real, short simulated run (2 s of the six-step gait in pybullet DIRECT) is shared by
 the module; no mocks. Every plot must write a PNG that, decoded, shows data drawn in
@@ -12,10 +12,9 @@ import matplotlib
 import numpy as np
 import pytest
 
-from skate_ros.csvio import read_run_csv, write_run_csv
-from skate_ros.drive.course import COURSE, COURSE_DURATION_S
-from skate_ros.figures import fig7_fig8_run, overlay_model_vs_sim
-from skate_ros.plots import (
+from skate_ros.app.csvio import read_run_csv, write_run_csv
+from skate_ros.app.figures import fig7_fig8_run, overlay_model_vs_sim
+from skate_ros.app.plots import (
     draw_path,
     plot_balance,
     plot_d_path,
@@ -28,6 +27,7 @@ from skate_ros.plots import (
     run_figure_jobs,
     stroke_starts,
 )
+from skate_ros.drive.course import COURSE, COURSE_DURATION_S
 from skate_ros.run.runner import run_skating, RunOptions
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import re
 
 import pytest
-from skate_ros.cli import main
+from skate_ros.app.cli import main
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
 from skate_ros.ros_io import interface
 import yaml

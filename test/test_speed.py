@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from skate_ros.cli import main
+from skate_ros.app.cli import main
 from skate_ros.gait.laws import design_speed_mps, shortest_air_s, stroke_for
 from skate_ros.gait.paths import FootOffset, push_splay
 from skate_ros.gait.skating import DShapeGait

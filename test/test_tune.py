@@ -11,7 +11,7 @@ import json
 from pathlib import Path
 
 import pytest
-from skate_ros.cli import main
+from skate_ros.app.cli import main
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
 from skate_ros.robot.config import ConfigError, load_yaml
 from skate_ros.robot.resources import default_config_path

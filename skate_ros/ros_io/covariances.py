@@ -2,7 +2,7 @@
 What the standard messages' covariances say: the odometry's, the truth's, the IMU's.
 
 Plain numbers, no rclpy: sim_node fills its messages from these (through
-skate_ros.nodes.conversions) and ``skate run`` its ``run.mcap`` (skate_ros.mcap_record),
+skate_ros.nodes.conversions) and ``skate run`` its ``run.mcap`` (skate_ros.app.mcap_record),
 so both carry the same. Each variance is in the message's own units and frame: REP 105's
 ``odom`` → ``base_link`` for the odometries (x, y, z [m²], roll, pitch, yaw [rad²]; the
 twist's in [m²/s², rad²/s²]), REP 145's sensor frame for the IMU.

@@ -438,7 +438,7 @@ def update(readme: Path) -> List[Path]:
 
 
 def add_ros_interface_parser(sub: argparse._SubParsersAction) -> None:
-    """Register ``skate ros-interface`` (see skate_ros.cli)."""
+    """Register ``skate ros-interface`` (see skate_ros.app.cli)."""
     p = sub.add_parser('ros-interface', help="the ROS 2 nodes' topics, services, parameters",
                        description="Print the ROS 2 nodes' topics, services and parameters, "
                                    'as the nodes declare them (no ROS needed).')

@@ -455,7 +455,7 @@ class SkateRun:
         :param progress: called with the share of the ticks run, every 20 ticks and at 1.0
             when the run has reached its end.
         :param stop: asked after each tick; once it returns True the run ends there, and
-            its summary says ``interrupted`` (see skate_ros.interrupt).
+            its summary says ``interrupted`` (see skate_ros.app.interrupt).
         """
         self.start()
         n = self.n_ticks
@@ -585,7 +585,7 @@ def run_skating(options: RunOptions, robot: Optional[Robot] = None,
     Run once and return ``(summary, record)``; the world is closed afterwards.
 
     ``progress`` and ``stop`` are :meth:`SkateRun.run`'s: with ``stop`` (e.g. a
-    :class:`skate_ros.interrupt.SignalStop`'s ``requested``) the run can end early, its
+    :class:`skate_ros.app.interrupt.SignalStop`'s ``requested``) the run can end early, its
     summary and record then covering what was run.
     """
     run = SkateRun(options, robot)

@@ -3,7 +3,7 @@ The record's columns of what sim_node's standard topics carry beyond the torso a
 
 ``skate run`` records the torso's pose and velocity, the joints' angles and rates and the
 gait (skate_ros.run.runner). These columns add, at the same samples, the rest of what
-sim_node publishes, so that ``run.mcap`` (skate_ros.mcap_record) holds the same topics:
+sim_node publishes, so that ``run.mcap`` (skate_ros.app.mcap_record) holds the same topics:
 
 * ``wx_radps``, ``wy_radps``: the torso's true angular velocity about odom's x and y
   [rad/s] (``wz_radps`` is the runner's own);

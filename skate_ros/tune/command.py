@@ -1,4 +1,4 @@
-"""The ``skate tune`` subcommand (see skate_ros.cli): its parser and what it runs."""
+"""The ``skate tune`` subcommand (see skate_ros.app.cli): its parser and what it runs."""
 
 import argparse
 import json

@@ -27,7 +27,7 @@ from mcap.well_known import MessageEncoding, Profile, SchemaEncoding
 from mcap.writer import Writer
 import numpy as np
 
-from skate_ros.csvio import as_arrays, Columns
+from skate_ros.app.csvio import as_arrays, Columns
 from skate_ros.eq17.monitor import LABELS
 from skate_ros.robot.description import Robot, SIDES
 from skate_ros.robot.sensors import sensor_spec, SensorSpec

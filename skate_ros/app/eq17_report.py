@@ -158,14 +158,14 @@ def run_eq17(duration_s: float, seed: int, out: Optional[Path] = None) -> dict:
     from skate_ros.run.runner import run_skating, RunOptions
     summary, record = run_skating(RunOptions(duration_s=duration_s, seed=seed))
     if out is not None:
-        from skate_ros.figures import overlay_model_vs_sim
+        from skate_ros.app.figures import overlay_model_vs_sim
         out.mkdir(parents=True, exist_ok=True)
         overlay_model_vs_sim(record, out / 'eq17_overlay.png')
     return summary['eq17']
 
 
 def add_eq17_parser(sub: argparse._SubParsersAction) -> None:
-    """Register ``skate eq17`` (see skate_ros.cli)."""
+    """Register ``skate eq17`` (see skate_ros.app.cli)."""
     p = sub.add_parser('eq17', help="docs/equation17.md's figures from a run",
                        description="Run the default scenario and print equation (17)'s "
                                    "comparison with the centre of mass's acceleration as "

@@ -6,7 +6,7 @@ parser (and its ``_cmd_<name>`` as ``func``), and ``_cmd_<name>(args) -> int`` r
 To add one, write the pair and list its ``_add_<name>_parser`` in :data:`SUBCOMMANDS`.
 A :class:`~skate_ros.robot.config.ConfigError` raised by a subcommand is printed as
 ``skate: error: <message>`` and exits with code 2, like argparse's own usage errors; a
-Ctrl-C that reaches ``main`` (outside a run, which handles its own: skate_ros.interrupt)
+Ctrl-C that reaches ``main`` (outside a run, which handles its own: skate_ros.app.interrupt)
 prints ``skate: interrupted`` and exits with code 130.
 """
 
@@ -19,9 +19,9 @@ import sys
 from typing import Callable, List, Optional, Sequence
 import xml.etree.ElementTree as ET
 
-from skate_ros.commands import add_figures_parser, add_model_parser, add_run_parser
-from skate_ros.eq17_report import add_eq17_parser
-from skate_ros.interrupt import EXIT_INTERRUPTED
+from skate_ros.app.commands import add_figures_parser, add_model_parser, add_run_parser
+from skate_ros.app.eq17_report import add_eq17_parser
+from skate_ros.app.interrupt import EXIT_INTERRUPTED
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import load_robot, Robot
 from skate_ros.robot.resources import PACKAGE, share_dir

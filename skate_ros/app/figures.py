@@ -16,7 +16,7 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from skate_ros.csvio import as_arrays, Columns  # noqa: E402
+from skate_ros.app.csvio import as_arrays, Columns  # noqa: E402
 from skate_ros.eq17.compare import first_sample  # noqa: E402
 from skate_ros.eq17.model import agreement  # noqa: E402
 from skate_ros.eq17.model import ModelConstants, paper_terms  # noqa: E402
@@ -138,7 +138,7 @@ def fig5_y_ddot_over_theta_ddot(
     return _save(fig, path)
 
 
-# Figures of a run (a RunRecord, or columns such as skate_ros.csvio.read_run_csv's).
+# Figures of a run (a RunRecord, or columns such as skate_ros.app.csvio.read_run_csv's).
 
 def _run_columns(record: Columns, *names: str) -> dict:
     """

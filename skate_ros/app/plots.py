@@ -2,7 +2,7 @@
 Plots of one skating run: the pushing foot's D, the speed, the gait step, equation (17), path.
 
 matplotlib with the non-interactive Agg backend, so it runs headless. Every function
-takes a RunRecord or a mapping of columns (such as skate_ros.csvio.read_run_csv gives),
+takes a RunRecord or a mapping of columns (such as skate_ros.app.csvio.read_run_csv gives),
 named as skate_ros.run.runner writes them. Frames: the D is the pushing ankle relative to its
 hip in the torso frame ``base_link`` (x forward, y left, z up); travel is odom x (REP 103),
 the paper's Y.
@@ -21,11 +21,11 @@ from matplotlib.lines import Line2D  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from skate_ros.csvio import Columns  # noqa: E402
+from skate_ros.app.csvio import Columns  # noqa: E402
+from skate_ros.app.figures import (_agreement_text, _run_columns, _save, _shade_air,  # noqa: E402
+                                   fig7_fig8_run, overlay_model_vs_sim)
 from skate_ros.drive.schedule import expected_path, Pose  # noqa: E402
 from skate_ros.drive.track import torso_heading  # noqa: E402
-from skate_ros.figures import (_agreement_text, _run_columns, _save, _shade_air,  # noqa: E402
-                               fig7_fig8_run, overlay_model_vs_sim)
 
 D_PATH_PNG = 'd_path.png'
 SPEED_PNG = 'speed.png'

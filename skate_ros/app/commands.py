@@ -1,4 +1,4 @@
-"""The ``skate run``, ``skate model`` and ``skate figures`` subcommands (see skate_ros.cli)."""
+"""The ``skate run``, ``skate model`` and ``skate figures`` subcommands (see skate_ros.app.cli)."""
 
 import argparse
 import json
@@ -99,10 +99,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     Every argument is checked, and the ``--out`` folder made and written to, before the
     run starts. Inside the run, SIGINT (Ctrl-C) or SIGTERM ends it at the next tick; what
     was run is summarised (``interrupted``: true) and written as usual; a second signal
-    aborts the writing (skate_ros.interrupt).
+    aborts the writing (skate_ros.app.interrupt).
     """
+    from skate_ros.app.interrupt import EXIT_INTERRUPTED, SignalStop
     from skate_ros.gait.params import gait_params, with_changes
-    from skate_ros.interrupt import EXIT_INTERRUPTED, SignalStop
     from skate_ros.run.runner import memory_problem, run_skating, RunOptions
     duration = check_run_arguments(args)
     robot = load_robot(args.config)
@@ -155,19 +155,19 @@ def write_outputs(summary: dict, record, out: Path, plots: bool = True,
     The CSV and the summary are written first, then run.mcap, the plots (the slowest) last.
 
     :param band: the capture-point band [m] for ``balance.png``.
-    :param mcap: the robot the run ran: also write ``run.mcap`` (skate_ros.mcap_record);
+    :param mcap: the robot the run ran: also write ``run.mcap`` (skate_ros.app.mcap_record);
         None: no run.mcap.
     :returns: the files written, summary.json last.
     """
-    from skate_ros.csvio import write_run_csv
+    from skate_ros.app.csvio import write_run_csv
     out.mkdir(parents=True, exist_ok=True)
     files = [write_run_csv(record, out / 'run.csv')]
     (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
     if mcap is not None:
-        from skate_ros.mcap_record import run_sensors, write_run_mcap
+        from skate_ros.app.mcap_record import run_sensors, write_run_mcap
         files.append(write_run_mcap(record, out / 'run.mcap', mcap, run_sensors(mcap, summary)))
     if plots:
-        from skate_ros.plots import render, run_figure_jobs
+        from skate_ros.app.plots import render, run_figure_jobs
         files += render(run_figure_jobs(record, out, band))
     return files + [out / 'summary.json']
 
@@ -298,9 +298,9 @@ def add_figures_parser(sub: argparse._SubParsersAction) -> None:
 
 def cmd_figures(args: argparse.Namespace) -> int:
     """Run ``skate figures``."""
+    from skate_ros.app.figures import (fig4_a_over_alpha, fig5_y_ddot_over_theta_ddot,
+                                       fig7_fig8_run, overlay_model_vs_sim)
     from skate_ros.eq17.monitor import model_constants
-    from skate_ros.figures import (fig4_a_over_alpha, fig5_y_ddot_over_theta_ddot,
-                                   fig7_fig8_run, overlay_model_vs_sim)
     from skate_ros.run.runner import run_skating, RunOptions
     robot = load_robot(args.config)
     consts = model_constants(robot)
