@@ -37,8 +37,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_world import RawSkater  # noqa: E402, I100
 from results import record  # noqa: E402, I100
-from skate_ros.robot import load_robot, Robot  # noqa: E402
-from skate_ros.runner import RunOptions, SkateRun  # noqa: E402
+from skate_ros.robot.description import load_robot, Robot  # noqa: E402
+from skate_ros.run.runner import RunOptions, SkateRun  # noqa: E402
 
 GOAL_RATIO = 0.8
 GOAL_PLOTS_S = 3.0
@@ -134,7 +134,7 @@ def loop_ratio(duration_s: float, chunk: int) -> Dict[str, float]:
 
 def output_costs(duration_s: float) -> Dict[str, float]:
     """Return the seconds ``skate run --out`` spends after its loop: CSV + summary, plots."""
-    from skate_ros.commands import write_outputs
+    from skate_ros.app.commands import write_outputs
     run = SkateRun(RunOptions(duration_s=duration_s, seed=0))
     try:
         summary = run.run()

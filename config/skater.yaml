@@ -40,7 +40,7 @@ initial_pose:
   right_ankle_pitch: -0.45
 
 sensors:
-  # What the robot senses, as its parts sense it (skate_ros/sensors.py says how each is
+  # What the robot senses, as its parts sense it (skate_ros/robot/sensors.py says how each is
   # modelled). The simulation applies these; the controller reads only the results.
   # model: realistic (these figures) or ideal (no noise, bias, mounting error or delay:
   # unit tests, and runs compared against them; skate run --ideal-sensors).
@@ -67,7 +67,7 @@ sensors:
 
 randomize:
   # Worlds off the tuned one (skate run --randomize [BAND], bench/bench_robust.py): the
-  # seed draws each figure uniformly from its [low, high] (skate_ros/randomize.py). The
+  # seed draws each figure uniformly from its [low, high] (skate_ros/sim/randomize.py). The
   # controller is not told the draw.
   nominal:
     mu_f: [0.45, 0.6]                 # wheel-floor friction [-]
@@ -139,7 +139,7 @@ balance:
   turn_push_align_gain: 4.0        # [1/s] [0, 50]: rate the pushing skate is turned to the stationary one while turning (0: it holds its heading)
 
 fall:
-  # The rule a run is judged by (skate_ros.runner), not the controller's.
+  # The rule a run is judged by (skate_ros.run.runner), not the controller's.
   # -- fall
   tilt_rad: 0.6                    # [rad] (0, 3.14159]: a run has fallen beyond this torso tilt
   height_m: 0.25                   # [m] [0, 1]: ... or with the torso origin below this height

@@ -5,7 +5,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from skate_ros.config import ConfigError
 from skate_ros.gait.attitude import START_S
 from skate_ros.gait.kinematics import LegKinematics
 from skate_ros.gait.laws import design_speed_mps
@@ -13,9 +12,10 @@ from skate_ros.gait.params import balance_params, gait_params, with_changes
 from skate_ros.gait.paths import d_offset
 from skate_ros.gait.phase import phase_at
 from skate_ros.gait.skating import DShapeGait
-from skate_ros.robot import load_robot
-from skate_ros.runner import run_skating, RunOptions, SkateRun
-from skate_ros.world import SkateWorld
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import load_robot
+from skate_ros.run.runner import run_skating, RunOptions, SkateRun
+from skate_ros.sim.world import SkateWorld
 
 # A run has fallen when the torso tilts beyond fall.tilt_rad (0.6 rad = 34°) or
 # its origin drops below fall.height_m (0.25 m; standing it is at 0.345 m), or a

@@ -11,10 +11,10 @@ import json
 from pathlib import Path
 
 import pytest
-from skate_ros.cli import main
-from skate_ros.config import ConfigError, load_yaml
+from skate_ros.app.cli import main
 from skate_ros.gait.params import BALANCE_RANGES, GAIT_RANGES
-from skate_ros.resources import default_config_path
+from skate_ros.robot.config import ConfigError, load_yaml
+from skate_ros.robot.resources import default_config_path
 import yaml
 
 PNG_MAGIC = b'\x89PNG\r\n\x1a\n'
@@ -199,7 +199,7 @@ def test_a_study_across_randomised_worlds_scores_its_quantile(tmp_path):
     worlds (the same summary as ``skate run --randomize nominal --seed K``), and the
     objective is the lower of the two scores.
     """
-    from skate_ros.runner import run_skating, RunOptions
+    from skate_ros.run.runner import run_skating, RunOptions
     from skate_ros.tune.evaluate import make_pool
     from skate_ros.tune.study import Study, StudySettings
     settings = StudySettings(config=str(default_config_path()),

@@ -15,10 +15,10 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from skate_ros.resources import default_config_path
-from skate_ros.robot import load_robot
-from skate_ros.sensors import SensorSpec
-from skate_ros.world import SkateWorld
+from skate_ros.robot.description import load_robot
+from skate_ros.robot.resources import default_config_path
+from skate_ros.robot.sensors import SensorSpec
+from skate_ros.sim.world import SkateWorld
 
 # Friction low enough that μ_f·M·g (2.2 N) is below the push that tips the standing
 # skater over (about 5 N at the torso): grip is then measured without a fall.
@@ -118,7 +118,7 @@ def test_foot_forces_are_the_mean_over_the_control_period():
     (SkateRun.tick); the forces are read after each tick's 5 steps.
     It checks the physics (a momentum balance), not the sensor model: ideal sensors.
     """
-    from skate_ros.runner import RunOptions, SkateRun
+    from skate_ros.run.runner import RunOptions, SkateRun
     ticks = 600
     run = SkateRun(RunOptions(duration_s=ticks * 0.005, sensors='ideal'))
     try:

@@ -4,7 +4,7 @@ gait_node's logic without rclpy: sensor samples in, trajectory points out; reset
 gait_node (rclpy) only moves message fields into a :class:`GaitLoop` and its points out.
 A sample is complete once every source has brought the same stamp (SampleSync); the loop
 then computes a command from it, at most once per control period of sim time, or answers
-with the last one. With a :class:`~skate_ros.drive.DriveCommand` (the /cmd_vel commands),
+with the last one. With a :class:`~skate_ros.drive.command.DriveCommand` (the /cmd_vel commands),
 each stamp gives the gait the drive's forward speed and yaw rate for that time.
 :meth:`GaitLoop.restart` starts everything again from standing, as ``~/reset`` asks;
 :func:`retune` applies a parameter change live, checked as the robot's configuration file
@@ -14,17 +14,17 @@ is.
 from dataclasses import asdict
 from typing import Any, List, Mapping, Optional, Tuple
 
-from skate_ros.config import ConfigError
-from skate_ros.drive import DriveCommand
+from skate_ros.drive.command import DriveCommand
 from skate_ros.gait.balance import TiltCompensation
 from skate_ros.gait.params import balance_params, gait_params
 from skate_ros.gait.skating import DShapeGait, GaitCommand
 from skate_ros.gait.speed import SpeedLoop
-from skate_ros.interface import GAIT_READ_ONLY
-from skate_ros.lockstep import SampleSync
-from skate_ros.readouts import ImuSample, JointReadout
-from skate_ros.robot import Robot, SIDES
-from skate_ros.trajectory import command_points, Point
+from skate_ros.robot.config import ConfigError
+from skate_ros.robot.description import Robot, SIDES
+from skate_ros.robot.readouts import ImuSample, JointReadout
+from skate_ros.ros_io.interface import GAIT_READ_ONLY
+from skate_ros.ros_io.lockstep import SampleSync
+from skate_ros.ros_io.trajectory import command_points, Point
 
 #: The sensor sources of one sample, as gait_node names them, from the standard topics.
 SOURCES: Tuple[str, ...] = ('imu', 'joints', 'odom') + SIDES
