@@ -71,7 +71,7 @@ def test_thirty_seconds_at_the_default_settings_reach_0_8_mps(default_30s):
 
 @pytest.mark.xfail(strict=True, reason=(
     'issue 26: since the design toe-out went from 0.146 to 0.17 rad (more thrust in worlds '
-    'with more resistance, shorter strokes at 1.0 m/s), the speed swings more: seed 1000\'s '
+    "with more resistance, shorter strokes at 1.0 m/s), the speed swings more: seed 1000's "
     'second means from 18 s ran 0.965-1.014 m/s (two of them below 0.98)'))
 def test_at_the_default_target_the_speed_settles_and_does_not_swing(default_30s):
     """

@@ -17,8 +17,9 @@ SLOWER_TURNS = ('issue 26: since the strokes are timed for the speed they aim at
                 'and twice not within 7 s')
 SHORTER_STROKES = ('issue 26: since the design toe-out went from 0.146 to 0.17 rad (more thrust '
                    'in worlds with more resistance), the strokes are shorter and the turns '
-                   'slower: seed 13 at 0.4 m/s took 7.44 s to 90 deg (limit 6.02); with the D '
-                   'widened to the old strokes\' length (push_width_m 0.082) turns came back')
+                   'slower: seed 13 at 0.4 m/s took 7.44 s to 90 deg (limit 6.02). At 0.6 m/s '
+                   "a D widened to the old strokes' length (push_width_m 0.082) turned 90 deg "
+                   'on time in 9 of 12 runs (seeds 0-5), against 1 of 12 at 0.146 rad')
 
 
 @pytest.fixture(scope='module')
