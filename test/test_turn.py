@@ -10,16 +10,10 @@ from skate_ros.robot.description import load_robot
 from skate_ros.run.runner import run_skating, RunOptions, SkateRun
 from skate_ros.run.turn_trial import turn_trial
 
-SLOWER_TURNS = ('issue 26: since the strokes are timed for the speed they aim at (the measured '
-                'speed plus the effort times speed_margin_mps, 0.45 m/s), turns at 0.4-0.6 m/s '
-                'are slower: seed 1 at 0.4 m/s took 6.49 s to 90 deg (limit 6.02), seed 0 at '
-                '0.6 m/s 6.61 s (limit 6.5); held-out seeds 1000-1003 at 0.6 m/s: 6.53, 6.95 s '
-                'and twice not within 7 s')
 SHORTER_STROKES = ('issue 26: since the design toe-out went from 0.146 to 0.17 rad (more thrust '
-                   'in worlds with more resistance), the strokes are shorter and the turns '
-                   'slower: seed 13 at 0.4 m/s took 7.44 s to 90 deg (limit 6.02). At 0.6 m/s '
-                   "a D widened to the old strokes' length (push_width_m 0.082) turned 90 deg "
-                   'on time in 9 of 12 runs (seeds 0-5), against 1 of 12 at 0.146 rad')
+                   'in worlds with more resistance), the strokes are shorter and this turn '
+                   'slower: seed 13 at 0.4 m/s takes 6.35 s to 90 deg (limit 6.02), its '
+                   'turning strokes timed for the measured speed (7.44 s before that law)')
 
 
 @pytest.fixture(scope='module')
@@ -94,8 +88,6 @@ def test_without_the_shove_limit_both_skates_land_along_the_lead(robot, standing
     assert left > 0.0 and right > 0.0
 
 
-@pytest.mark.xfail(strict=True, reason=SLOWER_TURNS + '; asked for a 52 deg turn (seed 1001) '
-                   'its mean heading still moved 5.4 deg (48.8 to 54.3) from 16-18 s to 18-20 s')
 def test_a_turn_that_ends_is_completed_and_the_new_heading_held():
     # Asked for 0.3 rad/s from 8 s to 11 s (0.9 rad, 52°): the skater turns slower than
     # that, then catches up with the heading it was asked for and holds it. Times of the
@@ -255,7 +247,7 @@ def test_turning_the_skater_keeps_stroking_above_its_target(robot, standing_inpu
 
 
 @pytest.mark.parametrize('seed, turn_at', [
-    pytest.param(1, 10.14, marks=pytest.mark.xfail(strict=True, reason=SLOWER_TURNS)),
+    (1, 10.14),
     pytest.param(13, 10.42, marks=pytest.mark.xfail(strict=True, reason=SHORTER_STROKES)),
     (1001, 10.0)])
 def test_asked_for_0_3_rad_s_at_0_4_m_s_it_turns_90_degrees_in_the_time_the_rate_implies(
