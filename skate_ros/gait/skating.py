@@ -343,16 +343,14 @@ class DShapeGait:
             # 15 of 20 nominal worlds held 0.95 m/s and 1 of 20 wide ones fell (seeds
             # 1000-1019), against 16 of 20 and none. Never for more than Froude 1
             # (sqrt(g L)): asked 2.0 m/s, strokes timed for 2.45 m/s fell within 5.3 s.
-            aim = min(self.speed_loop.speed_mps + effort * p.speed_margin_mps,
-                      self._froude_speed)
-            if self._turning:
-                # A turn is made by the landings, and a landing turns the skater only as far
-                # as it rolls along the landed skate before the next: while turning, the
-                # stroke is timed for the speed itself, as the push keeps pace. Timed for
-                # the push's aim, the strokes were as short as at full effort (the turn
-                # slows the skater), and at 0.6 m/s 1 of 20 turns made 90 deg within 15 %
-                # of the asked rate's time; 18 of 20 so (bench/bench_turn.py --speed 0.6).
-                aim = min(self.speed_loop.speed_mps, self._froude_speed)
+            # A turn is made by the landings, and a landing turns the skater only as far as
+            # it rolls along the landed skate before the next: while turning, the stroke is
+            # timed for the speed itself, as the push keeps pace. Timed for the push's aim,
+            # the strokes were as short as at full effort (the turn slows the skater), and
+            # at 0.6 m/s 1 of 20 turns made 90 deg within 15 % of the asked rate's time; 18
+            # of 20 so (bench/bench_turn.py --speed 0.6).
+            ahead = 0.0 if self._turning else effort * p.speed_margin_mps
+            aim = min(self.speed_loop.speed_mps + ahead, self._froude_speed)
             plan = stroke_for(p, aim, self._hip_rate())
             self._stroke_least = stroke_for(p, target).least
             self._set_stroke(plan)
