@@ -8,7 +8,9 @@ Three parts, each 60 s runs from rest at the default target (1.0 m/s), seeds fro
   config/skater.yaml's ``randomize:``): each seed draws the floor's grip and rolling
   resistance, the wheels' stiffness, a payload, a slope and the sensors' errors. Prints
   each world's draw, whether it fell, its speed over the last 5 s and whether the speed
-  loop was saturated (its effort at the top and still short of the target).
+  loop was saturated (it asked on average for more than its hardest stroke), and how many
+  ran away over the target (a slope down steeper than the rolling resistance: the gait
+  has no brake).
 * **A mounting error alone**: the IMU mounted ``--mount`` deg off (default 0.5 deg in
   roll), the world otherwise nominal, ``--mount-seeds`` seeds.
 * **Grip**: the nominal world at each of ``--grips`` (mu_f), ``--grip-seeds`` seeds: more
@@ -38,6 +40,9 @@ from skate_ros.run.runner import run_skating, RunOptions  # noqa: E402
 from skate_ros.sim.randomize import with_sensor_changes  # noqa: E402
 
 HELD_MPS = 0.95         # the speed over the last 5 s a world must keep
+#: A world whose last 5 s are faster than this [m/s] (10 % over the 1.0 m/s target) ran
+#: away down its slope: gliding, the skater cannot slow down.
+RUNAWAY_MPS = 1.1
 GRIP_TOLERANCE = 0.01   # [m/s] more grip may be this much slower than less (noise)
 
 
@@ -113,6 +118,13 @@ def main() -> None:
         rows.append({'what': f'{band} worlds short of {HELD_MPS:g} m/s that the summary calls '
                              'saturated', 'measured': f'{told} of {len(short)}',
                      'goal': 'all'})
+        away = [r for r in runs if r['speed'] > RUNAWAY_MPS]
+        rows.append({'what': f'{band} worlds faster than {RUNAWAY_MPS:g} m/s over the last 5 s '
+                             '(down a slope steeper than the rolling resistance; no brake)',
+                     'measured': f'{len(away)} of {len(runs)}' + (
+                         ' (' + ', '.join(f'seed {r["seed"]} {r["speed"]:.2f} m/s'
+                                          for r in away) + ')' if away else ''),
+                     'goal': '-'})
     mount = [r for r in out if r['band'] == 'mount']
     if mount:
         v = np.array([r['speed'] for r in mount])

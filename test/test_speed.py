@@ -218,6 +218,17 @@ def test_the_integral_does_not_wind_up_while_the_effort_is_full():
     assert loop.update(0.6, 0.6) == 0.0
 
 
+def test_the_demand_is_what_the_loop_asks_before_the_clip():
+    """Far too slow the effort is 1 and the demand above it; at the target both are equal."""
+    loop = _loop()
+    assert loop.update(0.6, 0.1) == 1.0
+    assert loop.demand == pytest.approx(8.0 * 0.5)     # the integral stays 0 meanwhile
+    loop.filter.value = 0.6
+    assert loop.update(0.6, 0.6) == loop.demand == loop.integral
+    loop.update(0.0, 0.6)
+    assert loop.demand == loop.effort == 0.0
+
+
 def test_too_fast_the_integral_goes_below_0_and_a_stroke_waits_for_a_slower_speed():
     """
     Gliding too fast winds the integral below 0, to -1 at most.

@@ -48,6 +48,9 @@ class SpeedLoop:
         self.filter = LowPass(filter_hz, dt)
         self.integral = 0.0
         self.effort = 1.0
+        #: What the loop asks for before the effort is clipped to 0..1 (integral +
+        #: proportional): above 1 it asks for more than the skater's hardest stroke.
+        self.demand = 1.0
         self.speed_mps = 0.0
         #: The effort's lever on the speed, share of the strongest (0.5..1]: the gain is
         #: divided by it, the integral's gain multiplied.
@@ -74,7 +77,7 @@ class SpeedLoop:
         v = self.speed_mps = self.filter(float(speed_mps))
         if target_mps <= 0.0:
             self.integral = 0.0
-            self.effort = 0.0
+            self.effort = self.demand = 0.0
             return 0.0
         error = target_mps - v
         lever = self.lever
@@ -89,5 +92,6 @@ class SpeedLoop:
         if not (self.integral + p >= 1.0 and error > 0.0):
             rate = self.integral_gain * lever * error
             self.integral = min(max(self.integral + rate * self.dt, -1.0), 1.0)
-        self.effort = min(max(self.integral + p, 0.0), 1.0)
+        self.demand = self.integral + p
+        self.effort = min(max(self.demand, 0.0), 1.0)
         return self.effort

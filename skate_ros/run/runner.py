@@ -65,11 +65,6 @@ class RunOptions:
 
 
 SUSTAINED_WINDOW_S = 5.0   # sustained_speed_mps: the mean speed over the run's last 5 s
-#: The speed loop counts as saturated where its effort (top 1) averaged this or more over the
-#: last SUSTAINED_WINDOW_S. Not "at its top nearly all the time": short of the target, the
-#: proportional part dips below the top whenever the measured speed swings up within a stroke
-#: (effort 0.96-0.98 on average, at the top only half of the time, at 0.95 m/s).
-SATURATED_EFFORT = 0.95
 
 
 #: Rows per block of a RunRecord's storage: 4096 rows of the 59 sampled columns are 1.9 MB.
@@ -351,8 +346,9 @@ class SkateRun:
         self._wall = 0.0
         self._mass_g = self.robot.total_mass_kg * self.robot.gravity_mps2
         self._tick_s = self.steps_per_tick * w.dt
-        # The speed loop's effort, each tick of the last window.
-        self._efforts = deque(maxlen=max(1, int(round(SUSTAINED_WINDOW_S / self._tick_s))))
+        # The speed loop's demand (its effort before the clip to 0..1), each tick of the
+        # last window.
+        self._demands = deque(maxlen=max(1, int(round(SUSTAINED_WINDOW_S / self._tick_s))))
 
     @property
     def done(self) -> bool:
@@ -389,7 +385,7 @@ class SkateRun:
         self.monitor.observe_readouts(cmd.phase, torso, joints, feet,
                                       replace(imu, orientation=g.attitude.quaternion),
                                       w.com_state(), legs)
-        self._efforts.append(g.speed_loop.effort)
+        self._demands.append(g.speed_loop.demand)
         self._power.append((joints.efforts, joints.velocities))
         if len(self._power) == KEEP_TICKS:
             self._add_work()
@@ -538,16 +534,20 @@ class SkateRun:
 
     def _speed_loop_saturated(self) -> bool:
         """
-        Return True when the speed loop pushed at its top and still fell short of the target.
+        Return True when the speed loop asked, on average, for more than its hardest stroke.
 
-        The effort's mean over the last :data:`SUSTAINED_WINDOW_S` at least
-        :data:`SATURATED_EFFORT`: the skater cannot push much harder, so a target it does not
-        hold is beyond it in this world (friction, resistance, slope, payload).
+        Its demand (the effort before the clip to 0..1: integral plus proportional part)
+        averaged more than 1 over the last :data:`SUSTAINED_WINDOW_S`: the skater pushed as
+        hard as it can and the speed stayed short of the target, so a target it does not
+        hold is beyond it in this world (friction, resistance, slope, payload). Not the
+        effort's mean: short of the target the speed swings up within each stroke, the
+        proportional part dips, and the clipped effort averaged 0.87-0.89 in two wide worlds
+        at 0.92-0.94 m/s whose demand averaged 1.1-1.4.
         """
-        efforts = self._efforts
-        if not efforts:
+        demands = self._demands
+        if not demands:
             return False
-        return sum(efforts) >= SATURATED_EFFORT * len(efforts)
+        return sum(demands) > len(demands)
 
     def _sustained_speed(self, window_s: float) -> float:
         """Return the torso's mean speed along x [m/s] over the run's last ``window_s``."""
