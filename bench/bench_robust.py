@@ -9,8 +9,8 @@ Three parts, each 60 s runs from rest at the default target (1.0 m/s), seeds fro
   resistance, the wheels' stiffness, a payload, a slope and the sensors' errors. Prints
   each world's draw, whether it fell, its speed over the last 5 s and whether the speed
   loop was saturated (it asked on average for more than its hardest stroke), and how many
-  ran away over the target (a slope down steeper than the rolling resistance: the gait
-  has no brake).
+  ran away over the target (a slope down steeper than the rolling resistance, which the
+  plough could not hold).
 * **A mounting error alone**: the IMU mounted ``--mount`` deg off (default 0.5 deg in
   roll), the world otherwise nominal, ``--mount-seeds`` seeds.
 * **Grip**: the nominal world at each of ``--grips`` (mu_f), ``--grip-seeds`` seeds: more
@@ -41,7 +41,7 @@ from skate_ros.sim.randomize import with_sensor_changes  # noqa: E402
 
 HELD_MPS = 0.95         # the speed over the last 5 s a world must keep
 #: A world whose last 5 s are faster than this [m/s] (10 % over the 1.0 m/s target) ran
-#: away down its slope: gliding, the skater cannot slow down.
+#: away down its slope: the plough (the gait's brake) could not hold the target there.
 RUNAWAY_MPS = 1.1
 GRIP_TOLERANCE = 0.01   # [m/s] more grip may be this much slower than less (noise)
 
@@ -120,7 +120,8 @@ def main() -> None:
                      'goal': 'all'})
         away = [r for r in runs if r['speed'] > RUNAWAY_MPS]
         rows.append({'what': f'{band} worlds faster than {RUNAWAY_MPS:g} m/s over the last 5 s '
-                             '(down a slope steeper than the rolling resistance; no brake)',
+                             '(down a slope steeper than the rolling resistance, where the '
+                             'plough could not hold the target)',
                      'measured': f'{len(away)} of {len(runs)}' + (
                          ' (' + ', '.join(f'seed {r["seed"]} {r["speed"]:.2f} m/s'
                                           for r in away) + ')' if away else ''),

@@ -157,3 +157,30 @@ def test_the_summary_says_when_the_speed_loop_cannot_push_harder():
     slow = _sustained(1005, duration=20.0, target_speed_mps=0.5)
     assert fast['speed_loop_saturated'] and fast['sustained_speed_mps'] < 1.5
     assert not slow['speed_loop_saturated']
+
+
+def _downhill(robot, slope_deg: float, c_rr: float):
+    """Return ``robot`` with a one-world band 'downhill': the slope and resistance fixed."""
+    from dataclasses import replace
+    raw = dict(robot.config.raw)
+    nominal = {k: list(v) for k, v in raw['randomize']['nominal'].items()}
+    nominal.update(slope_deg=[slope_deg, slope_deg], c_rr=[c_rr, c_rr])
+    raw['randomize'] = dict(raw['randomize'], downhill=nominal)
+    return replace(robot, config=replace(robot.config, raw=raw))
+
+
+@pytest.mark.parametrize('seed', [1004, 1005])
+def test_down_a_slope_steeper_than_the_rolling_resistance_it_brakes(seed):
+    """
+    0.8 deg down at c_rr 0.007 a glide speeds up by 0.08 m/s2: the plough slows it.
+
+    Gliding alone, the skater would be at about 3.3 m/s after 40 s (the wide worlds like
+    this ran away to 1.7-3.9 m/s in 60 s). Ploughing it ends below 2 m/s; where its glide
+    rocks from skate to skate the plough brakes less and it still speeds up (1.6 and
+    1.7 m/s in 2 of 4 such worlds, docs/notes.md, brake), elsewhere it holds 1.0 m/s.
+    """
+    robot = _downhill(load_robot(), -0.8, 0.007)
+    s = _sustained(seed, duration=40.0, robot=robot, randomize='downhill')
+    assert not s['fell']
+    assert s['world']['slope_deg'] == pytest.approx(-0.8)
+    assert s['sustained_speed_mps'] < 2.0

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from skate_ros.app.cli import main
-from skate_ros.gait.laws import design_speed_mps, shortest_air_s, stroke_for
+from skate_ros.gait.laws import (design_speed_mps, plough_share, shortest_air_s,
+                                 stroke_for)
 from skate_ros.gait.paths import FootOffset, push_splay
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
@@ -161,8 +162,12 @@ def test_summary_reports_the_target(capsys):
     assert s['speed_error_mps'] is not None and s['speed_error_mps'] >= 0.0
 
 
-def test_asked_to_stop_it_glides_to_a_stop_standing():
-    """At 0.5 m/s, asked for 0, it is below 0.05 m/s within 6 s and has not fallen."""
+def test_asked_to_stop_it_ploughs_to_a_stop_standing():
+    """
+    At 0.5 m/s, asked for 0, it is below 0.05 m/s within 4 s and has not fallen.
+
+    Gliding alone it took 4.1-5.6 s from 0.5 m/s (seeds 1-4); ploughing, 2.1-3.0 s.
+    """
     from skate_ros.gait.params import with_changes
     from skate_ros.run.runner import SkateRun
     run = SkateRun(RunOptions(duration_s=22.0, seed=1002, target_speed_mps=0.5))
@@ -173,7 +178,7 @@ def test_asked_to_stop_it_glides_to_a_stop_standing():
             pass
         assert world.torso_state().linear_velocity[0] > 0.35       # it was skating
         gait.params = with_changes(gait.params, 'test', target_speed_mps=0.0)
-        while run.tick() and world.time_s < 20.0:
+        while run.tick() and world.time_s < 18.0:
             pass
         assert run.fell_at is None
         assert abs(world.torso_state().linear_velocity[0]) < 0.05
@@ -218,6 +223,15 @@ def test_the_integral_does_not_wind_up_while_the_effort_is_full():
     assert loop.update(0.6, 0.6) == 0.0
 
 
+def test_the_plough_needs_both_skates_loaded():
+    """Full at an even share, half at 1 : 3, a quarter at 1 : 7, none on one skate."""
+    assert plough_share(22.0, 22.0) == 1.0
+    assert plough_share(33.0, 11.0) == pytest.approx(0.5)
+    assert plough_share(35.0, 5.0) == pytest.approx(0.25)
+    assert plough_share(44.0, 0.0) == plough_share(0.0, 0.0) == 0.0
+    assert plough_share(44.0, -0.1) == 0.0        # a noisy reading of an unloaded skate
+
+
 def test_the_demand_is_what_the_loop_asks_before_the_clip():
     """Far too slow the effort is 1 and the demand above it; at the target both are equal."""
     loop = _loop()
@@ -225,8 +239,8 @@ def test_the_demand_is_what_the_loop_asks_before_the_clip():
     assert loop.demand == pytest.approx(8.0 * 0.5)     # the integral stays 0 meanwhile
     loop.filter.value = 0.6
     assert loop.update(0.6, 0.6) == loop.demand == loop.integral
-    loop.update(0.0, 0.6)
-    assert loop.demand == loop.effort == 0.0
+    loop.update(0.0, 0.6)                           # asked to stop: a brake, below -1
+    assert loop.effort == 0.0 and loop.demand == pytest.approx(-1.0 - 8.0 * 0.6)
 
 
 def test_too_fast_the_integral_goes_below_0_and_a_stroke_waits_for_a_slower_speed():
@@ -248,11 +262,38 @@ def test_too_fast_the_integral_goes_below_0_and_a_stroke_waits_for_a_slower_spee
     assert loop.integral == -1.0
 
 
-def test_asked_to_stop_the_effort_is_0_at_once_and_the_integral_cleared():
+def test_asked_to_stop_the_effort_is_0_at_once_and_the_brake_full_while_fast():
+    """Asked for 0 the integral drops to its floor: the brake is the speed times the gain."""
     loop = _loop()
     loop.integral = 0.7
+    loop.filter.value = 0.5
     assert loop.update(0.0, 0.5) == 0.0
-    assert loop.integral == 0.0
+    assert loop.integral == -1.0
+    assert loop.brake == 1.0                     # 8 s/m x 0.5 m/s, clipped
+    loop.filter.value = 0.05
+    loop.update(0.0, 0.05)
+    assert loop.brake == pytest.approx(8.0 * 0.05)
+    loop.filter.value = 0.0
+    loop.update(0.0, 0.0)
+    assert loop.brake == 0.0
+
+
+def test_the_brake_acts_only_once_a_glide_cannot_slow_the_skater():
+    """
+    Too fast, the integral falls to -1 (gliding) before the loop brakes at all.
+
+    Then the brake is the speed above the target times the gain: a glide on the flat
+    (the integral above -1) never brakes.
+    """
+    loop = _loop()
+    loop.filter.value = 0.55
+    for _ in range(200):                    # 1 s at 0.05 m/s too fast: the integral -0.25
+        loop.update(0.5, 0.55)
+        assert loop.brake == 0.0
+    for _ in range(2000):                   # held too fast by a slope: at its floor
+        loop.update(0.5, 0.55)
+    assert loop.integral == -1.0
+    assert loop.brake == pytest.approx(8.0 * 0.05)
 
 
 def test_the_push_aims_the_margin_ahead_and_the_stroke_is_timed_for_that_speed():

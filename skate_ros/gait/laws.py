@@ -33,6 +33,18 @@ the URDF (the hip roll's velocity limit).
   round as the skater rolls along it; a slower skater takes longer to roll the same way,
   so the landing's lead (and the torso's turn back over its skate) is the time to roll
   ``turn_lead_m`` at the target speed where that is longer than ``turn_lead_s``.
+* **The brake** (:func:`plough_share`): gliding, both skates are toed in (a plough), as a
+  skater stops. A skate turned in by b from the way the body rolls is pushed sideways by
+  the floor, and a share sin b of that force acts backward: the brake. The toe-in is the
+  push's design toe-out ``push_splay_rad`` mirrored, times the speed loop's brake, and it
+  needs both skates loaded. A toed-in skate carrying the skater alone rolls inward from
+  under the centre of mass and steers away from a lean (the bicycle rule backwards): toed
+  in by each skate's partner's load, a stop fell over the loaded skate in 4 of 4 runs from
+  0.5 m/s, and unequal toe-ins turned a glide 36 deg off its heading. The toe-in is
+  therefore the same on both skates, scaled by the lighter skate's share of the load
+  (full at an even share) tick by tick; the toe-in asked turns in at a limited rate.
+  Rate-limited after that scaling, it stayed near 0 in a glide whose load rocked from
+  skate to skate, and the skater ran away down the slope as without a brake.
 """
 
 from dataclasses import replace
@@ -138,3 +150,15 @@ def turn_factor(balance: BalanceParams, target_mps: float) -> float:
         return 1.0
     v = max(target_mps, 1e-3)
     return max(1.0, balance.turn_lead_m / (v * balance.turn_lead_s))
+
+
+def plough_share(left_n: float, right_n: float) -> float:
+    """
+    Return the share (0..1) of the brake's toe-in that the skates' loads [N] allow.
+
+    Twice the lighter skate's share: 1 at an even share of the load, 0.5 at 1 : 3, 0 as
+    one skate unloads.
+    """
+    left, right = max(left_n, 0.0), max(right_n, 0.0)
+    total = left + right
+    return min(1.0, 2.0 * min(left, right) / total) if total > 0.0 else 0.0

@@ -18,7 +18,7 @@ import numpy as np
 from skate_ros.gait.attitude import AttitudeEstimator, floor_normal
 from skate_ros.gait.balance import capture_offset, LowPass, TiltCompensation
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
-from skate_ros.gait.laws import (effort_lever, stroke_for, StrokePlan,
+from skate_ros.gait.laws import (effort_lever, plough_share, stroke_for, StrokePlan,
                                  turn_factor)
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
@@ -51,6 +51,9 @@ ROLL_TRIM_RATE = 0.02
 ROLL_TRIM_LIMIT = math.radians(2.5)
 #: ... from a heading error clipped to this [rad].
 TRIM_ERROR_MAX = 0.1
+#: The plough's toe-in (laws.plough_share) turns in and out at most this fast [rad/s]: the
+#: full toe-in in about 0.2 s, no jolt of the hip yaws when the brake starts.
+PLOUGH_RATE = 1.0
 
 
 class GaitCommand(NamedTuple):
@@ -119,6 +122,7 @@ class DShapeGait:
         self._last_time = None
         self._waited = 0.0
         self._holding = False
+        self._plough = 0.0          # both skates' toe-in while gliding to brake [rad]
         self._push_held = 0.0       # how long this stroke's push has waited [s]
         self._push_holding = False
         self._stat_share = 1.0      # the stationary skate's share of the load, last tick
@@ -566,6 +570,17 @@ class DShapeGait:
         if not ph.in_air and not self._turning:
             steer *= smoothstep(ph.ground_phase / LANDING_BLEND)
         world_yaw = {stat: steer * scale, push: SIGN[push] * yaw_push}
+        # Gliding, the skates plough as the speed loop brakes: toed in by the push's
+        # design toe-out times the brake, as far as their loads allow (laws.plough_share).
+        want = self.speed_loop.brake * p.push_splay_rad \
+            if scale == 0.0 and self.enabled else 0.0
+        step = PLOUGH_RATE * self.dt
+        self._plough = min(max(want, self._plough - step), self._plough + step)
+        if self._plough > 0.0:
+            toe_in = self._plough * plough_share(float(foot_forces.get('left', 0.0)),
+                                                 float(foot_forces.get('right', 0.0)))
+            for side in SIDES:
+                world_yaw[side] -= SIGN[side] * toe_in
         # The stationary skate's share of the load, for the push's hold (_advance_clock).
         f_stat = max(float(foot_forces.get(stat, 0.0)), 0.0)
         f_push = max(float(foot_forces.get(push, 0.0)), 0.0)

@@ -11,6 +11,13 @@ between 0.1 and 0.5 m/s. The proportional part damps it. The speed fed back is t
 wheel odometry's, low-passed (the strokes make it swing within each stroke). The
 integral does not wind up: it stops while the error holds the effort at 1, and spans [-1, 1].
 
+The loop also brakes (:attr:`SpeedLoop.brake`). An effort of 0 is a glide, the loop's
+floor; once the integral is at its own floor (-1) too and the skater is still too fast, a
+glide cannot slow it (a slope down steeper than the rolling resistance: it ran away to
+1.7-3.9 m/s in 5 of 50 wide worlds), and the demand below -1 is the brake (0..1), in
+proportion to the speed above the target. Asked to stop, the integral goes to -1 at once,
+so that the brake is full down to 1 / gain above standstill, then in proportion.
+
 The gains follow the effort's lever (:func:`skate_ros.gait.laws.effort_lever`, set by
 the gait at each stroke's start): where the effort sizes the D as well as its push, a
 strong lever, the gains are the configured ones; where the least D is the full D the
@@ -49,7 +56,8 @@ class SpeedLoop:
         self.integral = 0.0
         self.effort = 1.0
         #: What the loop asks for before the effort is clipped to 0..1 (integral +
-        #: proportional): above 1 it asks for more than the skater's hardest stroke.
+        #: proportional): above 1 it asks for more than the skater's hardest stroke, below -1
+        #: for a brake (:attr:`brake`).
         self.demand = 1.0
         self.speed_mps = 0.0
         #: The effort's lever on the speed, share of the strongest (0.5..1]: the gain is
@@ -68,21 +76,28 @@ class SpeedLoop:
         return cls(params.speed_effort_gain, params.speed_effort_integral,
                    1.0 / (math.pi * params.stroke_period_s), dt)
 
+    @property
+    def brake(self) -> float:
+        """Return how hard (0..1) the loop asks to brake: its demand below -1, clipped."""
+        return min(max(-1.0 - self.demand, 0.0), 1.0)
+
     def update(self, target_mps: float, speed_mps: float) -> float:
         """
         Take one tick's measured forward speed [m/s]; return the effort (0..1).
 
-        At a target of 0 or less (a stop) the effort is 0 and the integral is cleared.
+        At a target of 0 or less (a stop) the effort is 0 and the integral at its floor, -1:
+        the brake is the proportional part alone.
         """
         v = self.speed_mps = self.filter(float(speed_mps))
-        if target_mps <= 0.0:
-            self.integral = 0.0
-            self.effort = self.demand = 0.0
-            return 0.0
         error = target_mps - v
         lever = self.lever
         gain = self.gain / lever
         p = gain * error
+        if target_mps <= 0.0:
+            self.integral = -1.0
+            self.effort = 0.0
+            self.demand = self.integral + min(p, 0.0)
+            return 0.0
         # Conditional integration: the integral stops while the error holds the effort at
         # 1 (too slow). It spans the effort's range either way, [-1, 1]: below the speed
         # a least-D stroke adds, the skater alternates glides and strokes, and a sawtooth
