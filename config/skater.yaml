@@ -100,7 +100,7 @@ gait:
   lift_height_m: 0.02              # [m] [0, 0.08]: wheel clearance at the top of the air return
   hip_height_m: 0.180128           # [m] [0.05, 0.3]: hip joints above the floor while skating (the crouch)
   stance_width_m: 0.085            # [m] [0.05, 0.3]: distance between the two skates' lines when together
-  start_ramp_s: 2.0                # [s] [0, 30]: the D grows from nothing to full size over this from rest
+  start_ramp_s: 0.5                # [s] [0, 30]: the D grows from nothing to full size over this from rest
   crouch_time_s: 0.5               # [s] [0, 30]: time to crouch from the standing pose to hip_height_m
   # -- push
   push_splay_rad: 0.17             # [rad] (0, 1.2]: design toe-out: each stroke's period and least D are set so the mean outward push speed is tan(this) times the target speed

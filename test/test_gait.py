@@ -172,8 +172,8 @@ def test_ik_round_trip_across_the_path(robot, standing_inputs):
     gait = DShapeGait(robot)
     params = gait.params
     worst, samples = 0.0, 0
-    # Through the start ramp and three full cycles after it.
-    for t in np.arange(0.0, params.start_ramp_s + 3 * params.cycle_period_s, 0.01):
+    # Through the start ramp and four full cycles after it.
+    for t in np.arange(0.0, params.start_ramp_s + 4 * params.cycle_period_s, 0.01):
         cmd = gait.command(t, imu, joints, forces, 0.3)
         for k, side in enumerate(('left', 'right')):
             reached = kin.forward(side, cmd.positions[6 * k:6 * k + 6])[0]
