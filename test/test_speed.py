@@ -322,7 +322,7 @@ def test_the_push_aims_the_margin_ahead_and_the_stroke_is_timed_for_that_speed()
         gait.speed_loop.speed_mps = 1.0
         gait.target_speed_mps = 1.0
         gait._phase(0.0, 1.0)
-        periods[effort] = gait._stroke_params.stroke_period_s
+        periods[effort] = gait.clock.stroke_params.stroke_period_s
         assert periods[effort] == pytest.approx(
             stroke_for(params, 1.0 + effort * m0, rate).period_s)
         assert gait._stroke_least == pytest.approx(stroke_for(params, 1.0).least)
@@ -417,7 +417,7 @@ def test_strokes_quicken_with_the_target_and_the_phase_carries_on():
         ph, _ = gait._phase(t, 0.5)
         if ph.stroke != last:
             starts.append(round(t, 3))
-            periods.append(gait._stroke_params.stroke_period_s)
+            periods.append(gait.clock.stroke_params.stroke_period_s)
             last = ph.stroke
     assert len(starts) >= 4
     assert starts[:3] == pytest.approx([0.0, 0.7, 1.4], abs=gait.dt + 1e-9)

@@ -9,7 +9,6 @@ masses), then mapped into the torso frame by the tilt loop, then through the clo
 leg inverse kinematics. Nothing here touches the simulator.
 """
 
-from dataclasses import replace
 import math
 from typing import Dict, Mapping, NamedTuple, Optional, Tuple
 
@@ -17,9 +16,9 @@ import numpy as np
 
 from skate_ros.gait.attitude import AttitudeEstimator, floor_normal
 from skate_ros.gait.balance import capture_offset, LowPass, TiltCompensation
+from skate_ros.gait.clock import StrokeClock
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
-from skate_ros.gait.laws import (effort_lever, plough_share, stroke_for, StrokePlan,
-                                 turn_factor)
+from skate_ros.gait.laws import effort_lever, plough_share, stroke_for, turn_factor
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
 from skate_ros.gait.paths import d_offset, push_splay, smoothstep
@@ -37,10 +36,6 @@ TURN_DONE_RAD = 0.1
 #: The effort (0..1) a stroke keeps at the least while turning: above 0, so that it
 #: strokes (an effort of 0 glides); the least D and a push that only keeps pace.
 TURN_EFFORT = 1e-3
-#: The share of the ground phase in which a push waits for the stationary skate's load
-#: (balance.push_hold_share): not its start, where the load passes from the landed skate,
-#: nor its end, where the lift-off gate takes over.
-PUSH_HOLD_PHASES = (0.2, 0.9)
 #: Both skates count as down and loaded, for the attitude's floor normal, while each
 #: carries at least this share of the two skates' load.
 DOUBLE_SUPPORT_SHARE = 0.1
@@ -118,13 +113,8 @@ class DShapeGait:
         self._est_prev = (None, 0.0)
         self.est_vel_filter = LowPass(8.0, self.dt)
         self._capture_inside = None
-        self._clock = 0.0
-        self._last_time = None
-        self._waited = 0.0
-        self._holding = False
+        self.clock = StrokeClock(self.params, self.balance, self.dt)
         self._plough = 0.0          # both skates' toe-in while gliding to brake [rad]
-        self._push_held = 0.0       # how long this stroke's push has waited [s]
-        self._push_holding = False
         self._stat_share = 1.0      # the stationary skate's share of the load, last tick
         self._stroke = 0
         self._sized_stroke = -1
@@ -137,12 +127,6 @@ class DShapeGait:
         self.speed_loop = SpeedLoop.from_params(p, self.dt)
         self._stroke_effort = 1.0
         self._stroke_least = p.effort_min_scale
-        # This stroke's parameters: the configured ones with its period (laws.stroke_for);
-        # the clock runs at the configured period's pace times _clock_rate, so the phase
-        # stays continuous when the period changes.
-        self._stroke_params = p
-        self._clock_params = p      # the configured period, this stroke's ground fraction
-        self._clock_rate = 1.0
         # A driver's speed target [m/s] (/cmd_vel) in place of gait.target_speed_mps; None:
         # the parameter's. Kept across reset(): it is the driver's, not the gait's state.
         self.target_speed_mps = getattr(self, 'target_speed_mps', None)
@@ -189,51 +173,6 @@ class DShapeGait:
                 f'{self.robot.config.path.name}: gait.lift_height_m: lifting '
                 f'{p.lift_height_m:g} m folds the leg beyond its range')
 
-    def _advance_clock(self, time_s: float) -> GaitPhase:
-        """
-        Advance the gait's own clock to ``time_s``, holding it before a lift-off.
-
-        The pushing skate leaves the floor only once the capture point of the centre of
-        mass lies inside the stationary skate's line by ``capture_min_m`` to a stance width
-        (``stance_width_m``: where the returning skate lands; it will then fall toward the
-        returning skate, not over the stationary one nor past the returning one); until
-        then, for at most ``max_wait_s``, both skates stay down.
-
-        In mid-push (:data:`PUSH_HOLD_PHASES` of the ground phase) the push waits, for at
-        most ``push_hold_max_s`` a stroke, while the stationary skate carries less than
-        ``push_hold_share`` of the load (measured at the last tick): the body has rolled
-        onto the pushing skate, and pushed on,
-        the leg's extension shoves it sideways over the stationary skate with nothing to
-        take the load (falls at 0.8 m/s asked). Held, the body settles back onto the
-        stationary skate before the push goes on.
-        """
-        p, b = self.params, self.balance
-        dt = max(time_s - (self._last_time or 0.0), 0.0)
-        self._last_time = time_s
-        now = phase_at(self._clock_params, self._clock)
-        lo, hi = PUSH_HOLD_PHASES
-        self._push_holding = (not now.in_air and lo < now.ground_phase < hi
-                              and self._stat_share < b.push_hold_share
-                              and self._push_held < b.push_hold_max_s)
-        if self._push_holding:
-            self._push_held += dt
-            self._holding = False
-            return now
-        ahead = phase_at(self._clock_params, self._clock + dt * self._clock_rate)
-        lifting = ahead.in_air and not now.in_air and ahead.stroke == now.stroke
-        xi = self._capture_inside
-        ready = xi is None or b.capture_min_m <= xi <= p.stance_width_m
-        self._holding = lifting and not ready and self._waited < b.max_wait_s
-        if self._holding:
-            self._waited += dt
-            return now
-        if ahead.stroke != now.stroke:
-            self._push_held = 0.0
-        if not ahead.in_air and ahead.ground_phase < 0.5:
-            self._waited = 0.0
-        self._clock += dt * self._clock_rate
-        return ahead
-
     def command(self, time_s: float, imu: ImuSample, joints: JointReadout,
                 foot_forces: Mapping[str, float], speed_mps: float) -> GaitCommand:
         """
@@ -252,7 +191,7 @@ class DShapeGait:
         if self._start_s is None:
             return self._calibrate(time_s, imu, joints, foot_forces)
         time_s = max(time_s - self._start_s, 0.0)
-        dt = self._tick_period(time_s)
+        dt = self.clock.tick_period(time_s)
         self._speed = speed_mps
         ph, scale = self._phase(time_s, speed_mps)
         if scale == 0.0:
@@ -269,8 +208,8 @@ class DShapeGait:
         self._q_prev = positions
         return GaitCommand(positions=positions, velocities=velocities, phase=ph,
                            splay_rad=splay, feet_level=feet,
-                           capture_inside_m=self._capture_inside, holding=self._holding,
-                           push_held=self._push_holding,
+                           capture_inside_m=self._capture_inside, holding=self.clock.holding,
+                           push_held=self.clock.push_holding,
                            roll_rad=sense.roll, heading_rad=self._heading)
 
     def use_stored_calibration(self) -> None:
@@ -306,16 +245,6 @@ class DShapeGait:
                            roll_rad=self.attitude.roll, heading_rad=0.0)
 
     # -- the steps of one tick ------------------------------------------------------------
-    def _tick_period(self, time_s: float) -> float:
-        """
-        Return the period [s] rates are differenced over.
-
-        The control period, unless the ticks came irregularly (over ROS, on a loaded
-        machine): then the time since the last tick.
-        """
-        gap = self.dt if self._last_time is None else time_s - self._last_time
-        return self.dt if abs(gap - self.dt) <= 0.25 * self.dt else max(gap, 0.25 * self.dt)
-
     def _phase(self, time_s: float, speed_mps: float) -> Tuple[GaitPhase, float]:
         """
         Advance the gait's clock; return the phase and the D's scale (0..1) for this tick.
@@ -329,7 +258,7 @@ class DShapeGait:
         gait keeps the D at 0.
         """
         p = self.params
-        ph = self._advance_clock(time_s)
+        ph = self.clock.advance(time_s, self._stat_share, self._capture_inside)
         scale = smoothstep(time_s / p.start_ramp_s) if p.start_ramp_s > 0 else 1.0
         target = self._target_mps()
         if ph.stroke != self._sized_stroke:
@@ -357,7 +286,7 @@ class DShapeGait:
             aim = min(self.speed_loop.speed_mps + ahead, self._froude_speed)
             plan = stroke_for(p, aim, self._hip_rate())
             self._stroke_least = stroke_for(p, target).least
-            self._set_stroke(plan)
+            self.clock.set_stroke(plan)
             self.speed_loop.lever = effort_lever(p, self._stroke_least)
         # The speed loop (speed.py): the strokes' effort (0..1); at 0 (and at once when
         # asked to stop) the skater glides on both skates from the next stroke on.
@@ -393,23 +322,6 @@ class DShapeGait:
         t = self.target_speed_mps
         return self.params.target_speed_mps if t is None else t
 
-    def _set_stroke(self, plan: StrokePlan) -> None:
-        """
-        Set the period [s] and ground fraction of the stroke that starts now (laws).
-
-        The phase carries on where it is: the clock's pace changes, not its place in the
-        stroke.
-        """
-        p = self.params
-        if plan.period_s == p.stroke_period_s and plan.ground_fraction == p.ground_fraction:
-            self._stroke_params = self._clock_params = p
-            self._clock_rate = 1.0
-        else:
-            self._stroke_params = replace(p, stroke_period_s=plan.period_s,
-                                          ground_fraction=plan.ground_fraction)
-            self._clock_params = replace(p, ground_fraction=plan.ground_fraction)
-            self._clock_rate = p.stroke_period_s / plan.period_s
-
     def _sense(self, time_s: float, imu: ImuSample, joints: JointReadout, ph: GaitPhase,
                dt: float, foot_forces: Mapping[str, float]) -> '_Sensed':
         """
@@ -417,7 +329,7 @@ class DShapeGait:
 
         The feet are planned from the CoM mapped through the tilt loop's rotation (the
         plan frame); the capture point inside the stationary skate's line, from the
-        measured attitude, gates the lift-off (:meth:`_advance_clock`). Scalar maths: of
+        measured attitude, gates the lift-off (skate_ros.gait.clock). Scalar maths: of
         the CoM's motion over the stationary skate only its sideways part is used.
         """
         legs = self.last_legs = self.kin.frames(*self.leg_angles(joints))
@@ -528,7 +440,8 @@ class DShapeGait:
         p, b = self.params, self.balance
         stat, push = ph.stationary, ph.pushing
         s_sign = SIGN[stat]
-        offset = d_offset(self._stroke_params, ph.ground_phase, ph.air_phase, ph.in_air, scale)
+        offset = d_offset(self.clock.stroke_params, ph.ground_phase, ph.air_phase, ph.in_air,
+                          scale)
         # Lateral places [m] of the skates relative to the CoM, level frame. The stationary
         # skate's landing offset fades over the first LANDING_BLEND of the push.
         carried = self._landed * (1.0 - smoothstep(ph.ground_phase / LANDING_BLEND)) \
@@ -552,7 +465,7 @@ class DShapeGait:
             v = self.speed_loop.speed_mps
             margin = min(self._stroke_effort * p.speed_margin_mps,
                          max(self._froude_speed - v, 0.0))
-            self._splay = push_splay(self._stroke_params, offset, v, 1.0, margin) * scale
+            self._splay = push_splay(self.clock.stroke_params, offset, v, 1.0, margin) * scale
             yaw_push = self._splay
         else:
             yaw_push = self._splay * (1.0 - smoothstep(ph.air_phase / 0.7))
@@ -581,7 +494,7 @@ class DShapeGait:
                                                  float(foot_forces.get('right', 0.0)))
             for side in SIDES:
                 world_yaw[side] -= SIGN[side] * toe_in
-        # The stationary skate's share of the load, for the push's hold (_advance_clock).
+        # The stationary skate's share of the load, for the push's hold (skate_ros.gait.clock).
         f_stat = max(float(foot_forces.get(stat, 0.0)), 0.0)
         f_push = max(float(foot_forces.get(push, 0.0)), 0.0)
         total = f_stat + f_push
