@@ -55,9 +55,15 @@ def test_the_commanded_heading_does_not_wind_up_ahead_of_a_skater_that_does_not_
     landing = []
     for k in range(int(30.0 / gait.dt)):
         cmd = gait.command(k * gait.dt, imu, joints, forces, 0.4)
-        landing.append(gait._land_rel)
+        landing.append(gait.steering.land_rel)
     assert max(landing) == pytest.approx(bound, abs=1e-3)
     assert cmd.heading_rad == pytest.approx(b.turn_lead_limit_rad, abs=1e-3)
+
+
+def _steer(gait, time_s, imu_yaw):
+    """Steer ``gait`` as its command does, at the IMU heading ``imu_yaw`` [rad]."""
+    return gait.steering.steer(time_s, imu_yaw, gait.target_yaw_rate_radps or 0.0,
+                               gait.speed_loop.speed_mps, gait._target_mps())
 
 
 def _landings(gait, standing_inputs, speed_mps):
@@ -72,7 +78,7 @@ def _landings(gait, standing_inputs, speed_mps):
     for k in range(int(12.0 / gait.dt)):
         ph = gait.command(k * gait.dt, imu, joints, forces, speed_mps).phase
         if ph.in_air and ph.air_phase > 0.75:
-            landed[ph.pushing] = (gait._rel_yaw[ph.pushing], gait._land_rel)
+            landed[ph.pushing] = (gait.steering.rel_yaw[ph.pushing], gait.steering.land_rel)
     return landed['left'], landed['right']
 
 
@@ -122,18 +128,18 @@ def test_a_turn_lasts_until_the_heading_is_within_a_fixed_margin(robot):
     # that (0.275 rad, 16°) of the heading, and a 52° turn stopped 17° short; it ends
     # within TURN_DONE_RAD (0.1 rad) whatever the limit.
     from skate_ros.gait.params import with_changes
-    from skate_ros.gait.skating import TURN_DONE_RAD
+    from skate_ros.gait.steering import TURN_DONE_RAD
     gait = DShapeGait(robot, balance=with_changes(
         DShapeGait(robot).balance, 'test', turn_landing_limit_rad=0.55))
     gait.target_yaw_rate_radps = 0.3
-    gait._steer_heading(10.0, 0.0, 0.4)
-    assert gait._turning
+    _steer(gait, 10.0, 0.0)
+    assert gait.steering.turning
     gait.target_yaw_rate_radps = None
-    gait._heading = 0.2     # the skater 0.2 rad short of the heading it was asked for
-    assert gait._steer_heading(10.005, 0.0, 0.4) == pytest.approx(0.2)
-    assert gait._turning
-    gait._steer_heading(10.01, 0.2 - 0.5 * TURN_DONE_RAD, 0.4)
-    assert not gait._turning
+    gait.steering.heading = 0.2     # the skater 0.2 rad short of the heading asked for
+    assert _steer(gait, 10.005, 0.0) == pytest.approx(0.2)
+    assert gait.steering.turning
+    _steer(gait, 10.01, 0.2 - 0.5 * TURN_DONE_RAD)
+    assert not gait.steering.turning
 
 
 def test_a_slower_target_turns_with_a_longer_lead_and_no_step(robot):
@@ -155,9 +161,9 @@ def test_a_slower_target_turns_with_a_longer_lead_and_no_step(robot):
         factor = turn_factor(b, target)
         assert factor == pytest.approx(max(1.0, b.turn_lead_m / (target * b.turn_lead_s)))
         gait.target_yaw_rate_radps = 0.3
-        gait._steer_heading(10.0, 0.0, 0.4)
-        gait._heading = 0.0          # the commanded heading where the skater is
-        land = gait._steer_heading(10.0, 0.0, 0.4) - 0.3 * gait.dt
+        _steer(gait, 10.0, 0.0)
+        gait.steering.heading = 0.0          # the commanded heading where the skater is
+        land = _steer(gait, 10.0, 0.0) - 0.3 * gait.dt
         assert land == pytest.approx(0.3 * b.turn_lead_s * factor, abs=1e-9)
     assert turn_factor(b, 0.4) == pytest.approx(b.turn_lead_m / (0.4 * b.turn_lead_s))
     factors = [turn_factor(b, 0.2 + 0.01 * k) for k in range(90)]
@@ -173,10 +179,10 @@ def test_the_commanded_heading_turns_no_tighter_than_the_lead_length(robot):
         gait.reset()
         gait.speed_loop.speed_mps = speed
         gait.target_yaw_rate_radps = asked
-        gait._steer_heading(10.0, 0.0, speed)
-        before = gait._heading
-        gait._steer_heading(10.0 + gait.dt, 0.0, speed)
-        rate = (gait._heading - before) / gait.dt
+        _steer(gait, 10.0, 0.0)
+        before = gait.steering.heading
+        _steer(gait, 10.0 + gait.dt, 0.0)
+        rate = (gait.steering.heading - before) / gait.dt
         most = speed / b.turn_lead_m
         assert rate == pytest.approx(math.copysign(min(abs(asked), most), asked), abs=1e-9)
 
@@ -216,7 +222,8 @@ def test_turning_the_pushing_skate_is_turned_toward_the_stationary_one(
     for k in range(int(12.0 / gait.dt)):
         ph = gait.command(k * gait.dt, imu, joints, forces, 0.5).phase
         if k * gait.dt > 6.0 and not ph.in_air and 0.45 < ph.ground_phase < 0.55:
-            apart.append(abs(gait._rel_yaw[ph.pushing] - gait._rel_yaw[ph.stationary]))
+            rel = gait.steering.rel_yaw
+            apart.append(abs(rel[ph.pushing] - rel[ph.stationary]))
     if most is not None:
         assert max(apart) < most, max(apart)
     else:

@@ -18,21 +18,18 @@ from skate_ros.gait.attitude import AttitudeEstimator, floor_normal
 from skate_ros.gait.balance import capture_offset, LowPass, TiltCompensation
 from skate_ros.gait.clock import StrokeClock
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
-from skate_ros.gait.laws import effort_lever, plough_share, stroke_for, turn_factor
+from skate_ros.gait.laws import effort_lever, plough_share, stroke_for
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
 from skate_ros.gait.paths import d_offset, push_splay, smoothstep
 from skate_ros.gait.phase import GaitPhase, phase_at
 from skate_ros.gait.speed import SpeedLoop
+from skate_ros.gait.steering import SIGN, Steering
 from skate_ros.robot.config import ConfigError
 from skate_ros.robot.description import Robot, SIDES
 from skate_ros.robot.readouts import ImuSample, JointReadout
 
-SIGN = {'left': 1.0, 'right': -1.0}
 LANDING_BLEND = 0.3     # share of the push over which a landing offset fades
-#: A turn ends once a landing would be within this of the commanded heading [rad]. Not a
-#: share of turn_landing_limit_rad: at half a limit of 0.55 rad a 52° turn stopped 17° short.
-TURN_DONE_RAD = 0.1
 #: The effort (0..1) a stroke keeps at the least while turning: above 0, so that it
 #: strokes (an effort of 0 glides); the least D and a push that only keeps pace.
 TURN_EFFORT = 1e-3
@@ -107,8 +104,6 @@ class DShapeGait:
         self.com_filter_x = LowPass(10.0, self.dt)
         self.com_filter_y = LowPass(10.0, self.dt)
         self.com_vel_filter = LowPass(8.0, self.dt)
-        self._rel_yaw = dict.fromkeys(SIDES, 0.0)
-        self._rel_lift = 0.0
         self._com_prev = (None, 0.0)
         self._est_prev = (None, 0.0)
         self.est_vel_filter = LowPass(8.0, self.dt)
@@ -132,11 +127,8 @@ class DShapeGait:
         self.target_speed_mps = getattr(self, 'target_speed_mps', None)
         # A driver's yaw-rate target [rad/s] (REP 103: + turns left); None: straight on.
         self.target_yaw_rate_radps = getattr(self, 'target_yaw_rate_radps', None)
-        self._heading = 0.0         # the commanded heading [rad], odom, unwrapped
-        self._yaw = None            # the IMU's heading, unwrapped [rad]
-        self._turning = False       # a turn asked and not yet caught up with
+        self.steering = Steering(self.params, self.balance, self.dt)
         self._speed = 0.0           # the odometry's forward speed of this tick [m/s]
-        self._land_rel = 0.0
         self._q_prev = None
         self._names_seen = None
         self.last_legs = None       # the leg frames of the last tick's encoders
@@ -199,7 +191,8 @@ class DShapeGait:
             # balance loops run as in double support, though the clock runs on.
             ph = ph._replace(in_air=False, ground_phase=1.0, air_phase=0.0)
         sense = self._sense(time_s, imu, joints, ph, dt, foot_forces)
-        self._land_rel = self._steer_heading(time_s, sense.yaw, speed_mps)
+        self.steering.steer(time_s, sense.yaw, self.target_yaw_rate_radps or 0.0,
+                            self.speed_loop.speed_mps, self._target_mps())
         c_target = self._plan_com(ph, scale)
         feet, yaws, splay = self._place_feet(time_s, ph, scale, sense, c_target,
                                              foot_forces, speed_mps)
@@ -210,7 +203,7 @@ class DShapeGait:
                            splay_rad=splay, feet_level=feet,
                            capture_inside_m=self._capture_inside, holding=self.clock.holding,
                            push_held=self.clock.push_holding,
-                           roll_rad=sense.roll, heading_rad=self._heading)
+                           roll_rad=sense.roll, heading_rad=self.steering.heading)
 
     def use_stored_calibration(self) -> None:
         """
@@ -264,7 +257,7 @@ class DShapeGait:
         if ph.stroke != self._sized_stroke:
             self._sized_stroke = ph.stroke
             effort = self.speed_loop.effort
-            if self._turning and target > 0.0:
+            if self.steering.turning and target > 0.0:
                 # A turn is made by the landings, and a glide makes none: while turning
                 # the skater strokes on, at the least D and a push that keeps pace.
                 effort = max(effort, TURN_EFFORT)
@@ -282,7 +275,7 @@ class DShapeGait:
             # the strokes were as short as at full effort (the turn slows the skater), and
             # at 0.6 m/s 1 of 20 turns made 90 deg within 15 % of the asked rate's time; 18
             # of 20 so (bench/bench_turn.py --speed 0.6).
-            ahead = 0.0 if self._turning else effort * p.speed_margin_mps
+            ahead = 0.0 if self.steering.turning else effort * p.speed_margin_mps
             aim = min(self.speed_loop.speed_mps + ahead, self._froude_speed)
             plan = stroke_for(p, aim, self._hip_rate())
             self._stroke_least = stroke_for(p, target).least
@@ -340,13 +333,14 @@ class DShapeGait:
         # off and the speed loop saturated at 0.7 m/s. The heading error integrated
         # into a roll trim takes out any such constant lean (not while turning, where the
         # heading leads on purpose).
-        if self._yaw is not None and not self._turning:
+        steering = self.steering
+        if steering.yaw is not None and not steering.turning:
             # Learned once the skater is under way (over a second start_ramp_s, as turns are
             # let in), on the error clipped: the start's heading swing (10-15 deg) is the
             # heading loop's to take out, not a lean's.
             p = self.params
             fade = smoothstep(time_s / p.start_ramp_s - 1.0) if p.start_ramp_s > 0.0 else 1.0
-            err = min(max(self._heading - self._yaw, -TRIM_ERROR_MAX), TRIM_ERROR_MAX)
+            err = min(max(steering.heading - steering.yaw, -TRIM_ERROR_MAX), TRIM_ERROR_MAX)
             self._roll_trim += ROLL_TRIM_RATE * fade * err * dt
             self._roll_trim = min(max(self._roll_trim, -ROLL_TRIM_LIMIT), ROLL_TRIM_LIMIT)
         roll -= self._roll_trim
@@ -480,7 +474,7 @@ class DShapeGait:
         # 0.755 m/s where 0.5 gave 1.0 (now 0.991 and 1.000; seeds 1000-1001, 40 s). Not while
         # turning: there the steering carries the turn from the landing on (faded in, a
         # 0.3 rad/s turn at 1.0 m/s made 22-91 deg in 14 s where it had made 51-91).
-        if not ph.in_air and not self._turning:
+        if not ph.in_air and not self.steering.turning:
             steer *= smoothstep(ph.ground_phase / LANDING_BLEND)
         world_yaw = {stat: steer * scale, push: SIGN[push] * yaw_push}
         # Gliding, the skates plough as the speed loop brakes: toed in by the push's
@@ -509,103 +503,9 @@ class DShapeGait:
             stat: np.array([com[0], com[1] + y_stat, z_foot]),
             push: np.array([com[0] - offset.back, com[1] + y_push, z_foot + offset.up]),
         }
-        yaws = self._skate_yaws(ph, world_yaw)
+        yaws = self.steering.skate_yaws(ph, world_yaw, self._speed, self._target_mps())
         splay = yaw_push if not ph.in_air else self._splay
         return feet, yaws, splay
-
-    def _steer_heading(self, time_s: float, imu_yaw: float, speed_mps: float) -> float:
-        """
-        Integrate the commanded heading; return the landing skate's yaw to the torso [rad].
-
-        The commanded heading (odom, unwrapped) integrates the driver's yaw rate, gliding
-        too (a stroke at an effort of 0: its heading had been lost, 10° of a 90° turn
-        begun while the speed loop let the skater glide), held within
-        ``turn_lead_limit_rad`` of the IMU's (unwrapped) heading so that it cannot wind up
-        far ahead of a skater that turns slower than asked, yet a turn that ends is
-        completed. A skate in the air is set down along it, plus the rate times the lead
-        time (where the heading will be by the time the skate carries the skater:
-        ``turn_lead_s``, or the time to roll ``turn_lead_m`` at the target speed, if
-        longer; :func:`~skate_ros.gait.laws.turn_factor`), at most
-        ``turn_landing_limit_rad`` round from the torso.
-        The heading turns on a circle no tighter than ``turn_lead_m`` (the rate at most
-        the speed loop's filtered speed over it: a tighter one would ask a landing lead of
-        more than a radian); and from the start the rate is taken in only once the strokes are
-        full-size, over a second ``start_ramp_s``: turned skates set down while the
-        strokes grew threw the skater over (6 of 16 seeds).
-        """
-        if self._yaw is None:
-            self._yaw = imu_yaw
-        else:
-            self._yaw += math.remainder(imu_yaw - self._yaw, 2 * math.pi)
-        rate = self.target_yaw_rate_radps or 0.0
-        p, b = self.params, self.balance
-        if rate and b.turn_lead_m > 0.0:
-            most = max(self.speed_loop.speed_mps, 0.0) / b.turn_lead_m
-            rate = min(max(rate, -most), most)
-        if rate and p.start_ramp_s > 0.0:
-            rate *= smoothstep(time_s / p.start_ramp_s - 1.0)
-        self._heading += rate * self.dt
-        lim = self.balance.turn_lead_limit_rad
-        self._heading = min(max(self._heading, self._yaw - lim), self._yaw + lim)
-        lead_s = b.turn_lead_s * turn_factor(b, self._target_mps())
-        land = self._heading + rate * lead_s - self._yaw
-        # Turning lasts from a yaw rate asked until the heading is caught up with; while it
-        # does, the landings are limited and turned as below. Straight on, a skate is set
-        # down along the heading whatever the error (after a sideways push, a limit of
-        # 0.27 rad made one of the 0.5 N s pushes fall).
-        cap = self.balance.turn_landing_limit_rad
-        if self.target_yaw_rate_radps:
-            self._turning = True
-        elif self._turning and abs(land) < TURN_DONE_RAD:
-            self._turning = False
-        return min(max(land, -cap), cap) if self._turning else land
-
-    def _skate_yaws(self, ph: GaitPhase, world_yaw: Mapping[str, float]) -> Dict[str, float]:
-        """
-        Return each skate's yaw relative to the torso [rad].
-
-        A skate in the air is set down pointing along the commanded heading (the start
-        heading while no turn was asked; see :meth:`_steer_heading`); a skate on the floor
-        holds its heading in the world while the torso is turned back over it, its
-        relative yaw decaying at heading_gain [1/s] (turn_heading_gain while turning, by
-        the turn's factor); while turning, the pushing skate is turned toward the
-        stationary skate's yaw at turn_push_align_gain [1/s] instead.
-        """
-        b, push = self.balance, ph.pushing
-        land = self._land_rel
-        turning = self._turning
-        limit = max(b.steer_limit_rad * 2, abs(land)) if turning else b.steer_limit_rad * 2
-        if turning and SIGN[push] * land < 0.0:
-            # The skate on the outside of the turn: set down along the full lead, the
-            # skater fell over it to the outside.
-            if b.turn_outer_shove_mps > 0.0:
-                # A skate set down turned by d from the way the body moves at v must turn
-                # it: a sideways shove of v·sin d at the floor, which rolls the body over
-                # the outer skate with no skate beyond it to catch it. Limited to
-                # turn_outer_shove_mps.
-                v = max(self._speed, b.turn_outer_shove_mps)
-                most = math.asin(b.turn_outer_shove_mps / v)
-                land = min(max(land, -most), most)
-        # The torso turns back over its skate faster by the turn's factor (laws.turn_factor),
-        # at most by half the angle a tick.
-        gain = min(b.turn_heading_gain * turn_factor(b, self._target_mps()),
-                   0.5 / self.dt) if turning else b.heading_gain
-        for side in SIDES:
-            if ph.in_air and side == push:
-                w = smoothstep(ph.air_phase / 0.7)
-                rel = (1 - w) * self._rel_lift + w * land
-            elif turning and side == push and b.turn_push_align_gain > 0.0:
-                # Turning, the pushing skate is turned toward the stationary one: held
-                # along its old heading, it pointed 0.3-0.4 rad further out than its
-                # splay after a turned landing, and ploughed (docs/turning.md).
-                rel = self._rel_yaw[side] + b.turn_push_align_gain * self.dt * (
-                    self._rel_yaw[ph.stationary] - self._rel_yaw[side])
-            else:
-                rel = self._rel_yaw[side] - gain * self._rel_yaw[side] * self.dt
-            self._rel_yaw[side] = min(max(rel, -limit), limit)
-        if not ph.in_air:
-            self._rel_lift = self._rel_yaw[push]
-        return {side: self._rel_yaw[side] + world_yaw[side] for side in SIDES}
 
     def _solve_ik(self, feet: Mapping[str, np.ndarray], yaws: Mapping[str, float],
                   plan_rows: tuple) -> np.ndarray:

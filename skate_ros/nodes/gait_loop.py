@@ -165,4 +165,5 @@ def _rebuild_loops(gait: DShapeGait) -> None:
     speed.speed_mps, speed.lever = old_speed.speed_mps, old_speed.lever
     gait.tilt, gait.speed_loop = tilt, speed
     # The clock reads its gates live, as before; this stroke keeps its own period.
-    gait.clock.params, gait.clock.balance = gait.params, gait.balance
+    for part in (gait.clock, gait.steering):
+        part.params, part.balance = gait.params, gait.balance
