@@ -15,7 +15,7 @@ process subscribed to /joint_states, /imu/data and /ground_truth/odom the whole 
    (``real_time_factor`` 1): its mean rate and the standard deviation of its period (wall
    time) in each window.
 
-Goals 1 and 2 are measured with the three nodes in three processes and in one
+Each goal is measured with the three nodes in three processes and in one
 (``single_process:=true``); the launch's default is marked. The lockstep round trip (a
 sample published to its answer in) and the lag sim_node gave up are sim_node's
 /diagnostics at the end of each launch.
@@ -348,7 +348,7 @@ def main() -> None:
     ap.add_argument('--only', choices=('rtf1', 'rtf0', 'hz500'), action='append',
                     help='measure only these figures (repeatable; then nothing is recorded)')
     ap.add_argument('--processes', choices=('both', 'default'), default='both',
-                    help='goals 1-2 in three and one process(es), or the default only')
+                    help='the launch in three and one process(es), or the default only')
     ap.add_argument('--no-record', action='store_true', help='do not write RESULTS.md')
     a = ap.parse_args()
     share = _installed_share()
@@ -418,8 +418,8 @@ def main() -> None:
                                          f'({100 * off:+.2f} %)',
                              'goal': 'within 1 %'})
         if 'hz500' in only:
-            for layout, watched in ((None, True), (None, False), (default_single, True),
-                                    (default_single, False)):
+            for layout, watched in [(None, True), (None, False)] + [
+                    (single, watched) for single in layouts for watched in (True, False)]:
                 f = measure(probe, share, {'real_time_factor': 1.0,
                                            'state_publish_rate_hz': 500.0,
                                            'physics_rate_hz': 1000.0},
@@ -427,8 +427,9 @@ def main() -> None:
                 low = min(r for r, _, _ in f['rates'])
                 sigma = max(s for _, s, _ in f['rates'])
                 who = 'with the watcher' if watched else 'no watcher'
+                mark = ' (the default)' if layout == default_single else ''
                 what = ('sim_node alone' if layout is None else
-                        f'the launch ({_where(layout)}, in lockstep)')
+                        f'the launch ({_where(layout)}{mark}, in lockstep)')
                 text = ', '.join(f'{r:.1f} Hz {s:.2f} ms {m} missed' for r, s, m in f['rates'])
                 print(f'/joint_states at state_publish_rate_hz 500, 1 kHz physics, paced, '
                       f'{what}, {who}: lowest {low:.1f} Hz, largest sigma {sigma:.3f} ms '

@@ -1,7 +1,7 @@
 """The sample and the standard topics at rates of their own, paced (skate_ros.ros_io.pacing)."""
 
 import pytest
-from skate_ros.ros_io.pacing import Pacer, PublishPlan, steps_per
+from skate_ros.ros_io.pacing import Outbox, Pacer, PublishPlan, steps_per
 
 
 def test_steps_per_rounds_to_whole_physics_steps():
@@ -89,6 +89,33 @@ def test_a_pacer_gives_up_a_lag_beyond_its_limit():
     pacer.done()
     assert not pacer.due(1.001)
     assert pacer.next == pytest.approx(1.005)
+
+
+def test_a_pacer_with_a_lead_steps_that_far_ahead_and_keeps_the_deadlines():
+    # Chunks of 1 ms, samples every 5: a chunk may be stepped up to 5 ms before its
+    # deadline, and the deadline it is given is still its own.
+    pacer = Pacer(0.001, lead_s=0.005)
+    pacer.start(10.0)
+    deadlines = []
+    while pacer.due(10.0):
+        deadlines.append(pacer.next)
+        pacer.done()
+    assert deadlines == pytest.approx([10.0, 10.001, 10.002, 10.003, 10.004, 10.005])
+    assert not pacer.due(10.0)
+    assert pacer.due(10.001) and pacer.next == pytest.approx(10.006)
+    with pytest.raises(ValueError):
+        Pacer(0.001, lead_s=-0.001)
+
+
+def test_an_outbox_hands_out_what_is_due_in_order_and_holds_the_rest():
+    box = Outbox()
+    for k in range(4):
+        box.hold(10.0 + 0.001 * k, f'chunk {k}')
+    assert list(box.due(9.9)) == []
+    assert list(box.due(10.0015)) == ['chunk 0', 'chunk 1']
+    assert len(box) == 2
+    assert list(box.due(float('inf'))) == ['chunk 2', 'chunk 3']
+    assert len(box) == 0
 
 
 def test_a_pacer_must_start_and_have_a_period():

@@ -11,7 +11,9 @@ numbers in and out.
 
 The sample goes out at ``publish_rate_hz`` (the control rate), the standard topics at
 ``state_publish_rate_hz`` of their own (skate_ros.ros_io.pacing): the world steps in chunks that
-end on both, paced to the wall clock at ``real_time_factor`` (a late chunk made up). In
+end on both, paced to the wall clock at ``real_time_factor`` (a late chunk made up). Paced,
+it works up to one sample period ahead: the sample goes out as soon as it is stepped, the
+standard topics and /clock are held until their wall time. In
 lockstep (parameter ``lockstep``, on by default) it waits, once a controller answers each
 sample (gait_node does), for the trajectory stamped with its last sample before it steps
 on; see skate_ros.ros_io.lockstep. ``~/reset`` first restarts the controller through its
@@ -19,6 +21,7 @@ on; see skate_ros.ros_io.lockstep. ``~/reset`` first restarts the controller thr
 """
 
 from collections import deque
+import math
 import statistics
 import time
 from typing import Optional
@@ -31,13 +34,13 @@ from rclpy.task import Future
 from skate_ros.nodes import conversions as cv
 from skate_ros.nodes.overrides import with_physics_rate
 from skate_ros.nodes.params import declare, load_robot_for, publisher, subscription
-from skate_ros.nodes.sim_messages import SimMessages
+from skate_ros.nodes.sim_messages import SampleReadouts, SimMessages
 from skate_ros.nodes.spin import run
 from skate_ros.robot.config import ConfigError
 from skate_ros.ros_io.interface import (CLOCK, DIAGNOSTICS, IMU, JOINT_STATES, ODOM, SENSOR_SAMPLE,
                                         SIM_NODE, TF, TRAJECTORY, TRUTH, TRUTH_COM, WRENCHES)
 from skate_ros.ros_io.lockstep import Lockstep
-from skate_ros.ros_io.pacing import Pacer, PublishPlan, steps_per
+from skate_ros.ros_io.pacing import Outbox, Pacer, PublishPlan, steps_per
 from skate_ros.ros_io.trajectory import TrajectoryError, TrajectoryFollower, validate
 from skate_ros.sim.viewer import FollowView
 from skate_ros.sim.world import SkateWorld
@@ -114,6 +117,9 @@ class SimNode(Node):
         self.timer = None
         self.wake = None
         self.paused_ticks = 0
+        # Paced: the standard topics and /clock of chunks stepped ahead of the wall clock,
+        # (sim time, readouts or None) each, held until the chunk's deadline.
+        self.outbox = Outbox()
         self._make_timer(p['publish_rate_hz'], p['state_publish_rate_hz'],
                          p['real_time_factor'])
         self.create_timer(1.0, self._publish_diagnostics)
@@ -122,13 +128,18 @@ class SimNode(Node):
     def _make_timer(self, publish_rate_hz: float, state_rate_hz: float, rtf: float) -> None:
         if self.timer is not None:
             self.destroy_timer(self.timer)
+        self._release(math.inf)
         physics = self.world.robot.config.world.physics_rate_hz
         self.plan = PublishPlan(steps_per(physics, publish_rate_hz),
                                 steps_per(physics, state_rate_hz))
         period = self.plan.chunk_steps * self.world.dt / rtf if rtf > 0 else 0.0
         # Paced (rtf > 0) the timer fires once a chunk, and each chunk has a deadline of
-        # the pacer's on the timer's own grid, so a late one is made up.
-        self.pacer = Pacer(period, max_lag_s=max(MAX_LAG_S, period)) if rtf > 0 else None
+        # the pacer's on the timer's own grid, so a late one is made up. A chunk may be
+        # stepped up to one sample period before its deadline (then the next sample's
+        # answer is needed): what it publishes on the wall clock waits in the outbox.
+        lead = self.plan.sample_steps * self.world.dt / rtf if rtf > 0 else 0.0
+        self.pacer = (Pacer(period, max_lag_s=max(MAX_LAG_S, period), lead_s=lead)
+                      if rtf > 0 else None)
         self.timer = self.create_timer(period, self._tick)
         # As fast as possible (rtf 0) the timer fires at once, again and again: while
         # lockstep waits it is cancelled instead, and the answer (or this wake-up, after
@@ -215,6 +226,7 @@ class SimNode(Node):
         """Restart the controller (its ~/reset), then the world; sim time runs on."""
         self.resetting = True
         self.timer.cancel()
+        self._release(math.inf)
         try:
             note = await self._reset_controller()
         finally:
@@ -283,6 +295,7 @@ class SimNode(Node):
         if self.resetting:
             return
         if self.paused:
+            self._release(math.inf)
             # The one sample again, once a sample period.
             self.paused_ticks += 1
             if self.paused_ticks * self.plan.chunk_steps >= self.plan.sample_steps:
@@ -296,12 +309,13 @@ class SimNode(Node):
         else:
             self._run_due()
 
-    def _chunk(self) -> bool:
+    def _chunk(self, deadline: Optional[float] = None) -> bool:
         """
         Step one chunk and publish what falls due at its end; False if lockstep waits.
 
         After a sample the next chunk needs the controller's answer to it (lockstep), and
-        takes its targets from the command in force, held until the next sample.
+        takes its targets from the command in force, held until the next sample. With a
+        ``deadline`` [s wall] the standard topics and /clock wait for it in the outbox.
         """
         plan = self.plan
         if plan.at_sample:
@@ -309,7 +323,7 @@ class SimNode(Node):
                 return False
             self._set_targets()
         self.world.step(plan.chunk_steps)
-        self._publish(*plan.advance())
+        self._publish(*plan.advance(), deadline=deadline)
         return True
 
     def _run_sample_period(self) -> None:
@@ -323,10 +337,11 @@ class SimNode(Node):
 
     def _run_due(self) -> None:
         """
-        Paced: step every chunk whose deadline has come (a late one made up) if it may.
+        Paced: publish what has come due, and step every chunk the pacer lets (ahead).
 
-        For two chunk periods of wall time at most: then the executor runs what else is
-        waiting (a service, a parameter) before the timer or the answer resumes it.
+        Between two chunks what has come due meanwhile goes out. For two chunk periods of
+        wall time at most: then the executor runs what else is waiting (a service, a
+        parameter) before the timer or the answer resumes it.
         """
         pacer, wall = self.pacer, time.monotonic()
         if pacer.next is None:
@@ -334,9 +349,16 @@ class SimNode(Node):
             until = self.timer.time_until_next_call()
             pacer.start(wall if until is None else wall + 1e-9 * until - pacer.period_s)
         stop = wall + 2.0 * pacer.period_s
-        while wall < stop and pacer.due(wall) and self._chunk():
+        self._release(wall)
+        while wall < stop and pacer.due(wall) and self._chunk(pacer.next):
             pacer.done()
             wall = time.monotonic()
+            self._release(wall)
+
+    def _release(self, wall: float) -> None:
+        """Publish what the outbox holds for deadlines up to ``wall`` [s] (inf: all)."""
+        for now, readouts in self.outbox.due(wall):
+            self._publish_state(now, readouts)
 
     def _on_wake(self) -> None:
         self._restart_timer()
@@ -351,25 +373,38 @@ class SimNode(Node):
         self._publish(True, True)
         self.plan.restart()
 
-    def _publish(self, sample: bool, state: bool) -> None:
+    def _publish(self, sample: bool, state: bool, deadline: Optional[float] = None) -> None:
         """
         Publish what is due: first what the controller computes from, then the rest.
 
         The sample goes out in one message first (gait_node and monitor_node read it);
         the standard topics, filled with the same numbers (between samples, read afresh),
-        after it while the controller computes, then /tf, the ground truths (the torso's, then
-        the centre of mass's) and /clock. All share one stamp.
+        after it while the controller computes (with a ``deadline`` [s wall], held until
+        it), then /tf, the ground truths (the torso's, then the centre of mass's) and
+        /clock. All share one stamp.
         """
         out, now = self.out, self.now()
+        readouts = None
         if sample:
             readouts = out.read(self.world, now)
             self.pub_sample.publish(out.sample)
             self.lockstep.published(now, time.monotonic())
+            if self.view is not None:
+                t = self.world.torso_state()
+                self.view.update(now, t.position, t.yaw_rad)
         elif state:
             readouts = out.read_state(self.world, now)
+        readouts = readouts if state else None
+        if deadline is None:
+            self._publish_state(now, readouts)
         else:
-            out.set_stamp(now)
-        if state:
+            self.outbox.hold(deadline, (now, readouts))
+
+    def _publish_state(self, now: float, readouts: Optional[SampleReadouts]) -> None:
+        """Publish the standard topics of ``readouts`` (None: none) and /clock if due."""
+        out = self.out
+        out.set_stamp(now)
+        if readouts is not None:
             out.fill_sensors(readouts)
             self.pub_joints.publish(out.joints)
             self.pub_imu.publish(out.imu)
@@ -380,9 +415,6 @@ class SimNode(Node):
             self.pub_tf.publish(out.tf)
             self.pub_truth.publish(out.truth)
             self.pub_com.publish(out.com)
-        if self.view is not None and sample:
-            t = self.world.torso_state()
-            self.view.update(now, t.position, t.yaw_rad)
         last = self.clock_sent
         if self.publish_clock and (last is None or self.paused or now < last
                                    or now >= last + self.clock_period_s - 0.5 * self.world.dt):

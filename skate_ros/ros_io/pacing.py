@@ -11,12 +11,20 @@ comes late (the controller's answer was slow, another job had the core) is made 
 once, so the simulation keeps ``real_time_factor`` on average, not only while every chunk
 is on time; a lag beyond ``max_lag_s`` is given up rather than made up in a burst.
 
+A chunk may be stepped up to ``lead_s`` before its deadline and what it publishes held in
+an :class:`Outbox` until the deadline comes: the world works ahead (up to the next sample,
+whose answer it needs) while the controller computes, and the standard topics and /clock
+still go out on the wall clock's grid, whatever the answer took (with lockstep at 500 Hz
+in one process, publishing each chunk as it was stepped, the period of /joint_states
+jittered by 1.2-1.8 ms: a chunk after a sample waited for its answer).
+
 Plain Python (no rclpy): sim_node drives both. Times: ``wall`` is a monotonic wall clock
 [s].
 """
 
+from collections import deque
 import math
-from typing import Optional, Tuple
+from typing import Any, Deque, Iterator, Optional, Tuple
 
 
 def steps_per(physics_rate_hz: float, rate_hz: float) -> int:
@@ -65,23 +73,31 @@ class Pacer:
     """
     Wall-clock deadlines one ``period_s`` apart, a late one made up at once.
 
-    :meth:`start` anchors the first deadline; :meth:`due` says whether the next chunk's
-    deadline has come (within ``tolerance_s``); :meth:`done` moves it one period on. While
+    :meth:`start` anchors the first deadline; :meth:`due` says whether the next chunk may
+    be stepped: its deadline (:attr:`next`) is at most ``lead_s`` away (within
+    ``tolerance_s``); :meth:`done` moves it one period on. While
     the deadlines lag the wall clock by more than ``max_lag_s`` the lag is given up
     (counted in :attr:`given_up_s`): the simulation then runs slower than asked, which is
     what it can.
     """
 
     def __init__(self, period_s: float, max_lag_s: float = 0.1,
-                 tolerance_s: float = 2e-5) -> None:
-        """Deadlines every ``period_s`` [s] (> 0); make up lags up to ``max_lag_s`` [s]."""
+                 tolerance_s: float = 2e-5, lead_s: float = 0.0) -> None:
+        """
+        Deadlines every ``period_s`` [s] (> 0); make up lags up to ``max_lag_s`` [s].
+
+        :param lead_s: how long before its deadline a chunk may be stepped [s] (>= 0).
+        """
         if not period_s > 0:
             raise ValueError(f'the pacing period must be > 0 s, got {period_s!r}')
         if not max_lag_s >= period_s:
             raise ValueError(f'max_lag_s must be at least the period, got {max_lag_s!r}')
+        if not lead_s >= 0:
+            raise ValueError(f'the lead must be >= 0 s, got {lead_s!r}')
         self.period_s = period_s
         self.max_lag_s = max_lag_s
         self.tolerance_s = tolerance_s
+        self.lead_s = lead_s
         self.next: Optional[float] = None
         self.given_up_s = 0.0
 
@@ -94,15 +110,42 @@ class Pacer:
         self.next = None
 
     def due(self, wall: float) -> bool:
-        """Return True if the next deadline has come at ``wall`` [s] (after start)."""
+        """Return True if the next chunk may be stepped at ``wall`` [s] (after start)."""
         if self.next is None:
             raise RuntimeError('Pacer.due before start')
         lag = wall - self.next
         if lag > self.max_lag_s:
             self.given_up_s += lag
             self.next = wall
-        return wall >= self.next - self.tolerance_s
+        return wall + self.lead_s >= self.next - self.tolerance_s
 
     def done(self) -> None:
         """Count the chunk of the current deadline stepped: the next is a period later."""
         self.next += self.period_s
+
+
+class Outbox:
+    """
+    What was computed ahead of its wall-clock deadline, held until the deadline comes.
+
+    Items go in in the order of their deadlines (the chunks' order) and come out in it.
+    """
+
+    def __init__(self, tolerance_s: float = 2e-5) -> None:
+        """Hold items; one is due from ``tolerance_s`` [s] before its deadline."""
+        self.tolerance_s = tolerance_s
+        self._held: Deque[Tuple[float, Any]] = deque()
+
+    def __len__(self) -> int:
+        """Return how many items are held."""
+        return len(self._held)
+
+    def hold(self, deadline: float, item: Any) -> None:
+        """Hold ``item`` until ``deadline`` [s wall]."""
+        self._held.append((deadline, item))
+
+    def due(self, wall: float) -> Iterator[Any]:
+        """Hand out, oldest first, every item whose deadline has come at ``wall`` [s]."""
+        held = self._held
+        while held and held[0][0] <= wall + self.tolerance_s:
+            yield held.popleft()[1]
