@@ -9,8 +9,9 @@ process subscribed to /joint_states, /imu/data and /ground_truth/odom the whole 
 
 1. Real time: ``real_time_factor`` 1, /clock sim seconds per wall second in each window.
 2. As fast as it can: ``real_time_factor`` 0, the same figure, over ``skate run``'s own
-   real-time factor measured in the same bench run; and the true torso's distance at the
-   end of the launch against ``skate run``'s at the same sim time.
+   real-time factor measured just before and just after that launch (a 20 s run each,
+   their mean: the machine's speed drifts over a bench run); and the true torso's distance
+   at the end of the launch against ``skate run``'s at the same sim time.
 3. /joint_states at ``state_publish_rate_hz`` 500 with 1 kHz physics, paced
    (``real_time_factor`` 1): its mean rate and the standard deviation of its period (wall
    time) in each window.
@@ -61,6 +62,7 @@ import results  # noqa: E402, I100
 from skate_ros.run.runner import run_skating, RunOptions  # noqa: E402
 
 SETTLE_S = 5.0      # wall seconds after the first /clock before the first window opens
+BASELINE_S = 20.0   # sim seconds of each skate run that times the in-process speed
 WINDOWS = 5
 SECONDS = 20.0
 #: What the launch file is, and the nodes, installed: compared with this checkout's.
@@ -314,6 +316,11 @@ def measure(probe: Probe, share: Path, sim: Dict[str, object], single_process: b
     return f
 
 
+def own_speed() -> float:
+    """Return ``skate run``'s real-time factor over BASELINE_S of sim time, in-process."""
+    return float(run_skating(RunOptions(duration_s=BASELINE_S))[0]['real_time_factor'])
+
+
 def _where(single: bool) -> str:
     return 'one process' if single else 'three processes'
 
@@ -367,7 +374,10 @@ def main() -> None:
                 continue
             for single in layouts:
                 for watched in (True, False):
+                    before = own_speed() if rtf == 0.0 else None
                     f = measure(probe, share, {'real_time_factor': rtf}, single, watched, a)
+                    if before is not None:
+                        f['own'] = (before, own_speed())
                     worst = min(f['rtf'])
                     who = 'with the watcher' if watched else 'no watcher'
                     mark = ' (the default)' if single == default_single else ''
@@ -395,21 +405,27 @@ def main() -> None:
             t, x = record.array('time_s'), record.array('x_m')
             print(f'skate run in-process over {until:.1f} s of sim time: real-time factor '
                   f'{own:.2f}', flush=True)
-            rows.append({'what': 'skate run in-process (the same bench run): real-time factor',
+            rows.append({'what': "skate run in-process over the longest launch's sim time "
+                                 '(for its distance): real-time factor',
                          'measured': f'{own:.2f}', 'goal': '-'})
             for (single, watched), f in fast.items():
                 worst = min(f['rtf'])
+                pair = f['own']
+                base = 0.5 * (pair[0] + pair[1])
                 theirs = float(np.interp(f['end_sim_s'], t, x))
                 off = (f['end_x_m'] - theirs) / theirs
                 who = 'with the watcher' if watched else 'no watcher'
                 mark = ' (the default)' if single == default_single else ''
-                print(f'{_where(single)}{mark}, {who}: {worst:.3f} / {own:.2f} = '
-                      f'{worst / own:.3f} of the in-process speed; {f["end_x_m"]:.2f} m in '
-                      f'{f["end_sim_s"]:.1f} s of sim time against skate run\'s {theirs:.2f} m '
-                      f'({100 * off:+.2f} %)', flush=True)
+                print(f'{_where(single)}{mark}, {who}: {worst:.3f} / {base:.2f} (skate run '
+                      f'{pair[0]:.2f} before, {pair[1]:.2f} after) = {worst / base:.3f} of the '
+                      f'in-process speed; {f["end_x_m"]:.2f} m in {f["end_sim_s"]:.1f} s of sim '
+                      f"time against skate run's {theirs:.2f} m ({100 * off:+.2f} %)",
+                      flush=True)
                 rows.append({'what': f'{_where(single)}{mark}, real_time_factor 0, {who}: '
-                                     "its minimum over skate run's real-time factor",
-                             'measured': f'{worst / own:.3f} ({worst:.3f} / {own:.2f})',
+                                     "its minimum over skate run's real-time factor just "
+                                     f'before and after it ({BASELINE_S:g} s runs, their mean)',
+                             'measured': f'{worst / base:.3f} ({worst:.3f} / {base:.2f}; '
+                                         f'{pair[0]:.2f} before, {pair[1]:.2f} after)',
                              'goal': '>= 0.5'})
                 rows.append({'what': f"{_where(single)}{mark}, {who}: the true torso's x at "
                                      f'{f["end_sim_s"]:.1f} s of sim time against '
