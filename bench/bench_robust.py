@@ -14,7 +14,8 @@ Three parts, each 60 s runs from rest at the default target (1.0 m/s), seeds fro
 * **A mounting error alone**: the IMU mounted ``--mount`` deg off (default 0.5 deg in
   roll), the world otherwise nominal, ``--mount-seeds`` seeds.
 * **Grip**: the nominal world at each of ``--grips`` (mu_f), ``--grip-seeds`` seeds: more
-  grip must never be slower than less (within ``GRIP_TOLERANCE``).
+  grip must never be slower than less (within ``GRIP_TOLERANCE``), and no run may fall
+  (mu_f 0.7 is the wide band's top).
 
 Goals (issue 26): 0 falls in 50 nominal and 50 wide worlds; >= 0.95 m/s over the last
 5 s in at least 48 of 50 nominal worlds; with the 0.5 deg roll mounting error >= 0.95 m/s;
@@ -83,7 +84,7 @@ def main() -> None:
                     metavar=('ROLL', 'PITCH', 'YAW'))
     ap.add_argument('--mount-seeds', type=int, default=5)
     ap.add_argument('--grips', type=float, nargs='*', default=[0.35, 0.45, 0.5, 0.6, 0.7])
-    ap.add_argument('--grip-seeds', type=int, default=3)
+    ap.add_argument('--grip-seeds', type=int, default=5)
     ap.add_argument('--jobs', type=int, default=2, help='runs at once (processes)')
     ap.add_argument('--no-record', action='store_true', help='print only')
     a = ap.parse_args()
@@ -144,6 +145,10 @@ def main() -> None:
                      'measured': ' / '.join(f'{m:.3f}' for m in means) + f' m/s (worst step '
                                  f'{worst:+.3f})',
                      'goal': f'never slower with more grip (>= -{GRIP_TOLERANCE:g})'})
+        falls = [sum(r['fell'] for r in out if r['grip'] == g) for g in grips]
+        rows.append({'what': f'grip: falls at mu_f {" / ".join(f"{g:g}" for g in grips)}'
+                             f' ({a.grip_seeds} seeds each)',
+                     'measured': ' / '.join(str(n) for n in falls), 'goal': '0'})
     report('robust', rows, sys.argv, write=not a.no_record)
 
 

@@ -121,7 +121,7 @@ balance:
   single_support_roll_gain: 0.583604 # [-] [-2, 4]: roll fed back in single support, the foot moved under the lean
   # -- landing
   capture_gain: 1.19947            # [-] [0, 3]: landing offset of a returning skate per capture-point offset
-  heading_gain: 1.0                # [1/s] [0, 20]: rate the torso is turned back over its skate
+  heading_gain: 2.0                # [1/s] [0, 20]: rate the torso is turned back over its skate
   steer_limit_rad: 0.3             # [rad] [0, 0.8]: largest steering angle of the stationary skate
   lean_steer_gain: 0.6             # [rad s/m] [0, 5]: stationary-skate steering per lateral CoM speed at rest, growing as (1 + v / sqrt(g L)) with the forward speed v
   # -- lift-off
