@@ -14,7 +14,8 @@ process subscribed to /joint_states, /imu/data and /ground_truth/odom the whole 
    at the end of the launch against ``skate run``'s at the same sim time.
 3. /joint_states at ``state_publish_rate_hz`` 500 with 1 kHz physics, paced
    (``real_time_factor`` 1): its mean rate and the standard deviation of its period (wall
-   time) in each window.
+   time) in each window. First the floor: the same figures of bench/ros_floor.py, a bare
+   rclpy node publishing a JointState on a 2 ms wall timer, beside the same watcher.
 
 Each goal is measured with the three nodes in three processes and in one
 (``single_process:=true``); the launch's default is marked. The lockstep round trip (a
@@ -142,6 +143,20 @@ class Launch:
         return f'exit {code}' + (f'; {errors[0]}' if errors else '')
 
 
+class Floor:
+    """bench/ros_floor.py in a process of its own: a bare 500 Hz /joint_states publisher."""
+
+    def __init__(self) -> None:
+        """Start it."""
+        self.proc = subprocess.Popen([sys.executable, str(ROOT / 'bench' / 'ros_floor.py')],
+                                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.DEVNULL)
+
+    def stop(self, failed: bool = False) -> str:
+        """Stop it; return its exit code."""
+        return f'exit {_stop(self.proc)}'
+
+
 class Watcher:
     """bench/ros_watcher.py in a process of its own."""
 
@@ -205,18 +220,20 @@ class Probe(Node):
             self.destroy_subscription(sub)
         self.subs = []
 
-    def first(self, clock: bool = True, truth: bool = False,
+    def first(self, clock: bool = True, truth: bool = False, joints: bool = False,
               timeout_s: float = 60.0) -> tuple:
         """Return the first /clock and ground truth sample heard from now on, then quiet."""
         with self.lock:
-            n_clock, n_truth = len(self.clock), len(self.truth)
-        self.listen(clock=clock, truth=truth)
+            n_clock, n_truth, n_joints = len(self.clock), len(self.truth), len(self.joints)
+        self.listen(clock=clock, truth=truth, joints=joints)
         end = time.perf_counter() + timeout_s
         while True:
             with self.lock:
                 got_clock = self.clock[n_clock] if len(self.clock) > n_clock else None
                 got_truth = self.truth[n_truth] if len(self.truth) > n_truth else None
-            if (got_clock or not clock) and (got_truth or not truth):
+                got_joints = len(self.joints) > n_joints
+            if (got_clock or not clock) and (got_truth or not truth) and (got_joints
+                                                                          or not joints):
                 break
             if time.perf_counter() > end:
                 self.quiet()
@@ -290,25 +307,31 @@ def rate_windows(probe: Probe, windows: int,
     return out
 
 
-def measure(probe: Probe, share: Path, sim: Dict[str, object], single_process: bool,
-            watched: bool, a: argparse.Namespace, rates: bool = False) -> dict:
-    """Launch, wait for /clock and settle, measure the windows, stop; return the figures."""
+def measure(probe: Probe, share: Path, sim: Dict[str, object], single_process: Optional[bool],
+            watched: bool, a: argparse.Namespace, rates: bool = False,
+            floor: bool = False) -> dict:
+    """
+    Launch, wait for /clock and settle, measure the windows, stop; return the figures.
+
+    ``floor``: in place of the launch, bench/ros_floor.py (its /joint_states rate only).
+    """
     probe.clear()
     watcher = Watcher() if watched else None
-    launch = Launch(share, sim, single_process)
-    f, failed = {}, True
+    launch = Floor() if floor else Launch(share, sim, single_process)
+    f, failed = {'diag': {}}, True
     try:
-        probe.first(timeout_s=120.0)
+        probe.first(clock=not floor, joints=floor, timeout_s=120.0)
         time.sleep(SETTLE_S)
         if rates:
             f['rates'] = rate_windows(probe, a.windows, a.seconds)
         else:
             f['rtf'] = rtf_windows(probe, a.windows, a.seconds)
-        _, end = probe.first(clock=False, truth=True)
-        f['end_sim_s'], f['end_x_m'], f['end_z_m'] = end
-        time.sleep(1.5)     # the next /diagnostics
-        with probe.lock:
-            f['diag'] = dict(probe.diag)
+        if not floor:
+            _, end = probe.first(clock=False, truth=True)
+            f['end_sim_s'], f['end_x_m'], f['end_z_m'] = end
+            time.sleep(1.5)     # the next /diagnostics
+            with probe.lock:
+                f['diag'] = dict(probe.diag)
         failed = False
     finally:
         f['exit'] = launch.stop(failed)
@@ -434,28 +457,34 @@ def main() -> None:
                                          f'({100 * off:+.2f} %)',
                              'goal': 'within 1 %'})
         if 'hz500' in only:
-            for layout, watched in [(None, True), (None, False)] + [
+            for layout, watched in [('floor', True), ('floor', False), (None, True),
+                                    (None, False)] + [
                     (single, watched) for single in layouts for watched in (True, False)]:
+                floor = layout == 'floor'
                 f = measure(probe, share, {'real_time_factor': 1.0,
                                            'state_publish_rate_hz': 500.0,
                                            'physics_rate_hz': 1000.0},
-                            layout, watched, a, rates=True)
+                            None if floor else layout, watched, a, rates=True, floor=floor)
                 low = min(r for r, _, _ in f['rates'])
                 sigma = max(s for _, s, _ in f['rates'])
                 who = 'with the watcher' if watched else 'no watcher'
                 mark = ' (the default)' if layout == default_single else ''
-                what = ('sim_node alone' if layout is None else
+                what = ('a bare rclpy publisher (bench/ros_floor.py: no physics, no '
+                        'controller; the floor)' if floor else 'sim_node alone'
+                        if layout is None else
                         f'the launch ({_where(layout)}{mark}, in lockstep)')
                 text = ', '.join(f'{r:.1f} Hz {s:.2f} ms {m} missed' for r, s, m in f['rates'])
-                print(f'/joint_states at state_publish_rate_hz 500, 1 kHz physics, paced, '
-                      f'{what}, {who}: lowest {low:.1f} Hz, largest sigma {sigma:.3f} ms '
-                      f'(windows {text}); {_diag_text(f)}; {f["exit"]}', flush=True)
-                rows.append({'what': f'/joint_states at state_publish_rate_hz 500, 1 kHz '
-                                     f'physics, paced, {what}, {who}: the lowest rate and the '
+                head = ('/joint_states at 500 Hz' if floor else
+                        '/joint_states at state_publish_rate_hz 500, 1 kHz physics, paced')
+                print(f'{head}, {what}, {who}: lowest {low:.1f} Hz, largest sigma '
+                      f'{sigma:.3f} ms (windows {text}); '
+                      f'{"" if floor else _diag_text(f) + "; "}{f["exit"]}',
+                      flush=True)
+                rows.append({'what': f'{head}, {what}, {who}: the lowest rate and the '
                                      f'largest period sigma of {a.windows} windows of '
                                      f'{a.seconds:g} s',
                              'measured': f'{low:.1f} Hz, sigma {sigma:.2f} ms (windows {text})',
-                             'goal': '500 Hz +- 2 %, sigma < 0.5 ms'})
+                             'goal': '-' if floor else '500 Hz +- 2 %, sigma < 0.5 ms'})
         load.append(scheduling())
     finally:
         probe.close()
