@@ -9,15 +9,15 @@ figure. Stopped by SIGINT. Run from the repository, ROS 2 sourced:
 ``python3 bench/ros_floor.py``.
 """
 
-import signal
+from pathlib import Path
 import sys
 
-import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
+from sensor_msgs.msg import JointState
 
-from sensor_msgs.msg import JointState  # noqa: I100
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from skate_ros.nodes.spin import run  # noqa: E402, I100
 
 RATE_HZ = 500.0
 JOINTS = 16
@@ -43,18 +43,8 @@ class Floor(Node):
 
 
 def main() -> None:
-    """Publish until SIGINT."""
-    rclpy.init()
-    node = Floor()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        node.destroy_node()
-        rclpy.try_shutdown()
-    sys.exit(0)
+    """Publish until SIGINT (exit code 0), as the package's nodes do."""
+    run(Floor)
 
 
 if __name__ == '__main__':
