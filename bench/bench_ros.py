@@ -37,7 +37,7 @@ import sys
 import tempfile
 import threading
 import time
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Optional, Tuple, Union
 
 import numpy as np
 import yaml
@@ -143,14 +143,19 @@ class Launch:
         return f'exit {code}' + (f'; {errors[0]}' if errors else '')
 
 
+def _bench_script(name: str, stdout) -> subprocess.Popen:
+    """Start bench/``name`` in a process of its own (stdin and stderr closed)."""
+    return subprocess.Popen([sys.executable, str(ROOT / 'bench' / name)],
+                            stdin=subprocess.DEVNULL, stdout=stdout,
+                            stderr=subprocess.DEVNULL, text=True)
+
+
 class Floor:
     """bench/ros_floor.py in a process of its own: a bare 500 Hz /joint_states publisher."""
 
     def __init__(self) -> None:
         """Start it."""
-        self.proc = subprocess.Popen([sys.executable, str(ROOT / 'bench' / 'ros_floor.py')],
-                                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                     stderr=subprocess.DEVNULL)
+        self.proc = _bench_script('ros_floor.py', subprocess.DEVNULL)
 
     def stop(self, failed: bool = False) -> str:
         """Stop it; return its exit code."""
@@ -162,9 +167,7 @@ class Watcher:
 
     def __init__(self) -> None:
         """Start it."""
-        self.proc = subprocess.Popen([sys.executable, str(ROOT / 'bench' / 'ros_watcher.py')],
-                                     stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                     stderr=subprocess.DEVNULL, text=True)
+        self.proc = _bench_script('ros_watcher.py', subprocess.PIPE)
 
     def stop(self) -> str:
         """Stop it; return what it counted."""
@@ -307,17 +310,18 @@ def rate_windows(probe: Probe, windows: int,
     return out
 
 
-def measure(probe: Probe, share: Path, sim: Dict[str, object], single_process: Optional[bool],
-            watched: bool, a: argparse.Namespace, rates: bool = False,
-            floor: bool = False) -> dict:
+def measure(probe: Probe, share: Path, sim: Dict[str, object], layout: Union[bool, None, str],
+            watched: bool, a: argparse.Namespace, rates: bool = False) -> dict:
     """
     Launch, wait for /clock and settle, measure the windows, stop; return the figures.
 
-    ``floor``: in place of the launch, bench/ros_floor.py (its /joint_states rate only).
+    ``layout``: ``single_process`` of :class:`Launch` (None: sim_node alone), or
+    ``'floor'``: bench/ros_floor.py in place of the launch (its /joint_states rate only).
     """
     probe.clear()
     watcher = Watcher() if watched else None
-    launch = Floor() if floor else Launch(share, sim, single_process)
+    floor = layout == 'floor'
+    launch = Floor() if floor else Launch(share, sim, layout)
     f, failed = {'diag': {}}, True
     try:
         probe.first(clock=not floor, joints=floor, timeout_s=120.0)
@@ -464,15 +468,18 @@ def main() -> None:
                 f = measure(probe, share, {'real_time_factor': 1.0,
                                            'state_publish_rate_hz': 500.0,
                                            'physics_rate_hz': 1000.0},
-                            None if floor else layout, watched, a, rates=True, floor=floor)
+                            layout, watched, a, rates=True)
                 low = min(r for r, _, _ in f['rates'])
                 sigma = max(s for _, s, _ in f['rates'])
                 who = 'with the watcher' if watched else 'no watcher'
                 mark = ' (the default)' if layout == default_single else ''
-                what = ('a bare rclpy publisher (bench/ros_floor.py: no physics, no '
-                        'controller; the floor)' if floor else 'sim_node alone'
-                        if layout is None else
-                        f'the launch ({_where(layout)}{mark}, in lockstep)')
+                if floor:
+                    what = ('a bare rclpy publisher (bench/ros_floor.py: no physics, no '
+                            'controller; the floor)')
+                elif layout is None:
+                    what = 'sim_node alone'
+                else:
+                    what = f'the launch ({_where(layout)}{mark}, in lockstep)'
                 text = ', '.join(f'{r:.1f} Hz {s:.2f} ms {m} missed' for r, s, m in f['rates'])
                 head = ('/joint_states at 500 Hz' if floor else
                         '/joint_states at state_publish_rate_hz 500, 1 kHz physics, paced')
