@@ -97,7 +97,7 @@ gait:
   ground_fraction: 0.840215        # [-] (0, 1): share of a stroke the pushing skate is on the floor
   push_width_m: 0.0700927          # [m] [0, 0.15]: how far the pushing skate is pushed out sideways (full D)
   push_length_m: 0.0196521         # [m] [0, 0.1]: how far back, relative to the hip, it travels in the push
-  lift_height_m: 0.02              # [m] [0, 0.08]: wheel clearance at the top of the air return
+  lift_height_m: 0.02              # [m] [0, 0.08]: most wheel clearance at the top of the air return (less where the joints cannot lift so high in the air time)
   hip_height_m: 0.180128           # [m] [0.05, 0.3]: hip joints above the floor while skating (the crouch)
   stance_width_m: 0.085            # [m] [0.05, 0.3]: distance between the two skates' lines when together
   start_ramp_s: 0.5                # [s] [0, 30]: the D grows from nothing to full size over this from rest

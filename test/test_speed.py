@@ -4,6 +4,7 @@ The speed loop: the gait holds the speed it is asked for (``skate run --speed V`
 Real runs from rest (pybullet, free torso); floors of behaviour, not timings.
 """
 
+from dataclasses import replace
 import json
 import math
 
@@ -11,9 +12,9 @@ import numpy as np
 import pytest
 
 from skate_ros.app.cli import main
-from skate_ros.gait.laws import (design_speed_mps, plough_share, shortest_air_s,
-                                 stroke_for)
-from skate_ros.gait.paths import FootOffset, push_splay
+from skate_ros.gait.laws import (design_speed_mps, highest_lift_m, plough_share,
+                                 shortest_air_s, stroke_for)
+from skate_ros.gait.paths import d_offset, FootOffset, push_splay
 from skate_ros.gait.skating import DShapeGait
 from skate_ros.gait.speed import SpeedLoop
 from skate_ros.robot.config import ConfigError
@@ -70,10 +71,6 @@ def test_thirty_seconds_at_the_default_settings_reach_0_8_mps(default_30s):
     assert summary['air_fraction'] >= 0.1
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    'issue 26: since the design toe-out went from 0.146 to 0.17 rad (more thrust in worlds '
-    "with more resistance, shorter strokes at 1.0 m/s), the speed swings more: seed 1000's "
-    'second means from 18 s ran 0.965-1.014 m/s (two of them below 0.98)'))
 def test_at_the_default_target_the_speed_settles_and_does_not_swing(default_30s):
     """
     Asked for 1.0 m/s, from 18 s on every second's mean speed is within 0.98-1.03 m/s.
@@ -327,6 +324,43 @@ def test_the_push_aims_the_margin_ahead_and_the_stroke_is_timed_for_that_speed()
             stroke_for(params, 1.0 + effort * m0, rate).period_s)
         assert gait._stroke_least == pytest.approx(stroke_for(params, 1.0).least)
     assert periods[1.0] < 0.9 * periods[0.0]
+
+
+def test_the_lift_asks_no_joint_for_more_than_its_velocity_limit():
+    """
+    The lifted skate rises and falls no faster than its leg's joints can move it.
+
+    The gait's foot speed limit is the IK's: a foot under the hip raised at that speed
+    turns one joint of the leg (the knee) at its URDF velocity limit and none faster. At
+    every speed up to 2 m/s the air return's peak vertical speed stays within it, and
+    where the air time allows, the skate rises the whole ``lift_height_m``.
+    """
+    robot = load_robot()
+    gait = DShapeGait(robot)
+    p, kin, rise = gait.params, gait.kin, gait._rise_mps
+    level = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    hx, hy, hz = kin.hip['left'].tolist()
+    z = hz - (p.hip_height_m - gait._ankle_z())
+    dt = 1e-4
+    q0 = kin.inverse_list('left', (hx, hy, z), level)
+    q1 = kin.inverse_list('left', (hx, hy, z + rise * dt), level)
+    rates = [abs(b - a) / dt / robot.joints[n].velocity
+             for n, a, b in zip(robot.leg_joints('left'), q0, q1)]
+    assert max(rates) == pytest.approx(1.0, rel=1e-3), rates
+    rate = robot.joints['left_hip_roll'].velocity
+    lifts = []
+    for v in [0.1 + 0.01 * k for k in range(191)]:
+        plan = stroke_for(p, v, rate)
+        sp = replace(p, stroke_period_s=plan.period_s, ground_fraction=plan.ground_fraction)
+        air = (1.0 - plan.ground_fraction) * plan.period_s
+        lift = highest_lift_m(sp, air, rise)
+        ups = [d_offset(sp, 1.0, u, True, lift_m=lift).up_rate for u in np.linspace(0, 1, 401)]
+        assert max(abs(u) for u in ups) <= rise * (1 + 1e-3), v
+        lifts.append(lift)
+    assert max(lifts) <= p.lift_height_m
+    # Long air returns lift the whole height; at 1 m/s the air time is the limit.
+    assert highest_lift_m(p, 1.0, rise) == p.lift_height_m
+    assert min(lifts) < p.lift_height_m
 
 
 def test_the_stroke_law_keeps_the_push_in_pace_and_the_return_within_the_hip():

@@ -1,8 +1,8 @@
 """
 How the gait's settings follow the speed: laws with a physical meaning, no breakpoints.
 
-Lengths are the robot's own (the D, the hip's height); the one speed limit comes from
-the URDF (the hip roll's velocity limit).
+Lengths are the robot's own (the D, the hip's height); the speed limits come from the
+URDF (the hip roll's velocity limit, and for the lift the leg joints').
 
 * **The stroke** (:func:`stroke_for`): a skate pushed out at u while the body rolls at v
   is toed out by about atan(u / v). Each stroke's period T and least D size s are chosen
@@ -14,10 +14,12 @@ the URDF (the hip roll's velocity limit).
   with the push, but never below the shortest return the hip can make
   (:func:`shortest_air_s`: the returning foot's peak speed at most the hip roll's
   velocity limit times the hip's height); from there on the push alone shortens, and the
-  ground fraction falls. The least D is never below ``effort_min_scale``. The speed a
-  stroke aims at is the measured speed plus the speed loop's effort times the push's
-  margin, as the push aims: an effort of 1 quickens the strokes as well as turning the
-  skate out further.
+  ground fraction falls. The lift follows the air time (:func:`highest_lift_m`): the
+  skate rises ``lift_height_m`` at most, and no higher than its leg can raise and lower
+  it in the air time at the joints' velocity limits. The least D is never below
+  ``effort_min_scale``. The speed a stroke aims at is the measured speed plus the speed
+  loop's effort times the push's margin, as the push aims: an effort of 1 quickens the
+  strokes as well as turning the skate out further.
 * **The push's margin**: at full effort the push aims ``speed_margin_mps`` above the
   measured speed, at every speed (:func:`skate_ros.gait.paths.push_splay`), and the
   stroke is timed for the same speed (above). A margin that fell with the Froude number
@@ -87,6 +89,27 @@ def shortest_air_s(params: GaitParams, hip_rate_radps: float,
     size = math.hypot(params.push_width_m, params.push_length_m)
     peak = return_peak_rate(replace(params, ground_fraction=ground_fraction))
     return peak * size / (hip_rate_radps * params.hip_height_m)
+
+
+#: The lift's bump 16 s² (1 − s)² (paths.d_offset) at its steepest, d/ds at
+#: s = (3 − √3) / 6: the foot's peak vertical speed is this times the lift over the air time.
+LIFT_PEAK_RATE = 16.0 / (3.0 * math.sqrt(3.0))
+
+
+def highest_lift_m(params: GaitParams, air_s: float, rise_mps: float) -> float:
+    """
+    Return the lift [m] of an air return lasting ``air_s`` [s].
+
+    ``lift_height_m``, but no more than a foot that rises and falls at most ``rise_mps``
+    [m/s] (the leg's joints at their velocity limits) can follow: the bump's peak vertical
+    speed, :data:`LIFT_PEAK_RATE` times the lift over the air time, at most ``rise_mps``
+    (0: no limit). Asked more, the foot lagged its target and came down at the limit:
+    at 1 m/s a 20 mm lift asked 0.66 m/s of a foot that can move 0.53 m/s, and it struck
+    the floor at 0.58 m/s (docs/gait.md).
+    """
+    if rise_mps <= 0.0:
+        return params.lift_height_m
+    return min(params.lift_height_m, rise_mps * max(air_s, 0.0) / LIFT_PEAK_RATE)
 
 
 class StrokePlan(NamedTuple):

@@ -51,7 +51,8 @@ class GaitParams:
     push_length_m: float = knob(0.0, 0.1, 'm', 'stroke',
                                 'how far back, relative to the hip, it travels in the push')
     lift_height_m: float = knob(0.0, 0.08, 'm', 'stroke',
-                                'wheel clearance at the top of the air return')
+                                'most wheel clearance at the top of the air return (less '
+                                'where the joints cannot lift so high in the air time)')
     hip_height_m: float = knob(0.05, 0.3, 'm', 'stroke',
                                'hip joints above the floor while skating (the crouch)')
     stance_width_m: float = knob(0.05, 0.3, 'm', 'stroke',

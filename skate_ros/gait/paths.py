@@ -54,13 +54,14 @@ def _return_profile(sigma: float, m0: float) -> tuple:
 
 
 def d_offset(params: GaitParams, ground_phase: float, air_phase: float, in_air: bool,
-             scale: float = 1.0) -> FootOffset:
+             scale: float = 1.0, lift_m: Optional[float] = None) -> FootOffset:
     """
     Return the pushing skate's offset on the D at the given point of the stroke.
 
     :param ground_phase: 0..1 through the push on the floor.
     :param air_phase: 0..1 through the air return.
     :param scale: 0..1 shrinks the D (used to start from standing).
+    :param lift_m: the lift at full scale [m] (None: ``lift_height_m``).
     """
     t_ground = params.ground_fraction * params.stroke_period_s
     t_air = (1.0 - params.ground_fraction) * params.stroke_period_s
@@ -75,7 +76,7 @@ def d_offset(params: GaitParams, ground_phase: float, air_phase: float, in_air: 
     h, dh = _return_profile(air_phase, m0)
     rate = dh / t_air
     s = air_phase
-    lift = params.lift_height_m * scale
+    lift = (params.lift_height_m if lift_m is None else lift_m) * scale
     up = lift * 16.0 * s * s * (1.0 - s) ** 2
     up_rate = lift * 16.0 * (2 * s * (1 - s) ** 2 - 2 * s * s * (1 - s)) / t_air
     return FootOffset(back=length * h, out=width * h, up=up,

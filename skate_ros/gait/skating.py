@@ -18,7 +18,7 @@ from skate_ros.gait.attitude import AttitudeEstimator, floor_normal
 from skate_ros.gait.balance import capture_offset, LowPass, TiltCompensation
 from skate_ros.gait.clock import StrokeClock
 from skate_ros.gait.kinematics import LegKinematics, SIDE_INDEX, UnreachableError
-from skate_ros.gait.laws import effort_lever, plough_share, stroke_for
+from skate_ros.gait.laws import effort_lever, highest_lift_m, plough_share, stroke_for
 from skate_ros.gait.params import (balance_params, BalanceParams, gait_params,
                                    GaitParams)
 from skate_ros.gait.paths import d_offset, push_splay, smoothstep
@@ -90,6 +90,8 @@ class DShapeGait:
         # A skate's wheels press into the floor by its load over this [N/m] (its two
         # urethane wheels' stiffness, the robot's configuration).
         self._wheel_stiffness = 2.0 * robot.config.world.wheel_stiffness_npm
+        #: How fast [m/s] a foot can rise or fall in the crouch (_foot_rise_mps).
+        self._rise_mps = self._foot_rise_mps()
         self.reset()
 
     def reset(self) -> None:
@@ -306,6 +308,27 @@ class DShapeGait:
         self._scale = scale
         return ph, scale
 
+    def _foot_rise_mps(self) -> float:
+        """
+        Return the fastest [m/s] a foot can rise or fall in the crouch, the URDF's limits.
+
+        The leg's joints turn at dq/dz per metre of foot height (the IK's, by differences,
+        foot under the hip at ``hip_height_m``); the first to reach its velocity limit
+        bounds the rise (the knee: 13 rad/m against 7 rad/s, 0.53 m/s). The slower leg's.
+        """
+        drop = self.params.hip_height_m - self._ankle_z()
+        level, dz = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)), 1e-4
+        rise = math.inf
+        for side in SIDES:
+            hx, hy, hz = self.kin.hip[side].tolist()
+            q0 = self.kin.inverse_list(side, (hx, hy, hz - drop), level, strict=False)
+            q1 = self.kin.inverse_list(side, (hx, hy, hz - drop + dz), level, strict=False)
+            for name, a, b in zip(self.robot.leg_joints(side), q0, q1):
+                rate = abs(b - a) / dz
+                if rate > 1e-6:
+                    rise = min(rise, self.robot.joints[name].velocity / rate)
+        return 0.0 if math.isinf(rise) else rise
+
     def _hip_rate(self) -> float:
         """Return the hip roll's velocity limit [rad/s], the URDF's (the slower leg's)."""
         return min(self.robot.joints[f'{s}_hip_roll'].velocity for s in SIDES)
@@ -434,8 +457,10 @@ class DShapeGait:
         p, b = self.params, self.balance
         stat, push = ph.stationary, ph.pushing
         s_sign = SIGN[stat]
-        offset = d_offset(self.clock.stroke_params, ph.ground_phase, ph.air_phase, ph.in_air,
-                          scale)
+        sp = self.clock.stroke_params
+        lift = highest_lift_m(sp, (1.0 - sp.ground_fraction) * sp.stroke_period_s,
+                              self._rise_mps)
+        offset = d_offset(sp, ph.ground_phase, ph.air_phase, ph.in_air, scale, lift)
         # Lateral places [m] of the skates relative to the CoM, level frame. The stationary
         # skate's landing offset fades over the first LANDING_BLEND of the push.
         carried = self._landed * (1.0 - smoothstep(ph.ground_phase / LANDING_BLEND)) \
