@@ -99,8 +99,11 @@ class TestCmdVel(TopicListener, unittest.TestCase):
                        and 'cmd_vel refused' in m.msg and 'linear.x nan' in m.msg
                        for m in logs)
         self.wait_until(refused, 60.0, "gait_node's warning that the NaN /cmd_vel is refused")
+        # 3 s on, still accelerating, it is above 0.3 m/s (0.39-0.65 in-process, seeds 0-2);
+        # stopped there, it would be below 0.01. One second on, the torso's speed within a
+        # stroke dipped to 0.28 m/s, and a stop at that moment could still read 0.31.
         t0 = self.sim_time()
-        self.wait_until(lambda: self.sim_time() > t0 + 1.0, 60.0, '1 s of sim time')
+        self.wait_until(lambda: self.sim_time() > t0 + 3.0, 60.0, '3 s of sim time')
         self.assertGreater(self.forward_speed()[0], 0.3, 'the NaN command slowed the skater')
         took = self.drive_until(0.0, lambda: abs(self.forward_speed()[0]) < 0.05, 8.0,
                                 'the speed falling below 0.05 m/s')
