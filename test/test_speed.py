@@ -352,14 +352,13 @@ def test_the_lift_asks_no_joint_for_more_than_its_velocity_limit():
     for v in [0.1 + 0.01 * k for k in range(191)]:
         plan = stroke_for(p, v, rate)
         sp = replace(p, stroke_period_s=plan.period_s, ground_fraction=plan.ground_fraction)
-        air = (1.0 - plan.ground_fraction) * plan.period_s
-        lift = highest_lift_m(sp, air, rise)
+        lift = highest_lift_m(sp, rise)
         ups = [d_offset(sp, 1.0, u, True, lift_m=lift).up_rate for u in np.linspace(0, 1, 401)]
         assert max(abs(u) for u in ups) <= rise * (1 + 1e-3), v
         lifts.append(lift)
     assert max(lifts) <= p.lift_height_m
     # Long air returns lift the whole height; at 1 m/s the air time is the limit.
-    assert highest_lift_m(p, 1.0, rise) == p.lift_height_m
+    assert highest_lift_m(replace(p, stroke_period_s=5.0), rise) == p.lift_height_m
     assert min(lifts) < p.lift_height_m
 
 

@@ -96,10 +96,11 @@ def shortest_air_s(params: GaitParams, hip_rate_radps: float,
 LIFT_PEAK_RATE = 16.0 / (3.0 * math.sqrt(3.0))
 
 
-def highest_lift_m(params: GaitParams, air_s: float, rise_mps: float) -> float:
+def highest_lift_m(params: GaitParams, rise_mps: float) -> float:
     """
-    Return the lift [m] of an air return lasting ``air_s`` [s].
+    Return the lift [m] of the air return of a stroke of ``params``.
 
+    The air return lasts (1 − ``ground_fraction``) · ``stroke_period_s``. The lift is
     ``lift_height_m``, but no more than a foot that rises and falls at most ``rise_mps``
     [m/s] (the leg's joints at their velocity limits) can follow: the bump's peak vertical
     speed, :data:`LIFT_PEAK_RATE` times the lift over the air time, at most ``rise_mps``
@@ -109,7 +110,8 @@ def highest_lift_m(params: GaitParams, air_s: float, rise_mps: float) -> float:
     """
     if rise_mps <= 0.0:
         return params.lift_height_m
-    return min(params.lift_height_m, rise_mps * max(air_s, 0.0) / LIFT_PEAK_RATE)
+    air_s = (1.0 - params.ground_fraction) * params.stroke_period_s
+    return min(params.lift_height_m, rise_mps * air_s / LIFT_PEAK_RATE)
 
 
 class StrokePlan(NamedTuple):

@@ -458,9 +458,8 @@ class DShapeGait:
         stat, push = ph.stationary, ph.pushing
         s_sign = SIGN[stat]
         sp = self.clock.stroke_params
-        lift = highest_lift_m(sp, (1.0 - sp.ground_fraction) * sp.stroke_period_s,
-                              self._rise_mps)
-        offset = d_offset(sp, ph.ground_phase, ph.air_phase, ph.in_air, scale, lift)
+        offset = d_offset(sp, ph.ground_phase, ph.air_phase, ph.in_air, scale,
+                          highest_lift_m(sp, self._rise_mps))
         # Lateral places [m] of the skates relative to the CoM, level frame. The stationary
         # skate's landing offset fades over the first LANDING_BLEND of the push.
         carried = self._landed * (1.0 - smoothstep(ph.ground_phase / LANDING_BLEND)) \
